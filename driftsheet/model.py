@@ -1,0 +1,115 @@
+"""``simulate``: the paper's mean pass, then the randomised passes, then their statistics."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+
+from .atmosphere import density_mismatch, ideal_gas_density
+from .descent import DescentProfile, mean_pass
+from .errors import InputError
+from .inputs import MAX_POINTS, Inputs
+from .montecarlo import landing_points, model_name, new_seed, slice_sigmas
+from .stats import ScatterStats, range_bearing, summarize
+from .wind import WindProfile
+
+#: Fewer passes than this and the 99.7 % figures rest on a handful of points: say so.
+FEW_POINTS = 1000
+
+
+@dataclass
+class Result:
+    """A finished run. Distances in m relative to the sub-apogee point, bearings in deg true,
+    times in s, speeds in m/s, energies in J."""
+
+    inputs: Inputs
+    wind: WindProfile
+    mean_pass: DescentProfile
+    east_m: np.ndarray
+    north_m: np.ndarray
+    scatter: ScatterStats
+    seed: int
+    model: str
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def points(self) -> int:
+        return int(self.east_m.size)
+
+    def range_bearing(self):
+        """Range (m) and bearing (deg true) of every randomised landing."""
+        return range_bearing(self.east_m, self.north_m)
+
+    def to_dict(self, include_points: bool = False) -> dict[str, Any]:
+        """JSON-ready results; ``include_points`` adds every landing's east/north (m)."""
+        mp = self.mean_pass
+        r, b = range_bearing(mp.landing_east_m, mp.landing_north_m)
+        scatter = self.scatter.to_dict()
+        scatter["seed"] = self.seed
+        out = {
+            "mean_pass": dict(east_m=mp.landing_east_m, north_m=mp.landing_north_m, range_m=float(r),
+                              bearing_deg=float(b), descent_time_s=mp.descent_time_s,
+                              landing_speed_ms=mp.landing_speed_ms, landing_energy_j=mp.landing_energy_j,
+                              motor_ejection=self.inputs.motor_ejection, slices=mp.n),
+            "scatter": scatter,
+            "warnings": list(self.warnings),
+            "model": self.model,
+            "units": dict(distance="m", bearing="deg true", time="s", speed="m/s", energy="J",
+                          frame="relative to the sub-apogee point"),
+            "inputs": self.inputs.to_dict(),
+        }
+        if include_points:
+            out["landing_points"] = dict(east_m=self.east_m.tolist(), north_m=self.north_m.tolist())
+        return out
+
+
+def check_warnings(inp: Inputs, wind: WindProfile) -> list[str]:
+    """The conditions the paper (and MODEL.md) warn about but still run."""
+    out = []
+    if inp.top_amsl_ft > wind.top_ft:
+        out.append(f"Apogee is {inp.top_amsl_ft:,.0f} ft AMSL (launch site {inp.launch_alt_ft:,.0f} + apogee "
+                   f"{inp.apogee_ft:,.0f} ft), above the top of the wind data at {wind.top_ft:,.0f} ft: the "
+                   f"top row's wind is held above it")
+    mismatch = density_mismatch(inp.density0, inp.pressure_mb, inp.temp0_k, inp.gas_constant)
+    if mismatch > 0.02:
+        out.append(f"Sea level density {inp.density0:g} kg/m³ differs by {mismatch:.1%} from P0/(R T0) = "
+                   f"{ideal_gas_density(inp.pressure_mb, inp.temp0_k, inp.gas_constant):.4f} kg/m³: check the "
+                   f"Atmospheric Density Model")
+    if inp.main_ft > inp.apogee_ft:
+        out.append(f"Main chute altitude {inp.main_ft:,.0f} ft is above apogee {inp.apogee_ft:,.0f} ft: treated "
+                   f"as motor ejection (the whole descent under the main chute)")
+    return out
+
+
+def simulate(inputs: Inputs | dict, points: int | None = None, seed: int | None = None, *,
+             progress: Callable[[int, int], None] | None = None, workers: int | None = None,
+             allow_many_points: bool = False, **overrides: Any) -> Result:
+    """Run the model: the mean pass and ``points`` randomised passes.
+
+    ``points``, ``seed`` and any other input key given as a keyword override the inputs.
+    With no seed anywhere a new one is drawn and recorded in the result, so every run can
+    be repeated exactly.
+    """
+    inp = inputs if isinstance(inputs, Inputs) else Inputs.from_dict(inputs)
+    changes = dict(overrides)
+    if points is not None:
+        changes["points"] = points
+    if seed is not None:
+        changes["seed"] = seed
+    if changes:
+        inp = inp.replace(**changes)
+    if inp.points > MAX_POINTS and not allow_many_points:
+        raise InputError("points", f"is {inp.points:,}", f"at most {MAX_POINTS:,} (pass allow_many_points, "
+                         "or --allow-many-points, to run more)")
+    wind = WindProfile.from_rows(inp.f214)
+    warnings = check_warnings(inp, wind)
+    prof = mean_pass(inp, wind)
+    run_seed = inp.seed if inp.seed is not None else new_seed()
+    east, north = landing_points(prof, slice_sigmas(inp, prof), inp.points, run_seed, inp.correlation_ft,
+                                 workers=workers, progress=progress)
+    if inp.points < FEW_POINTS:
+        warnings.append(f"Only {inp.points:,} points: the 99.7 % figures rest on a few landings; "
+                        f"use {FEW_POINTS * 10:,} or more for a go/no-go decision")
+    return Result(inp, wind, prof, east, north, summarize(east, north), run_seed,
+                  model_name(inp.correlation_ft), warnings)
