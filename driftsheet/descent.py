@@ -117,6 +117,6 @@ def mean_pass(inp: Inputs, wind: WindProfile | None = None) -> DescentProfile:
 def wind_table(wind: WindProfile, step_ft: float = 100.0, top_ft: float = 24000.0):
     """The interpolated wind profile from MSL up to ``top_ft`` (Plot 1): altitude (ft AMSL),
     speed (kt), direction FROM (deg true), variable flag."""
-    top = max(top_ft, wind.top_ft)
+    top = math.ceil(max(top_ft, wind.top_ft) / step_ft - 1e-9) * step_ft  # whole steps, covering the top
     h = np.arange(0.0, top + step_ft / 2, step_ft)
     return h, wind.speed_kt_at(h), wind.heading_deg_at(h), wind.variable_at(h)

@@ -83,9 +83,9 @@ class Inputs:
     fin_area_sqin: float = _spec("fin_area_sqin", "Area of one fin", "sq in", REQUIRED, "nonneg")
     drogue_diameter_in: float = _spec("drogue_diameter_in", "Drogue chute diameter", "in", REQUIRED,
                                       "nonneg", "0 = no drogue")
-    drogue_cd: float = _spec("drogue_cd", "Drogue Cd", "", REQUIRED, "nonneg")
+    drogue_cd: float = _spec("drogue_cd", "Drogue Cd", "dimensionless", REQUIRED, "nonneg")
     main_diameter_in: float = _spec("main_diameter_in", "Main chute diameter", "in", REQUIRED, "pos")
-    main_cd: float = _spec("main_cd", "Main chute Cd", "", REQUIRED, "pos")
+    main_cd: float = _spec("main_cd", "Main chute Cd", "dimensionless", REQUIRED, "pos")
     # Prog Data
     points: int = _spec("points", "Number of points", "passes", 200, "count")
     launch_alt_ft: float = _spec("launch_alt_ft", "Launch site altitude", "ft AMSL", REQUIRED, "finite")

@@ -37,6 +37,14 @@ class Result:
     def points(self) -> int:
         return int(self.east_m.size)
 
+    @property
+    def deployment(self) -> str:
+        inp = self.inputs
+        if inp.motor_ejection:
+            return "motor ejection: main from apogee"
+        drogue = "drogue" if inp.drogue_diameter_in > 0 else "no drogue"
+        return f"dual deploy: {drogue}, main at {inp.main_ft:,.0f} ft AGL"
+
     def range_bearing(self):
         """Range (m) and bearing (deg true) of every randomised landing."""
         return range_bearing(self.east_m, self.north_m)
@@ -46,12 +54,16 @@ class Result:
         mp = self.mean_pass
         r, b = range_bearing(mp.landing_east_m, mp.landing_north_m)
         scatter = self.scatter.to_dict()
-        scatter["seed"] = self.seed
+        cov = self.scatter.cov_m2
+        sd_e, sd_n = float(np.sqrt(cov[0, 0])), float(np.sqrt(cov[1, 1]))
+        scatter.update(seed=self.seed, sd_east_m=sd_e, sd_north_m=sd_n,
+                       corr_en=float(cov[0, 1] / (sd_e * sd_n)) if sd_e > 0 and sd_n > 0 else 0.0)
         out = {
             "mean_pass": dict(east_m=mp.landing_east_m, north_m=mp.landing_north_m, range_m=float(r),
                               bearing_deg=float(b), descent_time_s=mp.descent_time_s,
                               landing_speed_ms=mp.landing_speed_ms, landing_energy_j=mp.landing_energy_j,
-                              motor_ejection=self.inputs.motor_ejection, slices=mp.n),
+                              motor_ejection=self.inputs.motor_ejection, deployment=self.deployment,
+                              slices=mp.n),
             "scatter": scatter,
             "warnings": list(self.warnings),
             "model": self.model,

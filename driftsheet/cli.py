@@ -1,0 +1,177 @@
+"""The ``driftsheet`` command.
+
+    driftsheet BOOK.xlsx [-o OUT] [--points N] [--seed S] [--json] [--quiet]
+    driftsheet INPUTS.json [-o OUT.xlsx] ...
+    driftsheet new PATH.xlsx
+
+Exit codes: 0 ok, 1 input or file error, 2 usage.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+from . import __version__
+from .errors import DriftsheetError
+
+USAGE_EXIT, ERROR_EXIT = 2, 1
+
+
+class Progress:
+    """A progress bar on stderr, shown once the passes have run for about a second."""
+
+    def __init__(self, enabled: bool, stream=sys.stderr):
+        self.enabled, self.stream = enabled, stream
+        self.t0 = time.perf_counter()
+        self.shown = False
+        self.last = 0.0
+
+    def __call__(self, done: int, total: int) -> None:
+        if not self.enabled:
+            return
+        now = time.perf_counter()
+        if now - self.t0 < 1.0 or (now - self.last < 0.2 and done < total):
+            return
+        self.last = now
+        frac = done / total
+        bar = "#" * int(30 * frac)
+        tty = getattr(self.stream, "isatty", lambda: False)()
+        line = f"passes [{bar:<30}] {frac:4.0%}  {done:,}/{total:,}"
+        self.stream.write(("\r" + line) if tty else (line + "\n"))
+        self.stream.flush()
+        self.shown = True
+
+    def finish(self) -> None:
+        if self.shown and getattr(self.stream, "isatty", lambda: False)():
+            self.stream.write("\n")
+
+
+def _new(argv: list[str]) -> int:
+    p = argparse.ArgumentParser(prog="driftsheet new", description="Write a fresh driftsheet template workbook.")
+    p.add_argument("path", type=Path, help="where to write it (.xlsx, or .xlsm with the Press to Run button)")
+    p.add_argument("--force", action="store_true", help="replace an existing file")
+    a = p.parse_args(argv)
+    from .files import save_atomic
+    from .template import template_bytes
+    suffix = a.path.suffix.lower()
+    if suffix == ".xlsm":
+        from .vba import xlsm_template_bytes
+        data = xlsm_template_bytes()
+    elif suffix == ".xlsx":
+        data = template_bytes()
+    else:
+        raise DriftsheetError(f"{a.path}: a template must end .xlsx (or .xlsm for the Press to Run button)")
+    if a.path.exists() and not a.path.is_dir() and not a.force:
+        raise DriftsheetError(f"{a.path}: already exists; it was left as it is (use --force to replace it)")
+    save_atomic(lambda f: f.write(data), a.path)
+    print(f"Wrote the driftsheet template {a.path}: fill in the yellow cells, then run `driftsheet {a.path}`")
+    return 0
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="driftsheet",
+        description="Predict where a high-power rocket lands after apogee (Monte-Carlo descent through 100 ft "
+                    "slices, driven by the Met Office F214). Results are written back into the workbook.",
+        epilog="Other commands: `driftsheet new PATH` writes a template. Exit codes: 0 ok, 1 input or file "
+               "error, 2 usage.")
+    p.add_argument("book", type=Path, help="the workbook (.xlsx/.xlsm) or a JSON file of inputs")
+    p.add_argument("-o", "--output", type=Path, help="write the results here and leave BOOK untouched")
+    p.add_argument("--points", type=int, help="number of randomised passes (overrides the workbook)")
+    p.add_argument("--seed", type=int, help="random seed (overrides the workbook)")
+    p.add_argument("--allow-many-points", action="store_true", help="allow more than 10,000,000 points")
+    p.add_argument("--json", action="store_true", help="print the results as JSON on stdout")
+    p.add_argument("--plot", type=Path, metavar="PNG", help="also save a picture of the scatter and wind profile")
+    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but warnings and errors")
+    p.add_argument("--version", action="version", version=f"driftsheet {__version__}")
+    return p
+
+
+def summary(result, output) -> str:
+    d = result.to_dict()
+    mp, sc = d["mean_pass"], d["scatter"]
+    el = sc["ellipses"][-1]
+    lines = [
+        f"driftsheet {__version__}: {sc['points']:,} passes, seed {sc['seed']}, {d['model']}",
+        f"Mean pass   touchdown {mp['range_m']:,.0f} m at {mp['bearing_deg']:.0f}° true from the sub-apogee point; "
+        f"descent {mp['descent_time_s']:.0f} s; landing {mp['landing_speed_ms']:.2f} m/s, {mp['landing_energy_j']:.0f} J",
+        f"Scatter     range {sc['range_m']['mean']:,.0f} m, σ {sc['range_m']['sd']:,.0f} m "
+        f"(±3σ {sc['range_m']['minus_3sd']:,.0f} to {sc['range_m']['plus_3sd']:,.0f} m); bearing "
+        f"{sc['bearing_deg']['mean']:.1f}° true, σ {sc['bearing_deg']['sd']:.1f}°",
+        f"            99.7 % ellipse {el['semi_major_m']:,.0f} × {el['semi_minor_m']:,.0f} m (semi-axes), major axis "
+        f"{el['orientation_deg']:.0f}° true, {el['inside_fraction']:.1%} of points inside",
+    ]
+    if output:
+        lines.append(f"Results written to {output}")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        if argv and argv[0] == "new":
+            return _new(argv[1:])
+        try:
+            a = _parser().parse_args(argv)
+        except SystemExit as e:
+            return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
+        return _run(a)
+    except DriftsheetError as e:
+        print(f"driftsheet: error: {e}", file=sys.stderr)
+        return ERROR_EXIT
+    except KeyboardInterrupt:
+        print("driftsheet: interrupted; the workbook is unchanged", file=sys.stderr)
+        return 130
+    except MemoryError:
+        print("driftsheet: error: out of memory; try fewer points", file=sys.stderr)
+        return ERROR_EXIT
+    except Exception as e:  # never a traceback for a user; the file is untouched (atomic save)
+        print(f"driftsheet: error: unexpected {type(e).__name__}: {e}. The workbook is unchanged. Please report "
+              f"this with the workbook attached.", file=sys.stderr)
+        return ERROR_EXIT
+
+
+def _run(a) -> int:
+    from .book import run_book, run_json
+    progress = Progress(enabled=not a.quiet)
+    kw = dict(points=a.points, seed=a.seed, progress=progress, allow_many_points=a.allow_many_points)
+    if a.book.suffix.lower() == ".json":
+        outcome = run_json(a.book, a.output, **kw)
+    else:
+        outcome = run_book(a.book, a.output, **kw)
+    progress.finish()
+    result = outcome.result
+    for w in result.warnings:
+        print(f"driftsheet: warning: {w}", file=sys.stderr)
+    if a.plot:
+        from .files import save_atomic
+        from .plots import overview_figure
+        fig = overview_figure(result)
+        save_atomic(lambda f: fig.savefig(f, format="png", dpi=110), a.plot)
+    if a.json:
+        d = outcome.report.data
+        d["output"] = str(outcome.output) if outcome.output else None
+        print(json.dumps(_jsonable(d), indent=1, allow_nan=False))
+    elif not a.quiet:
+        print(summary(result, outcome.output))
+    return 0
+
+
+def _jsonable(x):
+    if isinstance(x, dict):
+        return {k: _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if hasattr(x, "item"):
+        return x.item()
+    return x
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,218 @@
+"""The one declaration of the workbook layout: sheets, areas, cells, defined names, labels,
+units and defaults.
+
+The template builder, the openpyxl reader/writer and the xlwings reader/writer all take
+their positions from here; labels, units and defaults of inputs come from
+:data:`driftsheet.inputs.SPECS`. Moving an area is a one-line change of its anchor.
+
+Inputs are read by their defined names (equal to the input keys), so a user may move areas
+about in their own book; results are written relative to the defined name ``results``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from openpyxl.utils.cell import column_index_from_string, coordinate_from_string, get_column_letter
+
+from .inputs import SPEC_BY_KEY, Spec
+
+MAIN_SHEET = "Input & Output"
+WIND_SHEET = "Plot 1 - Wind Profile"
+DESCENT_SHEET = "Plot 2 - Descent"
+POINTS_SHEET = "Landing Points"
+#: Sheets driftsheet owns: replaced on every run.
+OUTPUT_SHEETS = (WIND_SHEET, DESCENT_SHEET, POINTS_SHEET)
+
+TITLE_CELL = "B1"
+F214_ROWS = 20               # room for the F214 table (blank rows are ignored)
+CHART_MAX_POINTS = 2000      # the scatter chart plots at most this many landings
+EXCEL_MAX_ROWS = 1_048_576
+POINTS_HEADER_ROWS = 2       # Landing Points: header and units rows
+RESULTS_NAME = "results"     # defined name of the Results area's top-left cell
+
+
+def rc(ref: str) -> tuple[int, int]:
+    """'C5' -> (5, 3), 1-based row and column."""
+    col, row = coordinate_from_string(ref.replace("$", ""))
+    return row, column_index_from_string(col)
+
+
+def ref(row: int, col: int, absolute: bool = False) -> str:
+    """(5, 3) -> 'C5' (or '$C$5')."""
+    c = get_column_letter(col)
+    return f"${c}${row}" if absolute else f"{c}{row}"
+
+
+def qualified(sheet: str, cell_or_range: str) -> str:
+    """A reference with its sheet, for a defined name: 'Input & Output'!$C$5."""
+    parts = [ref(*rc(p), absolute=True) for p in cell_or_range.split(":")]
+    return f"'{sheet}'!" + ":".join(parts)
+
+
+# ---------------------------------------------------------------------- input areas
+@dataclass(frozen=True)
+class InputArea:
+    """A labelled block of single-value inputs: title at ``anchor``, then one row per key
+    with label, value, unit in three columns."""
+
+    title: str
+    anchor: str
+    keys: tuple[str, ...]
+
+    def cell(self, key: str) -> str:
+        row, col = rc(self.anchor)
+        return ref(row + 1 + self.keys.index(key), col + 1)
+
+    def specs(self) -> list[Spec]:
+        return [SPEC_BY_KEY[k] for k in self.keys]
+
+
+@dataclass(frozen=True)
+class TableArea:
+    """The F214 table: title at ``anchor``, a header row, then ``rows`` rows of four
+    columns. The defined name covers the data rows."""
+
+    title: str
+    anchor: str
+    key: str
+    rows: int
+    columns: tuple[str, ...]
+    units: tuple[str, ...]
+
+    def data_range(self) -> str:
+        row, col = rc(self.anchor)
+        return f"{ref(row + 3, col)}:{ref(row + 2 + self.rows, col + len(self.columns) - 1)}"
+
+
+F214_AREA = TableArea("F214 Input", "B3", "f214", F214_ROWS,
+                      ("Alt (k ft)", "Heading", "Variable", "Speed"),
+                      ("kft AMSL", "° true FROM or VRB", "1 = VRB", "kt"))
+INPUT_AREAS = (
+    InputArea("Descent Input", "B27", ("apogee_ft", "main_ft")),
+    InputArea("Rocket Data", "B31", ("mass_kg", "body_diameter_in", "body_length_in", "fin_area_sqin",
+                                     "drogue_diameter_in", "drogue_cd", "main_diameter_in", "main_cd")),
+    InputArea("Prog Data", "B41", ("points", "launch_alt_ft", "seed")),
+    InputArea("Atmospheric Density Model", "B46", ("pressure_mb", "density0", "temp0_k", "lapse_k_per_km",
+                                                   "gas_constant", "gravity")),
+    InputArea("Model tuning", "B54", ("slice_ft", "sigma_speed_low_ms", "sigma_speed_high_ms",
+                                      "sigma_boundary_ft", "sigma_dir_deg", "var_speed_factor", "var_dir_deg",
+                                      "k_random", "k_variability", "correlation_ft", "plot_halfwidth_m")),
+)
+AREA_OF_KEY = {k: a for a in INPUT_AREAS for k in a.keys}
+
+
+def input_cell(key: str) -> str:
+    """The template's cell of a single-value input (the defined name may point elsewhere)."""
+    return AREA_OF_KEY[key].cell(key)
+
+
+# ---------------------------------------------------------------------- results area
+#: The paper's "Results +/-3 sigma": rows of (name stem, label, unit, path into Result.to_dict()).
+STATS_COLUMNS = (("mean", "Mean"), ("sd", "σ"), ("minus_3sd", "Mean − 3σ"), ("plus_3sd", "Mean + 3σ"),
+                 ("min", "Min"), ("max", "Max"))
+STATS_ROWS = (("range", "Range", "m", ("scatter", "range_m")),
+              ("bearing", "Bearing", "° true", ("scatter", "bearing_deg")))
+
+
+@dataclass(frozen=True)
+class ResultLine:
+    """One labelled result value: label, value, unit; defined name ``name``."""
+
+    name: str
+    label: str
+    unit: str
+    path: tuple  # into Result.to_dict(); ints index lists
+    fmt: str = "0.0"
+
+
+MEAN_PASS_LINES = (
+    ResultLine("result_mean_pass_east_m", "Touchdown east", "m", ("mean_pass", "east_m")),
+    ResultLine("result_mean_pass_north_m", "Touchdown north", "m", ("mean_pass", "north_m")),
+    ResultLine("result_mean_pass_range_m", "Touchdown range", "m", ("mean_pass", "range_m")),
+    ResultLine("result_mean_pass_bearing_deg", "Touchdown bearing", "° true", ("mean_pass", "bearing_deg")),
+    ResultLine("result_descent_time_s", "Descent time", "s", ("mean_pass", "descent_time_s")),
+    ResultLine("result_landing_speed_ms", "Landing speed", "m/s", ("mean_pass", "landing_speed_ms"), "0.00"),
+    ResultLine("result_landing_energy_j", "Landing energy ½mv²", "J", ("mean_pass", "landing_energy_j")),
+    ResultLine("result_deployment", "Deployment", "", ("mean_pass", "deployment"), "@"),
+)
+SCATTER_LINES = (
+    ResultLine("result_mean_east_m", "Scatter mean east", "m", ("scatter", "mean_east_m")),
+    ResultLine("result_mean_north_m", "Scatter mean north", "m", ("scatter", "mean_north_m")),
+    ResultLine("result_sd_east_m", "σ east", "m", ("scatter", "sd_east_m")),
+    ResultLine("result_sd_north_m", "σ north", "m", ("scatter", "sd_north_m")),
+    ResultLine("result_corr_en", "Correlation east-north", "", ("scatter", "corr_en"), "0.000"),
+)
+ELLIPSE_COLUMNS = (("probability", "Holds", "0.0%"), ("semi_major_m", "Semi-major m", "0.0"),
+                   ("semi_minor_m", "Semi-minor m", "0.0"), ("orientation_deg", "Major axis ° true", "0.0"),
+                   ("inside_fraction", "Share inside", "0.0%"))
+RUN_LINES = (
+    ResultLine("result_points", "Points (randomised passes)", "", ("scatter", "points"), "#,##0"),
+    ResultLine("result_seed", "Seed used", "", ("scatter", "seed"), "0"),
+    ResultLine("result_model", "Wind-error model", "", ("model",), "@"),
+    ResultLine("result_run_at", "Run at", "UTC", ("run", "at"), "@"),
+    ResultLine("result_version", "driftsheet version", "", ("run", "version"), "@"),
+    ResultLine("result_chart_note", "Scatter chart", "", ("run", "chart_note"), "@"),
+)
+WARNING_ROWS = 8
+
+
+@dataclass(frozen=True)
+class ResultsLayout:
+    """Positions of every result cell, relative to the Results area's top-left cell."""
+
+    anchor: str = "H3"
+
+    def _at(self, dr: int, dc: int) -> tuple[int, int]:
+        r, c = rc(self.anchor)
+        return r + dr, c + dc
+
+    # row offsets of each section
+    STATS_AT = 1          # header row; value rows follow
+    MEAN_PASS_AT = 5      # section title; lines follow
+    SCATTER_AT = 5 + 1 + len(MEAN_PASS_LINES) + 1
+    ELLIPSE_AT = SCATTER_AT + 1 + len(SCATTER_LINES) + 1   # section title, header, 3 rows
+    RUN_AT = ELLIPSE_AT + 2 + 3 + 1
+    WARN_AT = RUN_AT + 1 + len(RUN_LINES) + 1
+    WIDTH = 1 + len(STATS_COLUMNS) + 1
+    HEIGHT = WARN_AT + 1 + WARNING_ROWS
+
+    def title(self) -> tuple[int, int]:
+        return self._at(0, 0)
+
+    def stats_cell(self, row_i: int, col_i: int) -> tuple[int, int]:
+        return self._at(self.STATS_AT + 1 + row_i, 1 + col_i)
+
+    def line_cell(self, section_at: int, i: int) -> tuple[int, int]:
+        """Label cell of line i in a section; the value is one column right, unit two."""
+        return self._at(section_at + 1 + i, 0)
+
+    def ellipse_cell(self, row_i: int, col_i: int) -> tuple[int, int]:
+        return self._at(self.ELLIPSE_AT + 2 + row_i, 1 + col_i)
+
+    def warning_cell(self, i: int) -> tuple[int, int]:
+        return self._at(self.WARN_AT + 1 + i, 0)
+
+    def chart_anchor(self) -> str:
+        r, c = self._at(0, self.WIDTH + 1)
+        return ref(r, c)
+
+    def names(self) -> dict[str, tuple[int, int]]:
+        """Every result defined name and its cell."""
+        out = {}
+        for i, (stem, *_rest) in enumerate(STATS_ROWS):
+            for j, (col, _) in enumerate(STATS_COLUMNS):
+                out[f"result_{stem}_{col}"] = self.stats_cell(i, j)
+        for at, lines in ((self.MEAN_PASS_AT, MEAN_PASS_LINES), (self.SCATTER_AT, SCATTER_LINES),
+                          (self.RUN_AT, RUN_LINES)):
+            for i, line in enumerate(lines):
+                r, c = self.line_cell(at, i)
+                out[line.name] = (r, c + 1)
+        for i in range(3):
+            for j, (col, _, _) in enumerate(ELLIPSE_COLUMNS):
+                out[f"result_ellipse{i + 1}_{col}"] = self.ellipse_cell(i, j)
+        out["result_warnings"] = self.warning_cell(0)
+        return out
+
+
+RESULTS = ResultsLayout()
+CHART_SIZE_CM = (16.0, 16.0)  # the scatter chart, square so both axes share a scale

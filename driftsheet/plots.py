@@ -1,0 +1,86 @@
+"""Matplotlib figures of a result (no files: callers save them)."""
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .descent import wind_table  # noqa: E402
+from .model import Result  # noqa: E402
+from .report import COLOURS, fit_limits  # noqa: E402
+
+PLOT_MAX_POINTS = 20_000
+
+
+def scatter_axes(ax, result: Result, halfwidth: float | None = None) -> None:
+    """Landings, ellipses, sub-apogee point, mean-pass touchdown and scatter mean."""
+    sc = result.scatter
+    n = min(result.points, PLOT_MAX_POINTS)
+    e, nn = result.east_m[:n], result.north_m[:n]
+    ax.scatter(e, nn, s=2, alpha=0.35, color="#" + COLOURS["points"], lw=0,
+               label=f"landings ({n:,}{' of ' + format(result.points, ',') if n < result.points else ''})")
+    for i, el in enumerate(sc.ellipses):
+        oe, on = el.outline(sc.mean_east_m, sc.mean_north_m, 181)
+        ax.plot(oe, on, color="#" + COLOURS[f"ellipse{i + 1}"], lw=1.4,
+                label=f"{el.probability:.1%} ellipse ({el.inside_fraction:.1%} inside)")
+    mp = result.mean_pass
+    ax.plot(0, 0, "k+", ms=12, mew=2, label="sub-apogee point")
+    ax.plot(mp.landing_east_m, mp.landing_north_m, "D", color="#" + COLOURS["mean_pass"], ms=7,
+            label="mean-pass touchdown")
+    ax.plot(sc.mean_east_m, sc.mean_north_m, "o", color="#" + COLOURS["mean"], ms=6, mec="k", label="scatter mean")
+    if halfwidth:
+        ax.set_xlim(-halfwidth, halfwidth)
+        ax.set_ylim(-halfwidth, halfwidth)
+    else:
+        xl, yl = fit_limits(e, nn, ((0.0, 0.0), (mp.landing_east_m, mp.landing_north_m)))
+        ax.set_xlim(*xl)
+        ax.set_ylim(*yl)
+    ax.set_aspect("equal")
+    ax.grid(alpha=0.3)
+    ax.set_xlabel("east of the sub-apogee point (m)")
+    ax.set_ylabel("north (m)")
+    ax.legend(loc="best", fontsize=7, framealpha=0.85)
+
+
+def wind_axes(ax, result: Result) -> None:
+    """Wind speed (kt, bottom axis) and direction FROM (deg true, top axis) against altitude."""
+    h, spd, hdg, var = wind_table(result.wind, top_ft=max(24000.0, result.inputs.top_amsl_ft))
+    w = result.wind
+    ax.plot(spd, h, color="#" + COLOURS["profile"], label="speed (kt)")
+    ax.plot(w.speed_kt, w.alt_ft, "o", color="#" + COLOURS["profile"], ms=4)
+    ax.set_xlabel("wind speed (kt)", color="#" + COLOURS["profile"])
+    ax.set_ylabel("altitude (ft AMSL)")
+    ax2 = ax.twiny()
+    ax2.plot(hdg, h, color="#" + COLOURS["f214"], label="direction FROM (° true)")
+    ax2.plot(w.heading_deg, w.alt_ft, "s", color="#" + COLOURS["f214"], ms=4)
+    ax2.set_xlim(0, 360)
+    ax2.set_xticks(range(0, 361, 90))
+    ax2.set_xlabel("direction the wind blows FROM (° true)", color="#" + COLOURS["f214"])
+    if var.any():
+        ax.fill_betweenx(h, 0, max(spd.max(), 1) * 1.05, where=var, color="0.85", label="VRB (variable)")
+    top = result.inputs.top_amsl_ft
+    ax.axhline(top, color="k", ls="--", lw=0.8)
+    ax.text(0.02, top, " apogee", va="bottom", fontsize=7, transform=ax.get_yaxis_transform())
+    ax.axhline(result.inputs.launch_alt_ft, color="0.4", ls=":", lw=0.8)
+    ax.set_ylim(0, max(h.max(), top) * 1.02)
+    ax.grid(alpha=0.3)
+    lines = ax.get_legend_handles_labels()
+    lines2 = ax2.get_legend_handles_labels()
+    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], fontsize=7, loc="lower right")
+
+
+def overview_figure(result: Result, title: str = ""):
+    """Scatter and wind profile side by side (the README picture)."""
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 5.6), gridspec_kw=dict(width_ratios=[1.25, 1]))
+    scatter_axes(a1, result)  # fitted to the data: the workbook chart keeps the user's half-width
+    a1.set_title("Landing scatter (sub-apogee frame)", fontsize=10)
+    wind_axes(a2, result)
+    a2.set_title("F214 wind profile", fontsize=10, pad=28)
+    mp = result.mean_pass
+    fig.suptitle(title or f"{result.points:,} passes, seed {result.seed}: mean-pass touchdown "
+                 f"{np.hypot(mp.landing_east_m, mp.landing_north_m):,.0f} m, descent {mp.descent_time_s:.0f} s, "
+                 f"landing {mp.landing_speed_ms:.1f} m/s ({mp.landing_energy_j:.0f} J)", fontsize=11)
+    fig.tight_layout()
+    return fig

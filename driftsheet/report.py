@@ -1,0 +1,305 @@
+"""What a run writes into a workbook, described once for every backend.
+
+:func:`build_report` turns a :class:`~driftsheet.model.Result` into a :class:`Report`: the
+Results area cells, the output sheets' tables and the native charts, all positioned by
+:mod:`driftsheet.layout`. The openpyxl writer (:mod:`driftsheet.xlsx`) and the xlwings
+writer (:mod:`driftsheet.excel`) only apply it.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import __version__
+from . import layout as L
+from .descent import wind_table
+from .model import Result
+from .stats import range_bearing
+from .units import KNOT
+
+# Colours of the chart series (hex RGB, no '#').
+COLOURS = {"points": "4472C4", "origin": "000000", "mean_pass": "C00000", "mean": "00B050",
+           "ellipse1": "70AD47", "ellipse2": "ED7D31", "ellipse3": "C00000", "profile": "4472C4",
+           "f214": "C00000"}
+
+
+@dataclass
+class Cell:
+    """One value on a sheet; ``style`` is a tag the backend maps to its formatting:
+    title, header, unit, label, value, warning, note."""
+
+    row: int
+    col: int
+    value: Any
+    fmt: str = "General"
+    style: str = "value"
+
+
+@dataclass
+class Table:
+    """Columns of data starting at (row, col): a header row, a units row, then the values."""
+
+    row: int
+    col: int
+    header: list[str]
+    units: list[str]
+    columns: list[np.ndarray]
+    formats: list[str]
+
+    @property
+    def first_data_row(self) -> int:
+        return self.row + 2
+
+    @property
+    def nrows(self) -> int:
+        return max((len(c) for c in self.columns), default=0)
+
+    def rows(self, start: int = 0, stop: int | None = None):
+        """Data rows as lists of Python values (None where a column is shorter)."""
+        stop = self.nrows if stop is None else stop
+        cols = [c.tolist() if isinstance(c, np.ndarray) else list(c) for c in self.columns]
+        for i in range(start, stop):
+            yield [c[i] if i < len(c) else None for c in cols]
+
+
+@dataclass
+class Series:
+    title: str
+    sheet: str
+    x_col: int
+    y_col: int
+    first_row: int
+    last_row: int
+    style: str  # "markers" (small dots), "marker" (one big marker), "line"
+    colour: str
+
+
+@dataclass
+class Chart:
+    sheet: str
+    anchor: str
+    title: str
+    x_title: str
+    y_title: str
+    series: list[Series]
+    x_lim: tuple[float, float] | None = None
+    y_lim: tuple[float, float] | None = None
+    size_cm: tuple[float, float] = (16.0, 10.0)
+
+
+@dataclass
+class Sheet:
+    """A sheet driftsheet owns (replaced on each run)."""
+
+    name: str
+    cells: list[Cell] = field(default_factory=list)
+    tables: list[Table] = field(default_factory=list)
+    charts: list[Chart] = field(default_factory=list)
+    widths: dict[int, float] = field(default_factory=dict)
+
+
+@dataclass
+class Report:
+    """Everything one run writes."""
+
+    results_anchor: tuple[int, int]
+    results_cells: list[Cell]           # on the main sheet, relative to nothing: absolute
+    names: dict[str, tuple[str, int, int]]  # result defined names -> (sheet, row, col)
+    sheets: list[Sheet]
+    main_charts: list[Chart]
+    data: dict[str, Any]                # Result.to_dict() plus the "run" section
+
+
+def lookup(d: dict | None, path: tuple) -> Any:
+    """The value at ``path`` in ``d``; None throughout for a blank (template) area."""
+    if d is None:
+        return None
+    for p in path:
+        d = d[p]
+    return d
+
+
+def fit_limits(east: np.ndarray, north: np.ndarray, extra=((0.0, 0.0),)) -> tuple[tuple, tuple]:
+    """Equal-span axis limits around the data and the extra points, with a 10 % margin."""
+    es = np.concatenate([east, [p[0] for p in extra]])
+    ns = np.concatenate([north, [p[1] for p in extra]])
+    ce, cn = (es.min() + es.max()) / 2, (ns.min() + ns.max()) / 2
+    half = max(es.max() - es.min(), ns.max() - ns.min(), 1.0) / 2 * 1.1
+    step = 10 ** math.floor(math.log10(half)) / 2
+    half = math.ceil(half / step) * step
+    ce, cn = round(ce / step) * step, round(cn / step) * step
+    return (ce - half, ce + half), (cn - half, cn + half)
+
+
+def build_report(result: Result, results_anchor: tuple[int, int] | None = None,
+                 now: _dt.datetime | None = None) -> Report:
+    """Describe the results of ``result`` for a workbook whose Results area starts at
+    ``results_anchor`` (row, col; default the layout's)."""
+    now = now or _dt.datetime.now(_dt.timezone.utc)
+    n_pts = result.points
+    shown = min(n_pts, L.CHART_MAX_POINTS)
+    listed = min(n_pts, L.EXCEL_MAX_ROWS - L.POINTS_HEADER_ROWS)
+    note = (f"all {n_pts:,} landings plotted" if shown == n_pts else
+            f"{shown:,} of {n_pts:,} landings plotted (every landing is on '{L.POINTS_SHEET}')")
+    if listed < n_pts:
+        note += f"; '{L.POINTS_SHEET}' lists the first {listed:,} (Excel's row limit)"
+    data = result.to_dict()
+    data["run"] = dict(at=now.strftime("%Y-%m-%d %H:%M:%S"), version=__version__, chart_note=note,
+                       chart_points=shown, listed_points=listed)
+
+    layout = L.ResultsLayout(L.ref(*results_anchor)) if results_anchor else L.RESULTS
+    cells, names = _results_cells(layout, data)
+    points_sheet, scatter = _points_sheet(result, data, shown, listed, layout)
+    return Report(results_anchor=layout.title(), results_cells=cells, names=names,
+                  sheets=[_wind_sheet(result), _descent_sheet(result), points_sheet],
+                  main_charts=[scatter], data=data)
+
+
+# ---------------------------------------------------------------------- results area
+def blank_results(layout: L.ResultsLayout | None = None):
+    """The Results area's labels and names with no values (the template's)."""
+    return _results_cells(layout or L.RESULTS, None)
+
+
+def _results_cells(lay: L.ResultsLayout, data: dict | None):
+    cells: list[Cell] = []
+    names: dict[str, tuple[str, int, int]] = {}
+    r0, c0 = lay.title()
+    cells.append(Cell(r0, c0, "Results ±3σ — landings relative to the sub-apogee point", style="title"))
+    hr = r0 + lay.STATS_AT
+    for j, (_, head) in enumerate(L.STATS_COLUMNS):
+        cells.append(Cell(hr, c0 + 1 + j, head, style="header"))
+    cells.append(Cell(hr, c0 + 1 + len(L.STATS_COLUMNS), "unit", style="header"))
+    for i, (stem, label, unit, path) in enumerate(L.STATS_ROWS):
+        cells.append(Cell(hr + 1 + i, c0, label, style="label"))
+        summary = lookup(data, path)
+        for j, (col, _) in enumerate(L.STATS_COLUMNS):
+            r, c = lay.stats_cell(i, j)
+            cells.append(Cell(r, c, summary[col] if summary else None, "0.0"))
+        cells.append(Cell(hr + 1 + i, c0 + 1 + len(L.STATS_COLUMNS), unit, style="unit"))
+
+    for at, title, lines in ((lay.MEAN_PASS_AT, "Mean pass (no randomness)", L.MEAN_PASS_LINES),
+                             (lay.SCATTER_AT, "Scatter of the randomised passes", L.SCATTER_LINES),
+                             (lay.RUN_AT, "Run", L.RUN_LINES)):
+        cells.append(Cell(r0 + at, c0, title, style="header"))
+        for i, line in enumerate(lines):
+            r, c = lay.line_cell(at, i)
+            cells += [Cell(r, c, line.label, style="label"), Cell(r, c + 1, lookup(data, line.path), line.fmt),
+                      Cell(r, c + 2, line.unit, style="unit")]
+
+    cells.append(Cell(r0 + lay.ELLIPSE_AT, c0, "Containment ellipses (around the scatter mean)", style="header"))
+    for j, (_, head, _) in enumerate(L.ELLIPSE_COLUMNS):
+        cells.append(Cell(r0 + lay.ELLIPSE_AT + 1, c0 + 1 + j, head, style="header"))
+    for i, el in enumerate(data["scatter"]["ellipses"] if data else [None] * 3):
+        r, c = lay.ellipse_cell(i, 0)
+        cells.append(Cell(r, c0, f"Ellipse {i + 1}", style="label"))
+        for j, (col, _, fmt) in enumerate(L.ELLIPSE_COLUMNS):
+            cells.append(Cell(r, c + j, el[col] if el else None, fmt))
+
+    cells.append(Cell(r0 + lay.WARN_AT, c0, "Warnings", style="header"))
+    warnings = (data["warnings"] or ["none"]) if data else []
+    if len(warnings) > L.WARNING_ROWS:
+        warnings = warnings[:L.WARNING_ROWS - 1] + [f"... and {len(warnings) - L.WARNING_ROWS + 1} more"]
+    for i, w in enumerate(warnings):
+        r, c = lay.warning_cell(i)
+        cells.append(Cell(r, c, w, "@", "warning" if data and data["warnings"] else "note"))
+
+    for name, (r, c) in lay.names().items():
+        names[name] = (L.MAIN_SHEET, r, c)
+    names[L.RESULTS_NAME] = (L.MAIN_SHEET, r0, c0)
+    return cells, names
+
+
+# ---------------------------------------------------------------------- output sheets
+def _series(title, sheet, table: Table, x_i, y_i, n, style, colour):
+    return Series(title, sheet, table.col + x_i, table.col + y_i, table.first_data_row,
+                  table.first_data_row + max(n, 1) - 1, style, colour)
+
+
+def _wind_sheet(result: Result) -> Sheet:
+    w = result.wind
+    h, spd, hdg, var = wind_table(w, top_ft=max(24000.0, result.inputs.top_amsl_ft))
+    f214 = Table(1, 1, ["Alt", "Alt", "Heading FROM", "Variable", "Speed", "Speed"],
+                 ["k ft AMSL", "ft AMSL", "° true", "1 = VRB", "kt", "m/s"],
+                 [w.alt_ft / 1000, w.alt_ft, w.heading_deg, w.variable.astype(int), w.speed_kt, w.speed_kt * KNOT],
+                 ["0.0", "#,##0", "0", "0", "0.0", "0.00"])
+    prof = Table(1, 9, ["Altitude", "Speed", "Speed", "Direction FROM", "Variable"],
+                 ["ft AMSL", "kt", "m/s", "° true", "1 = VRB"],
+                 [h, spd, spd * KNOT, hdg, var.astype(int)], ["#,##0", "0.00", "0.00", "0.0", "0"])
+    nf, nh = len(w.alt_ft), len(h)
+    charts = [
+        Chart(L.WIND_SHEET, "P2", "Wind speed against altitude", "Speed (kt)", "Altitude (ft AMSL)",
+              [_series("Interpolated (100 ft)", L.WIND_SHEET, prof, 1, 0, nh, "line", COLOURS["profile"]),
+               _series("F214 rows", L.WIND_SHEET, f214, 4, 1, nf, "marker", COLOURS["f214"])]),
+        Chart(L.WIND_SHEET, "P24", "Wind direction (FROM) against altitude", "Direction (° true)",
+              "Altitude (ft AMSL)",
+              [_series("Interpolated (100 ft)", L.WIND_SHEET, prof, 3, 0, nh, "line", COLOURS["profile"]),
+               _series("F214 rows", L.WIND_SHEET, f214, 2, 1, nf, "marker", COLOURS["f214"])],
+              x_lim=(0.0, 360.0)),
+    ]
+    return Sheet(L.WIND_SHEET, [Cell(nf + 4, 1, "F214 rows as read (sorted); the profile is interpolated every "
+                                    "100 ft, direction along the shorter arc", style="note")],
+                 [f214, prof], charts, {c: 11.0 for c in range(1, 15)})
+
+
+def _descent_sheet(result: Result) -> Sheet:
+    p = result.mean_pass
+    mid_agl = (p.top_agl_ft + p.bottom_agl_ft) / 2
+    t = Table(1, 1, ["Top", "Bottom", "Mid", "Mid", "Phase", "Density", "Wind speed", "Wind FROM", "Variable",
+                     "Descent velocity", "Time in slice", "Time since apogee", "Drift east", "Drift north"],
+              ["ft AGL", "ft AGL", "ft AGL", "ft AMSL", "1 drogue, 2 main", "kg/m³", "m/s", "° true", "1 = VRB",
+               "m/s", "s", "s", "m", "m"],
+              [p.top_agl_ft, p.bottom_agl_ft, mid_agl, p.mid_amsl_ft, p.phase, p.density, p.wind_speed_ms,
+               p.wind_from_deg, p.variable.astype(int), p.velocity_ms, p.time_s, p.cum_time_s, p.east_m, p.north_m],
+              ["#,##0", "#,##0", "#,##0", "#,##0", "0", "0.0000", "0.00", "0.0", "0", "0.00", "0.00", "0.0", "0.0",
+               "0.0"])
+    n = p.n
+    charts = [
+        Chart(L.DESCENT_SHEET, "Q2", "Descent time against altitude", "Time since apogee (s)", "Altitude (ft AGL)",
+              [_series("Mean pass", L.DESCENT_SHEET, t, 11, 2, n, "line", COLOURS["profile"])]),
+        Chart(L.DESCENT_SHEET, "Q24", "Descent velocity against altitude", "Descent velocity (m/s)",
+              "Altitude (ft AGL)",
+              [_series("Mean pass", L.DESCENT_SHEET, t, 9, 2, n, "line", COLOURS["mean_pass"])]),
+    ]
+    return Sheet(L.DESCENT_SHEET, [], [t], charts, {c: 11.0 for c in range(1, 16)})
+
+
+def _points_sheet(result: Result, data: dict, shown: int, listed: int, lay: L.ResultsLayout):
+    rng_m, brg = range_bearing(result.east_m[:listed], result.north_m[:listed])
+    pts = Table(1, 1, ["Pass", "East", "North", "Range", "Bearing"], ["", "m", "m", "m", "° true"],
+                [np.arange(1, listed + 1), result.east_m[:listed], result.north_m[:listed], rng_m, brg],
+                ["0", "0.0", "0.0", "0.0", "0.0"])
+    sc = data["scatter"]
+    me, mn = sc["mean_east_m"], sc["mean_north_m"]
+    outlines = []
+    for el in result.scatter.ellipses:
+        outlines += list(el.outline(me, mn))
+    chart_tab = Table(1, 8, ["Plotted east", "Plotted north"] + sum(
+        ([f"{e.probability:.1%} east", f"{e.probability:.1%} north"] for e in result.scatter.ellipses), []),
+        ["m"] * 8, [result.east_m[:shown], result.north_m[:shown]] + outlines, ["0.0"] * 8)
+    mp = data["mean_pass"]
+    marks = Table(1, 17, ["Marker", "East", "North"], ["", "m", "m"],
+                  [np.array(["Sub-apogee point", "Mean-pass touchdown", "Scatter mean"], dtype=object),
+                   np.array([0.0, mp["east_m"], me]), np.array([0.0, mp["north_m"], mn])], ["@", "0.0", "0.0"])
+    s = L.POINTS_SHEET
+    series = [_series(f"Landings ({shown:,})", s, chart_tab, 0, 1, shown, "markers", COLOURS["points"])]
+    for i, e in enumerate(result.scatter.ellipses):
+        series.append(_series(f"{e.probability:.1%} ellipse", s, chart_tab, 2 + 2 * i, 3 + 2 * i,
+                              len(outlines[2 * i]), "line", COLOURS[f"ellipse{i + 1}"]))
+    for i, key in enumerate(("origin", "mean_pass", "mean")):
+        r = marks.first_data_row + i
+        series.append(Series(str(marks.columns[0][i]), s, marks.col + 1, marks.col + 2, r, r, "marker",
+                             COLOURS[key]))
+    hw = result.inputs.plot_halfwidth_m
+    if hw:
+        xl, yl = (-hw, hw), (-hw, hw)
+    else:
+        xl, yl = fit_limits(result.east_m[:shown], result.north_m[:shown], ((0.0, 0.0), (mp["east_m"], mp["north_m"])))
+    chart = Chart(L.MAIN_SHEET, lay.chart_anchor(), "Landing scatter around the sub-apogee point",
+                  "East (m)", "North (m)", series, xl, yl, L.CHART_SIZE_CM)
+    cells = [Cell(1, 21, data["run"]["chart_note"], style="note")]
+    return Sheet(s, cells, [pts, chart_tab, marks], [], {c: 12.0 for c in range(1, 21)}), chart

@@ -1,0 +1,363 @@
+"""The openpyxl backend: read inputs by defined name, and apply a :class:`~driftsheet.report.Report`.
+
+Knows cells and styles, no physics. Inputs are found through the workbook's defined names
+(equal to the input keys), so a user may move areas; every error names the sheet, cell and
+label of the offending input.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import io
+import zipfile
+from dataclasses import dataclass
+from typing import Any
+
+from openpyxl.chart import Reference, ScatterChart
+from openpyxl.chart import Series as XlSeries
+from openpyxl.chart.layout import Layout, ManualLayout
+from openpyxl.chart.marker import Marker
+from openpyxl.styles import Alignment, Border, Font, PatternFill, Side
+from openpyxl.workbook.defined_name import DefinedName
+from openpyxl.workbook.workbook import Workbook
+from openpyxl.worksheet.worksheet import Worksheet
+
+from . import layout as L
+from .errors import DriftsheetError, InputError
+from .inputs import SPECS, SPEC_BY_KEY
+from .ooxml import first_row_styles, number_cell_format, rewrite, sheet_parts, splice_rows, text_cell
+from .report import Chart, Report, Sheet, Table
+
+# ---------------------------------------------------------------------- styles
+THIN = Side(style="thin", color="A6A6A6")
+STYLES = {
+    "title": dict(font=Font(bold=True, size=12, color="1F3864")),
+    "header": dict(font=Font(bold=True), fill=PatternFill("solid", fgColor="D9E1F2")),
+    "unit": dict(font=Font(italic=True, color="595959")),
+    "label": dict(font=Font()),
+    "value": dict(font=Font(), border=Border(left=THIN, right=THIN, top=THIN, bottom=THIN)),
+    "input": dict(font=Font(color="1F3864", bold=True), fill=PatternFill("solid", fgColor="FFF2CC"),
+                  border=Border(left=THIN, right=THIN, top=THIN, bottom=THIN)),
+    "warning": dict(font=Font(color="C00000", bold=True)),
+    "note": dict(font=Font(italic=True, color="595959")),
+}
+
+
+def style_cell(cell, tag: str, fmt: str | None = None) -> None:
+    for attr, v in STYLES[tag].items():
+        setattr(cell, attr, v)
+    if fmt:
+        cell.number_format = fmt
+
+
+# ---------------------------------------------------------------------- reading
+@dataclass(frozen=True)
+class Place:
+    sheet: str
+    cell: str
+    label: str
+
+    def __str__(self) -> str:
+        return f"sheet '{self.sheet}' cell {self.cell} ({self.label})"
+
+
+class Locator:
+    """Where each input lives in this workbook, for error messages."""
+
+    def __init__(self):
+        self.cells: dict[str, Place] = {}
+        self.f214_origin: tuple[str, int, int] | None = None  # sheet, first row, first col
+
+    def place(self, key: str, row: int | None = None, col: int | None = None) -> str:
+        if key == "f214" and self.f214_origin and row is not None:
+            sheet, r0, c0 = self.f214_origin
+            c = c0 + (col or 0)
+            heading = L.F214_AREA.columns[col] if col is not None else "row"
+            return str(Place(sheet, L.ref(r0 + row, c), f"F214 Input row {row + 1}, {heading}"))
+        if key in self.cells:
+            return str(self.cells[key])
+        return f"defined name '{key}'"
+
+    def describe(self, e: InputError) -> str:
+        return e.describe(self.place(e.key, e.row, e.col))
+
+
+class FormulaWithoutValue(Exception):
+    """An input cell holds a formula whose result was never saved."""
+
+
+def name_destination(wb: Workbook, name: str) -> tuple[str, str] | None:
+    """(sheet title, range) of a workbook-scope defined name, or None."""
+    dn = wb.defined_names.get(name)
+    if dn is None:
+        return None
+    try:
+        dests = list(dn.destinations)
+    except Exception:  # a name that is a formula or constant, not a range
+        return None
+    if len(dests) != 1 or dests[0][0] not in wb.sheetnames:
+        return None
+    return dests[0][0], dests[0][1].replace("$", "")
+
+
+def _cell_value(cell, cached: dict[tuple[str, str], Any] | None, sheet: str) -> Any:
+    v = cell.value
+    if getattr(cell, "data_type", None) == "f" or (isinstance(v, str) and v.startswith("=")) or \
+            type(v).__name__ in ("ArrayFormula", "DataTableFormula"):
+        if cached is None:
+            raise FormulaWithoutValue
+        v = cached.get((sheet, cell.coordinate))
+        if v is None:
+            raise FormulaWithoutValue
+    if isinstance(v, (_dt.datetime, _dt.date, _dt.time)):
+        return f"the date/time {v}"
+    return v
+
+
+def read_inputs(wb: Workbook, cached: dict[tuple[str, str], Any] | None = None,
+                book_name: str = "the workbook") -> tuple[dict[str, Any], Locator, list[tuple[str, str]]]:
+    """Raw input values by defined name, and a :class:`Locator` for messages.
+
+    ``cached`` holds the saved results of formula cells ((sheet, cell) -> value); when it is
+    None and a formula is met, the third return value lists the cells that need it.
+    Raises :class:`DriftsheetError` for a missing name (suggesting ``driftsheet new``).
+    """
+    loc = Locator()
+    values: dict[str, Any] = {}
+    formulas: list[tuple[str, str]] = []
+    for spec in SPECS:
+        dest = name_destination(wb, spec.key)
+        if dest is None:
+            if spec.required or spec.key == "f214":
+                raise DriftsheetError(
+                    f"{book_name}: the defined name '{spec.key}' ({spec.label}) is missing or does not point to "
+                    f"a cell; this does not look like a driftsheet workbook. Run `driftsheet new book.xlsx` for a "
+                    f"template and copy your values into it")
+            continue  # optional input: its default applies
+        sheet, rng = dest
+        ws = wb[sheet]
+        if spec.key == "f214":
+            r0, c0 = L.rc(rng.split(":")[0])
+            loc.f214_origin = (sheet, r0, c0)
+            rows = []
+            for r, row in enumerate(ws[rng] if ":" in rng else ((ws[rng],),)):
+                vals = []
+                for c, cell in enumerate(row[:4]):
+                    try:
+                        vals.append(_cell_value(cell, cached, sheet))
+                    except FormulaWithoutValue:
+                        formulas.append((sheet, cell.coordinate))
+                        vals.append(None)
+                rows.append(vals)
+            # a header row inside the named range is skipped
+            if rows and isinstance(rows[0][0], str) and rows[0][0].strip().lower().startswith("alt"):
+                rows[0] = [None] * 4
+            values["f214"] = rows
+            continue
+        cell_ref = rng.split(":")[0]
+        label_cell = None
+        r, c = L.rc(cell_ref)
+        if c > 1:
+            label_cell = ws.cell(r, c - 1).value
+        label = label_cell if isinstance(label_cell, str) and label_cell.strip() else spec.label
+        loc.cells[spec.key] = Place(sheet, cell_ref, label)
+        try:
+            values[spec.key] = _cell_value(ws[cell_ref], cached, sheet)
+        except FormulaWithoutValue:
+            formulas.append((sheet, cell_ref))
+    return values, loc, formulas
+
+
+# ---------------------------------------------------------------------- writing
+def _set_name(wb: Workbook, name: str, sheet: str, row: int, col: int) -> None:
+    text = L.qualified(sheet, L.ref(row, col))
+    if name in wb.defined_names:
+        del wb.defined_names[name]
+    wb.defined_names[name] = DefinedName(name, attr_text=text)
+
+
+def results_anchor(wb: Workbook) -> tuple[int, int]:
+    dest = name_destination(wb, L.RESULTS_NAME)
+    if dest and dest[0] == L.MAIN_SHEET:
+        return L.rc(dest[1].split(":")[0])
+    return L.rc(L.RESULTS.anchor)
+
+
+def _replace_sheet(wb: Workbook, name: str) -> Worksheet:
+    if name in wb.sheetnames:
+        idx = wb.sheetnames.index(name)
+        wb.remove(wb[name])
+        return wb.create_sheet(name, idx)
+    return wb.create_sheet(name)
+
+
+SPLICE_FROM = 4  # on driftsheet's own sheets, rows from here on are streamed in at save time
+
+
+def _write_table(ws: Worksheet, t: Table) -> None:
+    """Header, units and the first data row; :func:`save` streams in the rest."""
+    if t.row != 1:
+        raise ValueError("tables on driftsheet's sheets start at row 1")
+    for j, (h, u) in enumerate(zip(t.header, t.units)):
+        style_cell(ws.cell(t.row, t.col + j, h), "header")
+        style_cell(ws.cell(t.row + 1, t.col + j, u), "unit")
+    for row in t.rows(0, min(1, t.nrows)):
+        for j, v in enumerate(row):
+            if v is not None:
+                ws.cell(t.first_data_row, t.col + j, v).number_format = t.formats[j]
+
+
+def _spliced_rows(sheet: Sheet, styles: dict[str, str]):
+    """(row, cells xml) for rows SPLICE_FROM onward of ``sheet``'s tables and cells."""
+    tables = []
+    for t in sheet.tables:
+        cols = []
+        for j, (col, fmt) in enumerate(zip(t.columns, t.formats)):
+            letter = L.ref(1, t.col + j)[:-1]
+            st = styles.get(letter, "0")
+            values = col.tolist() if hasattr(col, "tolist") else list(col)
+            if fmt == "@" or (values and isinstance(values[0], str)):
+                cols.append((letter, st, values, None))
+            else:
+                cols.append((letter, st, values, f'<c r="{letter}%d" s="{st}"><v>{number_cell_format(fmt)}</v></c>'))
+        full = min((len(c[2]) for c in cols), default=0)
+        row_tpl = "".join(c[3] for c in cols) if all(c[3] for c in cols) else None
+        tables.append((t, cols, full, row_tpl))
+    extra: dict[int, list] = {}
+    for c in sheet.cells:
+        if c.row >= SPLICE_FROM:
+            extra.setdefault(c.row, []).append(c)
+    last = max([t.first_data_row + t.nrows - 1 for t in sheet.tables] + list(extra) + [0])
+    for r in range(SPLICE_FROM, last + 1):
+        parts: list[tuple[int, str]] = []
+        for t, cols, full, row_tpl in tables:
+            i = r - t.first_data_row
+            if i < 0 or i >= t.nrows:
+                continue
+            if row_tpl is not None and i < full:
+                args = []
+                for _, _, values, _ in cols:
+                    args += (r, values[i])
+                parts.append((t.col, row_tpl % tuple(args)))
+                continue
+            for j, (letter, st, values, tpl) in enumerate(cols):
+                if i < len(values) and values[i] is not None:
+                    parts.append((t.col + j, tpl % (r, values[i]) if tpl else text_cell(letter, r, st, str(values[i]))))
+        for c in extra.get(r, ()):
+            parts.append((c.col, text_cell(L.ref(1, c.col)[:-1], r, "0", str(c.value))
+                          if isinstance(c.value, str) else f'<c r="{L.ref(r, c.col)}"><v>{c.value}</v></c>'))
+        if parts:
+            parts.sort(key=lambda p: p[0])
+            yield r, "".join(p[1] for p in parts)
+
+
+def save(wb: Workbook, rep: Report | None, f) -> None:
+    """Save ``wb`` to the binary file ``f``, streaming in the rows of ``rep``'s sheets."""
+    raw = io.BytesIO()
+    wb.save(raw)
+    data = raw.getvalue()
+    if rep is None:
+        f.write(data)
+        return
+    with zipfile.ZipFile(io.BytesIO(data)) as zf:
+        parts = sheet_parts(zf)
+    todo = {}
+    for sheet in rep.sheets:
+        part = parts[sheet.name]
+
+        def fill(xml: bytes, sheet=sheet):
+            last_row = max([t.first_data_row + t.nrows - 1 for t in sheet.tables] + [c.row for c in sheet.cells])
+            last_col = max([t.col + len(t.columns) - 1 for t in sheet.tables] + [c.col for c in sheet.cells])
+            rows = _spliced_rows(sheet, first_row_styles(xml, SPLICE_FROM - 1))
+            return splice_rows(xml, rows, last_row, L.ref(1, last_col)[:-1])
+        todo[part] = fill
+    f.write(rewrite(data, todo))
+
+
+def _chart(wb: Workbook, spec: Chart) -> ScatterChart:
+    ch = ScatterChart()
+    ch.title = spec.title
+    ch.style = 13
+    ch.x_axis.title = spec.x_title
+    ch.y_axis.title = spec.y_title
+    for ax in (ch.x_axis, ch.y_axis):
+        ax.delete = False
+        ax.crosses = "min"  # keep the axes and their labels at the edge, clear of the data
+        ax.number_format = "#,##0"
+        ax.majorTickMark = "out"
+    ch.legend.position = "b"
+    ch.width, ch.height = spec.size_cm
+    if spec.x_lim:
+        ch.x_axis.scaling.min, ch.x_axis.scaling.max = spec.x_lim
+    if spec.y_lim:
+        ch.y_axis.scaling.min, ch.y_axis.scaling.max = spec.y_lim
+    for s in spec.series:
+        ws = wb[s.sheet]
+        x = Reference(ws, min_col=s.x_col, min_row=s.first_row, max_row=s.last_row)
+        y = Reference(ws, min_col=s.y_col, min_row=s.first_row, max_row=s.last_row)
+        ser = XlSeries(y, x, title=s.title)
+        ser.smooth = False
+        if s.style == "line":
+            ser.marker = Marker(symbol="none")
+            ser.graphicalProperties.line.solidFill = s.colour
+            ser.graphicalProperties.line.width = 19050
+        else:
+            ser.marker = Marker(symbol="circle" if s.style == "markers" else "diamond",
+                                size=3 if s.style == "markers" else 9)
+            ser.marker.graphicalProperties = None
+            from openpyxl.chart.shapes import GraphicalProperties
+            ser.marker.graphicalProperties = GraphicalProperties(solidFill=s.colour)
+            ser.marker.graphicalProperties.line.solidFill = s.colour
+            ser.graphicalProperties.line.noFill = True
+        ch.series.append(ser)
+    return ch
+
+
+def _is_our_chart(chart, anchor: str) -> bool:
+    a = chart.anchor
+    if isinstance(a, str):
+        return a == anchor
+    try:
+        r, c = L.rc(anchor)
+        return (a._from.row, a._from.col) == (r - 1, c - 1)
+    except AttributeError:
+        return False
+
+
+def write_report(wb: Workbook, rep: Report) -> None:
+    """Apply ``rep``: clear and rewrite the Results area, replace the output sheets and
+    charts, (re)define the result names. Leaves every other cell, sheet and name alone."""
+    main = wb[L.MAIN_SHEET]
+    r0, c0 = rep.results_anchor
+    for row in main.iter_rows(min_row=r0, max_row=r0 + L.ResultsLayout.HEIGHT,
+                              min_col=c0, max_col=c0 + L.ResultsLayout.WIDTH):
+        for cell in row:
+            if cell.value is not None:
+                cell.value = None
+    for c in rep.results_cells:
+        style_cell(main.cell(c.row, c.col, c.value), c.style, c.fmt if c.style in ("value", "warning", "note")
+                   else None)
+    for sheet in rep.sheets:
+        _write_sheet(wb, sheet)
+    for spec in rep.main_charts:
+        main._charts = [ch for ch in main._charts if not _is_our_chart(ch, spec.anchor)]
+        main.add_chart(_chart(wb, spec), spec.anchor)
+    for name, (sheet, r, c) in rep.names.items():
+        _set_name(wb, name, sheet, r, c)
+
+
+def _write_sheet(wb: Workbook, sheet: Sheet) -> None:
+    ws = _replace_sheet(wb, sheet.name)
+    for t in sheet.tables:
+        _write_table(ws, t)
+    for c in sheet.cells:
+        if c.row < SPLICE_FROM:
+            style_cell(ws.cell(c.row, c.col, c.value), c.style)
+    for col, w in sheet.widths.items():
+        ws.column_dimensions[L.ref(1, col)[:-1]].width = w
+    ws.freeze_panes = "A3"
+    for spec in sheet.charts:
+        ws.add_chart(_chart(wb, spec), spec.anchor)
+
+
+def spec_label(key: str) -> str:
+    return SPEC_BY_KEY[key].label

@@ -1,0 +1,50 @@
+"""Helpers shared by the workbook tests."""
+from __future__ import annotations
+
+import hashlib
+import subprocess
+import sys
+from pathlib import Path
+
+import openpyxl
+
+from driftsheet.cli import main
+from driftsheet.template import template_bytes
+
+
+def new_book(folder: Path, name: str = "book.xlsx") -> Path:
+    p = folder / name
+    p.write_bytes(template_bytes())
+    return p
+
+
+def digest(p: Path) -> str:
+    return hashlib.sha256(Path(p).read_bytes()).hexdigest()
+
+
+def cli(*args, capsys=None) -> tuple[int, str, str]:
+    """Run the command in-process; returns (exit code, stdout, stderr)."""
+    rc = main([str(a) for a in args])
+    out, err = capsys.readouterr() if capsys else ("", "")
+    return rc, out, err
+
+
+def cli_process(*args, cwd=None, timeout=120) -> subprocess.CompletedProcess:
+    """Run ``python -m driftsheet`` as a new process, as a user would."""
+    return subprocess.run([sys.executable, "-m", "driftsheet", *map(str, args)], capture_output=True, text=True,
+                          cwd=cwd, timeout=timeout)
+
+
+def set_cell(path: Path, name: str, value) -> str:
+    """Write ``value`` into the cell of defined name ``name``; returns the cell address."""
+    wb = openpyxl.load_workbook(path)
+    sheet, cell = list(wb.defined_names[name].destinations)[0]
+    cell = cell.replace("$", "").split(":")[0]
+    wb[sheet][cell].value = value
+    wb.save(path)
+    return cell
+
+
+def named_value(wb, name: str):
+    sheet, cell = list(wb.defined_names[name].destinations)[0]
+    return wb[sheet][cell.replace("$", "")].value
