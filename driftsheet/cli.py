@@ -24,11 +24,15 @@ USAGE_EXIT, ERROR_EXIT = 2, 1
 class Progress:
     """A progress bar on stderr, shown once the passes have run for about a second."""
 
-    def __init__(self, enabled: bool, stream=sys.stderr):
-        self.enabled, self.stream = enabled, stream
+    def __init__(self, enabled: bool, stream=None):
+        self.enabled, self._stream = enabled, stream
         self.t0 = time.perf_counter()
         self.shown = False
         self.last = 0.0
+
+    @property
+    def stream(self):
+        return self._stream or sys.stderr
 
     def __call__(self, done: int, total: int) -> None:
         if not self.enabled:
