@@ -45,7 +45,8 @@ def sheet_parts(zf: zipfile.ZipFile) -> dict[str, str]:
 def rewrite(data: bytes, replace: dict[str, Callable[[bytes], bytes | Iterable[bytes]]]) -> bytes:
     """A copy of the zip ``data`` with the named parts passed through their functions."""
     out = io.BytesIO()
-    with zipfile.ZipFile(io.BytesIO(data)) as zin, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as zout:
+    with zipfile.ZipFile(io.BytesIO(data)) as zin, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED,
+                                                                        compresslevel=1) as zout:
         for info in zin.infolist():
             body = zin.read(info.filename)
             if info.filename in replace:
@@ -84,9 +85,9 @@ def first_row_styles(xml: bytes, row: int) -> dict[str, str]:
     return {}
 
 
-def splice_rows(xml: bytes, rows: Iterator[tuple[int, str]], last_row: int, last_col: str) -> Iterator[bytes]:
-    """Stream ``xml`` with extra ``<row>`` elements (given as (row number, cells xml), in
-    order, all after openpyxl's rows) inserted at the end of ``sheetData``."""
+def splice_rows(xml: bytes, rows: Iterator[str], last_row: int, last_col: str) -> Iterator[bytes]:
+    """Stream ``xml`` with extra ``<row>`` elements (XML text, in order, all after
+    openpyxl's rows) inserted at the end of ``sheetData``."""
     end = xml.find(b"</sheetData>")
     if end < 0:  # openpyxl wrote <sheetData/> (nothing in it)
         xml = xml.replace(b"<sheetData/>", b"<sheetData></sheetData>").replace(b"<sheetData />",
@@ -95,21 +96,15 @@ def splice_rows(xml: bytes, rows: Iterator[tuple[int, str]], last_row: int, last
     head = re.sub(rb'<dimension ref="[^"]*"/>', f'<dimension ref="A1:{last_col}{last_row}"/>'.encode(), xml[:end],
                   count=1)
     yield head
-    buf: list[str] = []
-    for r, cells in rows:
-        buf.append(f'<row r="{r}">{cells}</row>')
-        if len(buf) >= 4096:
-            yield "".join(buf).encode()
-            buf.clear()
-    if buf:
-        yield "".join(buf).encode()
+    for chunk in rows:
+        yield chunk.encode()
     yield xml[end:]
 
 
 def number_cell_format(fmt: str) -> str:
-    """printf format of a number cell: whole numbers as such, others as the shortest text
-    that reads back as the same float (the cell holds exactly the model's number)."""
-    return "%d" if fmt in ("0", "#,##0") else "%r"
+    """printf format of a number cell on driftsheet's data sheets: whole numbers as such,
+    others to 10 significant digits (relative error < 5e-10; the Results area is exact)."""
+    return "%d" if fmt in ("0", "#,##0") else "%.10g"
 
 
 def text_cell(col: str, r: int, s: str, text: str) -> str:

@@ -10,7 +10,9 @@ import datetime as _dt
 import io
 import zipfile
 from dataclasses import dataclass
-from typing import Any
+from itertools import chain
+from typing import Any, Iterator
+from xml.sax.saxutils import escape
 
 from openpyxl.chart import Reference, ScatterChart
 from openpyxl.chart import Series as XlSeries
@@ -206,48 +208,83 @@ def _write_table(ws: Worksheet, t: Table) -> None:
                 ws.cell(t.first_data_row, t.col + j, v).number_format = t.formats[j]
 
 
-def _spliced_rows(sheet: Sheet, styles: dict[str, str]):
-    """(row, cells xml) for rows SPLICE_FROM onward of ``sheet``'s tables and cells."""
-    tables = []
+def _spliced_rows(sheet: Sheet, styles: dict[str, str]) -> Iterator[str]:
+    """XML ``<row>`` elements for rows SPLICE_FROM onward of ``sheet``'s tables and cells.
+
+    Runs of rows with the same shape (the same tables present in full, no loose cells) are
+    formatted a chunk at a time with one template; cells run contiguously from column A
+    leave out their optional ``r`` attribute.
+    """
+    plans = []  # (first data row, rows, rows present in full, first column, columns)
     for t in sheet.tables:
         cols = []
         for j, (col, fmt) in enumerate(zip(t.columns, t.formats)):
             letter = L.ref(1, t.col + j)[:-1]
-            st = styles.get(letter, "0")
             values = col.tolist() if hasattr(col, "tolist") else list(col)
-            if fmt == "@" or (values and isinstance(values[0], str)):
-                cols.append((letter, st, values, None))
-            else:
-                cols.append((letter, st, values, f'<c r="{letter}%d" s="{st}"><v>{number_cell_format(fmt)}</v></c>'))
-        full = min((len(c[2]) for c in cols), default=0)
-        row_tpl = "".join(c[3] for c in cols) if all(c[3] for c in cols) else None
-        tables.append((t, cols, full, row_tpl))
+            text = fmt == "@" or bool(values and isinstance(values[0], str))
+            if text:
+                values = [escape(str(v)) for v in values]
+            cols.append((t.col + j, letter, styles.get(letter, "0"), values, text, fmt))
+        plans.append((t.first_data_row, t.nrows, min((len(c[3]) for c in cols), default=0), t.col, cols))
     extra: dict[int, list] = {}
     for c in sheet.cells:
         if c.row >= SPLICE_FROM:
             extra.setdefault(c.row, []).append(c)
-    last = max([t.first_data_row + t.nrows - 1 for t in sheet.tables] + list(extra) + [0])
-    for r in range(SPLICE_FROM, last + 1):
-        parts: list[tuple[int, str]] = []
-        for t, cols, full, row_tpl in tables:
-            i = r - t.first_data_row
-            if i < 0 or i >= t.nrows:
-                continue
-            if row_tpl is not None and i < full:
-                args = []
-                for _, _, values, _ in cols:
-                    args += (r, values[i])
-                parts.append((t.col, row_tpl % tuple(args)))
-                continue
-            for j, (letter, st, values, tpl) in enumerate(cols):
+    last = max([first + n - 1 for first, n, *_ in plans] + list(extra) + [SPLICE_FROM - 1])
+    cuts = {SPLICE_FROM, last + 1}
+    for first, n, full, *_ in plans:
+        cuts |= {first, first + full, first + n}
+    for r in extra:
+        cuts |= {r, r + 1}
+    cuts = sorted(c for c in cuts if SPLICE_FROM <= c <= last + 1)
+    for lo, hi in zip(cuts, cuts[1:]):
+        present = [p for p in plans if p[0] <= lo and lo - p[0] < p[2]]
+        ragged = lo in extra or any(p[0] + p[2] <= lo < p[0] + p[1] for p in plans)
+        if ragged:
+            for r in range(lo, hi):
+                yield _one_row(r, plans, extra.get(r, ()))
+        elif present:
+            yield from _row_chunks(lo, hi, sorted(present, key=lambda p: p[3]))
+
+
+def _cell_tpl(letter: str | None, st: str, text: bool, fmt: str) -> str:
+    r = f' r="{letter}%d"' if letter else ""
+    if text:
+        return f'<c{r} s="{st}" t="inlineStr"><is><t>%s</t></is></c>'
+    return f'<c{r} s="{st}"><v>{number_cell_format(fmt)}</v></c>'
+
+
+def _row_chunks(lo: int, hi: int, present, chunk: int = 4096) -> Iterator[str]:
+    cols = [c for p in present for c in p[4]]
+    contiguous = [c[0] for c in cols] == list(range(1, len(cols) + 1))
+    tpl = '<row r="%d">' + "".join(_cell_tpl(None if contiguous else c[1], c[2], c[4], c[5]) for c in cols) + "</row>"
+    firsts = {id(c): p[0] for p in present for c in p[4]}
+    for a in range(lo, hi, chunk):
+        b = min(a + chunk, hi)
+        rs = range(a, b)
+        seqs = [rs]
+        for c in cols:
+            i0 = a - firsts[id(c)]
+            if not contiguous:
+                seqs.append(rs)
+            seqs.append(c[3][i0:i0 + (b - a)])
+        yield (tpl * (b - a)) % tuple(chain.from_iterable(zip(*seqs)))
+
+
+def _one_row(r: int, plans, loose) -> str:
+    parts: list[tuple[int, str]] = []
+    for first, n, full, col0, cols in plans:
+        i = r - first
+        if 0 <= i < n:
+            for col, letter, st, values, text, fmt in cols:
                 if i < len(values) and values[i] is not None:
-                    parts.append((t.col + j, tpl % (r, values[i]) if tpl else text_cell(letter, r, st, str(values[i]))))
-        for c in extra.get(r, ()):
-            parts.append((c.col, text_cell(L.ref(1, c.col)[:-1], r, "0", str(c.value))
-                          if isinstance(c.value, str) else f'<c r="{L.ref(r, c.col)}"><v>{c.value}</v></c>'))
-        if parts:
-            parts.sort(key=lambda p: p[0])
-            yield r, "".join(p[1] for p in parts)
+                    parts.append((col, _cell_tpl(letter, st, text, fmt) % (r, values[i])))
+    for c in loose:
+        letter = L.ref(1, c.col)[:-1]
+        parts.append((c.col, text_cell(letter, r, "0", str(c.value)) if isinstance(c.value, str)
+                      else f'<c r="{letter}{r}"><v>{c.value}</v></c>'))
+    parts.sort(key=lambda p: p[0])
+    return f'<row r="{r}">' + "".join(p[1] for p in parts) + "</row>"
 
 
 def save(wb: Workbook, rep: Report | None, f) -> None:
