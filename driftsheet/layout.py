@@ -29,6 +29,7 @@ CHART_MAX_POINTS = 2000      # the scatter chart plots at most this many landing
 EXCEL_MAX_ROWS = 1_048_576
 POINTS_HEADER_ROWS = 2       # Landing Points: header and units rows
 RESULTS_NAME = "results"     # defined name of the Results area's top-left cell
+BUTTON_CELLS = "Q1:S2"       # the .xlsm's "Press to Run" button covers these cells
 
 
 def rc(ref: str) -> tuple[int, int]:

@@ -84,3 +84,41 @@ def overview_figure(result: Result, title: str = ""):
                  f"landing {mp.landing_speed_ms:.1f} m/s ({mp.landing_energy_j:.0f} J)", fontsize=11)
     fig.tight_layout()
     return fig
+
+
+def series_data(report, s):
+    """The x and y values of a report chart series, from the report's own tables."""
+    sheet = next(sh for sh in report.sheets if sh.name == s.sheet)
+    out = []
+    for col in (s.x_col, s.y_col):
+        t = next(t for t in sheet.tables if t.col <= col < t.col + len(t.columns)
+                 and t.first_data_row <= s.first_row and s.last_row < t.first_data_row + t.nrows)
+        c = t.columns[col - t.col]
+        out.append(np.asarray(c[s.first_row - t.first_data_row:s.last_row - t.first_data_row + 1], dtype=float))
+    return out
+
+
+def chart_figure(report, chart):
+    """A report chart drawn with matplotlib, for backends without native charts."""
+    w, h = chart.size_cm
+    fig, ax = plt.subplots(figsize=(w / 2.54, h / 2.54), dpi=100)
+    for s in chart.series:
+        x, y = series_data(report, s)
+        colour = "#" + s.colour
+        if s.style == "line":
+            ax.plot(x, y, color=colour, lw=1.4, label=s.title)
+        elif s.style == "markers":
+            ax.scatter(x, y, s=3, color=colour, lw=0, alpha=0.5, label=s.title)
+        else:
+            ax.plot(x, y, "D", color=colour, ms=6, label=s.title, ls="none")
+    if chart.x_lim:
+        ax.set_xlim(*chart.x_lim)
+    if chart.y_lim:
+        ax.set_ylim(*chart.y_lim)
+    ax.set_title(chart.title, fontsize=10)
+    ax.set_xlabel(chart.x_title)
+    ax.set_ylabel(chart.y_title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    return fig

@@ -157,5 +157,5 @@ def template_bytes() -> bytes:
     return normalized_bytes(build_template())
 
 
-def committed_template_path() -> Path:
-    return Path(__file__).resolve().parent.parent / "templates" / "driftsheet-template.xlsx"
+def committed_template_path(suffix: str = ".xlsx") -> Path:
+    return Path(__file__).resolve().parent.parent / "templates" / f"driftsheet-template{suffix}"

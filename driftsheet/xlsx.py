@@ -24,8 +24,8 @@ from openpyxl.workbook.workbook import Workbook
 from openpyxl.worksheet.worksheet import Worksheet
 
 from . import layout as L
-from .errors import DriftsheetError, InputError
-from .inputs import SPECS, SPEC_BY_KEY
+from . import reader
+from .reader import FormulaWithoutValue, Locator
 from .ooxml import first_row_styles, number_cell_format, rewrite, sheet_parts, splice_rows, text_cell
 from .report import Chart, Report, Sheet, Table
 
@@ -52,39 +52,27 @@ def style_cell(cell, tag: str, fmt: str | None = None) -> None:
 
 
 # ---------------------------------------------------------------------- reading
-@dataclass(frozen=True)
-class Place:
-    sheet: str
-    cell: str
-    label: str
+class OpenpyxlSource:
+    """A :class:`~driftsheet.reader.CellSource` over an openpyxl workbook. ``cached`` holds
+    the saved results of formula cells ((sheet, cell) -> value) once they are known."""
 
-    def __str__(self) -> str:
-        return f"sheet '{self.sheet}' cell {self.cell} ({self.label})"
+    def __init__(self, wb: Workbook, cached: dict[tuple[str, str], Any] | None = None):
+        self.wb, self.cached = wb, cached
 
+    def destination(self, name: str) -> tuple[str, str] | None:
+        return name_destination(self.wb, name)
 
-class Locator:
-    """Where each input lives in this workbook, for error messages."""
-
-    def __init__(self):
-        self.cells: dict[str, Place] = {}
-        self.f214_origin: tuple[str, int, int] | None = None  # sheet, first row, first col
-
-    def place(self, key: str, row: int | None = None, col: int | None = None) -> str:
-        if key == "f214" and self.f214_origin and row is not None:
-            sheet, r0, c0 = self.f214_origin
-            c = c0 + (col or 0)
-            heading = L.F214_AREA.columns[col] if col is not None else "row"
-            return str(Place(sheet, L.ref(r0 + row, c), f"F214 Input row {row + 1}, {heading}"))
-        if key in self.cells:
-            return str(self.cells[key])
-        return f"defined name '{key}'"
-
-    def describe(self, e: InputError) -> str:
-        return e.describe(self.place(e.key, e.row, e.col))
-
-
-class FormulaWithoutValue(Exception):
-    """An input cell holds a formula whose result was never saved."""
+    def value(self, sheet: str, cell: str) -> Any:
+        c = self.wb[sheet][cell]
+        v = c.value
+        if c.data_type == "f" or (isinstance(v, str) and v.startswith("=")) or \
+                type(v).__name__ in ("ArrayFormula", "DataTableFormula"):
+            v = None if self.cached is None else self.cached.get((sheet, cell))
+            if v is None:
+                raise FormulaWithoutValue
+        if isinstance(v, (_dt.datetime, _dt.date, _dt.time)):
+            return f"the date/time {v}"
+        return v
 
 
 def name_destination(wb: Workbook, name: str) -> tuple[str, str] | None:
@@ -101,72 +89,10 @@ def name_destination(wb: Workbook, name: str) -> tuple[str, str] | None:
     return dests[0][0], dests[0][1].replace("$", "")
 
 
-def _cell_value(cell, cached: dict[tuple[str, str], Any] | None, sheet: str) -> Any:
-    v = cell.value
-    if getattr(cell, "data_type", None) == "f" or (isinstance(v, str) and v.startswith("=")) or \
-            type(v).__name__ in ("ArrayFormula", "DataTableFormula"):
-        if cached is None:
-            raise FormulaWithoutValue
-        v = cached.get((sheet, cell.coordinate))
-        if v is None:
-            raise FormulaWithoutValue
-    if isinstance(v, (_dt.datetime, _dt.date, _dt.time)):
-        return f"the date/time {v}"
-    return v
-
-
 def read_inputs(wb: Workbook, cached: dict[tuple[str, str], Any] | None = None,
                 book_name: str = "the workbook") -> tuple[dict[str, Any], Locator, list[tuple[str, str]]]:
-    """Raw input values by defined name, and a :class:`Locator` for messages.
-
-    ``cached`` holds the saved results of formula cells ((sheet, cell) -> value); when it is
-    None and a formula is met, the third return value lists the cells that need it.
-    Raises :class:`DriftsheetError` for a missing name (suggesting ``driftsheet new``).
-    """
-    loc = Locator()
-    values: dict[str, Any] = {}
-    formulas: list[tuple[str, str]] = []
-    for spec in SPECS:
-        dest = name_destination(wb, spec.key)
-        if dest is None:
-            if spec.required or spec.key == "f214":
-                raise DriftsheetError(
-                    f"{book_name}: the defined name '{spec.key}' ({spec.label}) is missing or does not point to "
-                    f"a cell; this does not look like a driftsheet workbook. Run `driftsheet new book.xlsx` for a "
-                    f"template and copy your values into it")
-            continue  # optional input: its default applies
-        sheet, rng = dest
-        ws = wb[sheet]
-        if spec.key == "f214":
-            r0, c0 = L.rc(rng.split(":")[0])
-            loc.f214_origin = (sheet, r0, c0)
-            rows = []
-            for r, row in enumerate(ws[rng] if ":" in rng else ((ws[rng],),)):
-                vals = []
-                for c, cell in enumerate(row[:4]):
-                    try:
-                        vals.append(_cell_value(cell, cached, sheet))
-                    except FormulaWithoutValue:
-                        formulas.append((sheet, cell.coordinate))
-                        vals.append(None)
-                rows.append(vals)
-            # a header row inside the named range is skipped
-            if rows and isinstance(rows[0][0], str) and rows[0][0].strip().lower().startswith("alt"):
-                rows[0] = [None] * 4
-            values["f214"] = rows
-            continue
-        cell_ref = rng.split(":")[0]
-        label_cell = None
-        r, c = L.rc(cell_ref)
-        if c > 1:
-            label_cell = ws.cell(r, c - 1).value
-        label = label_cell if isinstance(label_cell, str) and label_cell.strip() else spec.label
-        loc.cells[spec.key] = Place(sheet, cell_ref, label)
-        try:
-            values[spec.key] = _cell_value(ws[cell_ref], cached, sheet)
-        except FormulaWithoutValue:
-            formulas.append((sheet, cell_ref))
-    return values, loc, formulas
+    """Raw input values by defined name (see :func:`driftsheet.reader.read_inputs`)."""
+    return reader.read_inputs(OpenpyxlSource(wb, cached), book_name)
 
 
 # ---------------------------------------------------------------------- writing
@@ -395,6 +321,3 @@ def _write_sheet(wb: Workbook, sheet: Sheet) -> None:
     for spec in sheet.charts:
         ws.add_chart(_chart(wb, spec), spec.anchor)
 
-
-def spec_label(key: str) -> str:
-    return SPEC_BY_KEY[key].label

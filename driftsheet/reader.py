@@ -1,0 +1,102 @@
+"""Reading inputs by defined name, for any backend (openpyxl or xlwings).
+
+A backend supplies a :class:`CellSource`: where a defined name points and what a cell
+holds. This module walks the input declaration, skips a header row inside the F214 name,
+and records where each input lives so an error can name its sheet, cell and label.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+from . import layout as L
+from .errors import DriftsheetError, InputError
+from .inputs import SPECS
+
+
+class FormulaWithoutValue(Exception):
+    """An input cell holds a formula whose result was never saved."""
+
+
+class CellSource(Protocol):
+    def destination(self, name: str) -> tuple[str, str] | None:
+        """(sheet, 'C5' or 'B6:E25') of a workbook defined name, or None."""
+
+    def value(self, sheet: str, cell: str) -> Any:
+        """A cell's value (a formula's saved result); may raise FormulaWithoutValue."""
+
+
+@dataclass(frozen=True)
+class Place:
+    sheet: str
+    cell: str
+    label: str
+
+    def __str__(self) -> str:
+        return f"sheet '{self.sheet}' cell {self.cell} ({self.label})"
+
+
+class Locator:
+    """Where each input lives in this workbook, for error messages."""
+
+    def __init__(self):
+        self.cells: dict[str, Place] = {}
+        self.f214_origin: tuple[str, int, int] | None = None  # sheet, first row, first col
+
+    def place(self, key: str, row: int | None = None, col: int | None = None) -> str:
+        if key == "f214" and self.f214_origin and row is not None:
+            sheet, r0, c0 = self.f214_origin
+            heading = L.F214_AREA.columns[col] if col is not None else "row"
+            return str(Place(sheet, L.ref(r0 + row, c0 + (col or 0)), f"F214 Input row {row + 1}, {heading}"))
+        if key in self.cells:
+            return str(self.cells[key])
+        return f"defined name '{key}'"
+
+    def describe(self, e: InputError) -> str:
+        return e.describe(self.place(e.key, e.row, e.col))
+
+
+def missing_name(book: str, key: str, label: str) -> DriftsheetError:
+    return DriftsheetError(
+        f"{book}: the defined name '{key}' ({label}) is missing or does not point to a cell; this does not look "
+        f"like a driftsheet workbook. Run `driftsheet new book.xlsx` for a template and copy your values into it")
+
+
+def read_inputs(src: CellSource, book: str = "the workbook") -> tuple[dict[str, Any], Locator, list[tuple[str, str]]]:
+    """Raw input values by defined name, a :class:`Locator`, and the formula cells that had
+    no saved value (their inputs are left out)."""
+    loc = Locator()
+    values: dict[str, Any] = {}
+    formulas: list[tuple[str, str]] = []
+
+    def get(sheet: str, cell: str) -> Any:
+        try:
+            return src.value(sheet, cell)
+        except FormulaWithoutValue:
+            formulas.append((sheet, cell))
+            return None
+
+    for spec in SPECS:
+        dest = src.destination(spec.key)
+        if dest is None:
+            if spec.required:
+                raise missing_name(book, spec.key, spec.label)
+            continue  # an optional input: its default applies
+        sheet, rng = dest
+        first = rng.split(":")[0]
+        r0, c0 = L.rc(first)
+        if spec.key == "f214":
+            r1, _ = L.rc(rng.split(":")[-1])
+            loc.f214_origin = (sheet, r0, c0)
+            rows = [[get(sheet, L.ref(r, c0 + j)) for j in range(4)] for r in range(r0, r1 + 1)]
+            if rows and isinstance(rows[0][0], str) and rows[0][0].strip().lower().startswith("alt"):
+                rows[0] = [None] * 4  # a header row inside the named range
+            values["f214"] = rows
+            continue
+        label = src.value(sheet, L.ref(r0, c0 - 1)) if c0 > 1 else None
+        label = label if isinstance(label, str) and label.strip() else spec.label
+        loc.cells[spec.key] = Place(sheet, first, label)
+        v = get(sheet, first)
+        if (sheet, first) not in formulas:
+            values[spec.key] = v
+    return values, loc, formulas
