@@ -112,6 +112,21 @@ class Inputs:
                                         0.0, "correlation")
     plot_halfwidth_m: float | None = _spec("plot_halfwidth_m", "Scatter plot half-width", "m (blank = fit)",
                                            5000.0, "halfwidth")
+    # Launch site and range (for the RSO)
+    apogee_offset_m: float = _spec("apogee_offset_m", "Apogee offset from the pad", "m", 0.0, "nonneg",
+                                   "weathercocking and ascent drift")
+    apogee_offset_bearing_deg: float = _spec("apogee_offset_bearing_deg", "Bearing of apogee from the pad",
+                                             "° true", 0.0, "bearing")
+    launch_lat_deg: float | None = _spec("launch_lat_deg", "Launch site latitude", "° (blank = none)", None, "lat")
+    launch_lon_deg: float | None = _spec("launch_lon_deg", "Launch site longitude", "° (east +)", None, "lon")
+    range_radius_m: float | None = _spec("range_radius_m", "Range radius around the pad", "m (blank = none)", None,
+                                         "optpos", "or give a polygon below")
+    range_polygon: tuple = _spec("range_polygon", "Range boundary polygon", "m from the pad, or lat/lon", (),
+                                 "polygon")
+    outside_threshold_pct: float = _spec("outside_threshold_pct", "Go/no-go threshold on P(outside)", "%", 1.0,
+                                         "pct")
+    energy_threshold_j: float = _spec("energy_threshold_j", "Landing energy threshold", "J", 20.0, "pos",
+                                      "about 20 J fractures a skull")
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -156,6 +171,8 @@ class Inputs:
             if s.key == "f214":
                 v = [[r.alt_kft, "VRB" if r.heading_vrb else r.heading_deg, int(r.variable), r.speed_kt]
                      for r in v]
+            elif s.key == "range_polygon":
+                v = [list(r) for r in v]
             out[s.key] = v
         return out
 
@@ -169,7 +186,21 @@ class Inputs:
     def top_amsl_ft(self) -> float:
         return self.launch_alt_ft + self.apogee_ft
 
+    @property
+    def has_site(self) -> bool:
+        return self.launch_lat_deg is not None and self.launch_lon_deg is not None
+
     def _cross_check(self) -> None:
+        if (self.launch_lat_deg is None) != (self.launch_lon_deg is None):
+            key = "launch_lon_deg" if self.launch_lon_deg is None else "launch_lat_deg"
+            raise InputError(key, "is blank while the other coordinate is given",
+                             "both latitude and longitude of the launch site, or neither")
+        if self.range_radius_m is not None and self.range_polygon:
+            raise InputError("range_radius_m", "is given together with a range polygon",
+                             "either a radius or a polygon (clear one of them)")
+        if any(len(v) == 4 and v[2] is not None for v in self.range_polygon) and not self.has_site:
+            raise InputError("range_polygon", "has vertices in latitude/longitude but the launch site has none",
+                             "the launch site latitude and longitude, or vertices as east/north metres")
         if self.slice_ft > self.apogee_ft:
             raise InputError("slice_ft", f"is {_fmt(self.slice_ft)} ft, more than the whole descent "
                              f"({_fmt(self.apogee_ft)} ft)", f"a thickness between 0 and {_fmt(self.apogee_ft)} ft "
@@ -211,6 +242,12 @@ def _expected(s: Spec) -> str:
         "f214": "at least one row of altitude (kft), heading (0-360 or VRB), variable (0/1), speed (kt)",
         "correlation": "0 (the paper), a length in ft greater than 0, or 'profile'",
         "halfwidth": "a number of metres greater than 0, or blank to fit the data",
+        "bearing": "a bearing from 0 to 360 degrees true",
+        "lat": "a latitude from -90 to 90 degrees (north positive), or blank",
+        "lon": "a longitude from -180 to 180 degrees (east positive), or blank",
+        "optpos": f"a number greater than 0{_unit(s)}, or blank",
+        "pct": "a percentage greater than 0 and less than 100",
+        "polygon": "at least 3 vertices, each as east and north metres from the pad or as latitude and longitude",
     }[s.rule]
 
 
@@ -270,13 +307,21 @@ def _convert(s: Spec, v: Any) -> Any:
         if x < 0:
             raise InputError(s.key, f"is {_fmt(x)}", exp)
         return x
-    if s.rule == "halfwidth":
+    if s.rule == "polygon":
+        return parse_polygon(v)
+    if s.rule in ("halfwidth", "optpos", "lat", "lon"):
         if v is None:
             return None
         x = to_number(s.key, v, exp)
-        if not x > 0:
+        ok = {"lat": -90 <= x <= 90, "lon": -180 <= x <= 180}.get(s.rule, x > 0)
+        if not ok:
             raise InputError(s.key, f"is {_fmt(x)}", exp)
         return x
+    if s.rule in ("bearing", "pct"):
+        x = to_number(s.key, v, exp)
+        if not (0 <= x <= 360 if s.rule == "bearing" else 0 < x < 100):
+            raise InputError(s.key, f"is {_fmt(x)}", exp)
+        return x % 360.0 if s.rule == "bearing" else x
     x = to_number(s.key, v, exp)
     if s.rule == "pos" and not x > 0:
         raise InputError(s.key, f"is {_fmt(x)}", exp)
@@ -356,6 +401,45 @@ def parse_f214(rows: Any) -> tuple[F214Row, ...]:
         if vrb:  # nearest row with a heading; ties go to the lower row
             h = min(known, key=lambda k: (abs(k[0] - a), k[0]))[1]
         out.append(F214Row(a, h, flag, s, vrb))
+    return tuple(out)
+
+
+_POLY_EXPECT = ("east metres from the pad", "north metres from the pad", "latitude, -90 to 90",
+                "longitude, -180 to 180")
+
+
+def parse_polygon(rows: Any) -> tuple:
+    """Range polygon rows [east_m, north_m, lat, lon]; each row gives one of the two pairs.
+    Returns rows (east, north) or (None, None, lat, lon); blank rows are ignored."""
+    if rows is None:
+        return ()
+    if isinstance(rows, (str, bytes)) or not isinstance(rows, Iterable):
+        raise InputError("range_polygon", f"is {rows!r}", _expected(SPEC_BY_KEY["range_polygon"]))
+    out = []
+    for i, row in enumerate(rows):
+        cells = (list(row) + [None] * 4)[:4] if isinstance(row, Sequence) and not isinstance(row, str) else None
+        if cells is None:
+            raise InputError("range_polygon", f"row {i + 1} is {row!r}", "east, north, latitude, longitude", i)
+        if all(_blank(c) for c in cells):
+            continue
+        en = [not _blank(c) for c in cells[:2]]
+        ll = [not _blank(c) for c in cells[2:]]
+        if all(en) and not any(ll):
+            out.append(tuple(to_number("range_polygon", cells[j], _POLY_EXPECT[j], i, j) for j in (0, 1)))
+        elif all(ll) and not any(en):
+            lat = to_number("range_polygon", cells[2], _POLY_EXPECT[2], i, 2)
+            lon = to_number("range_polygon", cells[3], _POLY_EXPECT[3], i, 3)
+            if not -90 <= lat <= 90:
+                raise InputError("range_polygon", f"latitude is {_fmt(lat)}", _POLY_EXPECT[2], i, 2)
+            if not -180 <= lon <= 180:
+                raise InputError("range_polygon", f"longitude is {_fmt(lon)}", _POLY_EXPECT[3], i, 3)
+            out.append((None, None, lat, lon))
+        else:
+            col = 0 if not all(en) and any(en) else 2
+            raise InputError("range_polygon", f"row {i + 1} is incomplete", "either east and north metres, or "
+                             "latitude and longitude (not a mixture)", i, col)
+    if 0 < len(out) < 3:
+        raise InputError("range_polygon", f"has {len(out)} vertices", "at least 3 vertices", len(out) - 1)
     return tuple(out)
 
 

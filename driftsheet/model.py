@@ -11,6 +11,7 @@ from .descent import DescentProfile, mean_pass
 from .errors import InputError
 from .inputs import MAX_POINTS, Inputs
 from .montecarlo import landing_points, model_name, new_seed, slice_sigmas
+from .rso import RsoResult, rso_result
 from .stats import ScatterStats, range_bearing, summarize
 from .wind import WindProfile
 
@@ -31,6 +32,7 @@ class Result:
     scatter: ScatterStats
     seed: int
     model: str
+    rso: RsoResult
     warnings: list[str] = field(default_factory=list)
 
     @property
@@ -71,6 +73,7 @@ class Result:
                           frame="relative to the sub-apogee point"),
             "inputs": self.inputs.to_dict(),
         }
+        out.update(self.rso.to_dict(self.inputs))
         if include_points:
             out["landing_points"] = dict(east_m=self.east_m.tolist(), north_m=self.north_m.tolist())
         return out
@@ -123,5 +126,8 @@ def simulate(inputs: Inputs | dict, points: int | None = None, seed: int | None 
     if inp.points < FEW_POINTS:
         warnings.append(f"Only {inp.points:,} points: the 99.7 % figures rest on a few landings; "
                         f"use {FEW_POINTS * 10:,} or more for a go/no-go decision")
+    from .geo import to_east_north
+    rso = rso_result(inp, east, north, prof.landing_east_m, prof.landing_north_m, prof.landing_energy_j,
+                     to_east_north)
     return Result(inp, wind, prof, east, north, summarize(east, north), run_seed,
-                  model_name(inp.correlation_ft), warnings)
+                  model_name(inp.correlation_ft), rso, warnings)

@@ -1,0 +1,31 @@
+"""Local east/north metres around the pad <-> latitude/longitude, on the WGS84 ellipsoid.
+
+East/north are taken as an azimuthal equidistant frame about the pad: a point is
+``hypot(e, n)`` metres from the pad along the geodesic whose initial azimuth is
+``atan2(e, n)``. pyproj's Geod (Karney's algorithms) does the geodesy.
+"""
+from __future__ import annotations
+
+import numpy as np
+from pyproj import Geod
+
+WGS84 = Geod(ellps="WGS84")
+
+
+def to_latlon(lat0: float, lon0: float, east_m, north_m) -> tuple[np.ndarray, np.ndarray]:
+    """Latitude and longitude (deg) of points ``east_m``/``north_m`` from (lat0, lon0)."""
+    e = np.atleast_1d(np.asarray(east_m, dtype=float))
+    n = np.atleast_1d(np.asarray(north_m, dtype=float))
+    az = np.degrees(np.arctan2(e, n))
+    lon, lat, _ = WGS84.fwd(np.full(e.shape, lon0), np.full(e.shape, lat0), az, np.hypot(e, n))
+    return np.asarray(lat), np.asarray(lon)
+
+
+def to_east_north(lat0: float, lon0: float, lat, lon) -> tuple[np.ndarray, np.ndarray]:
+    """East and north metres from (lat0, lon0) of points at ``lat``/``lon`` (deg)."""
+    lat = np.atleast_1d(np.asarray(lat, dtype=float))
+    lon = np.atleast_1d(np.asarray(lon, dtype=float))
+    az, _, dist = WGS84.inv(np.full(lat.shape, lon0), np.full(lat.shape, lat0), lon, lat)
+    az = np.radians(np.asarray(az))
+    dist = np.asarray(dist)
+    return dist * np.sin(az), dist * np.cos(az)
