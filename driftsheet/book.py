@@ -92,8 +92,9 @@ def _output_target(path: Path, out: Path | None) -> tuple[Path, bool]:
 
 def run_book(path: Path | str, out: Path | str | None = None, *, points: int | None = None,
              seed: int | None = None, progress: Callable[[int, int], None] | None = None,
-             allow_many_points: bool = False, write: bool = True) -> Outcome:
-    """Run the model on workbook ``path`` and write the results into it (or into ``out``)."""
+             allow_many_points: bool = False, write: bool = True, need_site: bool = False) -> Outcome:
+    """Run the model on workbook ``path`` and write the results into it (or into ``out``).
+    ``need_site`` (for a map) makes a missing launch site an error before anything runs."""
     path = Path(path)
     target, keep_vba = _output_target(path, Path(out) if out else None)
     data = read_workbook_bytes(path)
@@ -106,6 +107,8 @@ def run_book(path: Path | str, out: Path | str | None = None, *, points: int | N
     values, loc = inputs_from_workbook(wb, data, path)
     overrides = {k: v for k, v in (("points", points), ("seed", seed)) if v is not None}
     inp = check_inputs(values, loc, path.name, **overrides)
+    if need_site:
+        require_site(inp, path.name, loc)
     try:
         result = simulate(inp, progress=progress, allow_many_points=allow_many_points)
     except InputError as e:
@@ -117,6 +120,13 @@ def run_book(path: Path | str, out: Path | str | None = None, *, points: int | N
     return Outcome(result, report, target if write else None)
 
 
+def require_site(inp: Inputs, book: str, loc: Locator | None = None) -> None:
+    if not inp.has_site:
+        where = loc.place("launch_lat_deg") if loc else "input 'launch_lat_deg'"
+        raise DriftsheetError(f"{book}: {where} is blank: a map (--kml, --geojson) needs the launch site's latitude "
+                              f"and longitude in decimal degrees. Nothing was written")
+
+
 def fill_inputs(wb: openpyxl.Workbook, inp: Inputs) -> None:
     """Write ``inp`` into a template's input cells (found by defined name)."""
     d = inp.to_dict()
@@ -126,21 +136,24 @@ def fill_inputs(wb: openpyxl.Workbook, inp: Inputs) -> None:
             continue
         sheet, rng = dest
         ws = wb[sheet]
-        if key == "f214":
+        if key in L.TABLE_AREAS:
+            width = len(L.TABLE_AREAS[key].columns)
             r0, c0 = L.rc(rng.split(":")[0])
             r1 = L.rc(rng.split(":")[-1])[0]
             if len(value) > r1 - r0 + 1:
-                raise DriftsheetError(f"f214 has {len(value)} rows; the template has room for {r1 - r0 + 1}")
+                raise DriftsheetError(f"{key} has {len(value)} rows; the template has room for {r1 - r0 + 1}")
+            rows = value[::-1] if key == "f214" else value  # F214 highest first, as the forecast prints it
             for i in range(r1 - r0 + 1):
-                row = value[::-1][i] if i < len(value) else [None] * 4  # highest first, as on the F214
-                for j in range(4):
+                row = (list(rows[i]) + [None] * width)[:width] if i < len(rows) else [None] * width
+                for j in range(width):
                     ws.cell(r0 + i, c0 + j).value = row[j]
         else:
             ws[rng.split(":")[0]].value = value
 
 
 def run_json(path: Path | str, out: Path | str | None = None, *, points: int | None = None,
-             seed: int | None = None, progress=None, allow_many_points: bool = False) -> Outcome:
+             seed: int | None = None, progress=None, allow_many_points: bool = False,
+             need_site: bool = False) -> Outcome:
     """Run the model from a JSON file of input keys; with ``out``, write a results workbook
     made from the template."""
     path = Path(path)
@@ -152,6 +165,8 @@ def run_json(path: Path | str, out: Path | str | None = None, *, points: int | N
         raise FileProblem(f"{path}: is not valid JSON ({e})") from None
     try:
         inp = Inputs.from_dict(d)
+        if need_site:
+            require_site(inp, path.name)
         result = simulate(inp, points=points, seed=seed, progress=progress, allow_many_points=allow_many_points)
     except InputError as e:
         raise DriftsheetError(f"{path.name}: {e}") from None

@@ -90,6 +90,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--allow-many-points", action="store_true", help="allow more than 10,000,000 points")
     p.add_argument("--json", action="store_true", help="print the results as JSON on stdout")
     p.add_argument("--plot", type=Path, metavar="PNG", help="also save a picture of the scatter and wind profile")
+    p.add_argument("--report", type=Path, metavar="PDF", help="also save the one-page RSO report")
+    p.add_argument("--kml", type=Path, metavar="FILE", help="also save a KML map (needs the launch site lat/lon)")
+    p.add_argument("--geojson", type=Path, metavar="FILE", help="also save a GeoJSON map (needs the launch site)")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but warnings and errors")
     p.add_argument("--version", action="version", version=f"driftsheet {__version__}")
     return p
@@ -109,6 +112,16 @@ def summary(result, output) -> str:
         f"            99.7 % ellipse {el['semi_major_m']:,.0f} × {el['semi_minor_m']:,.0f} m (semi-axes), major axis "
         f"{el['orientation_deg']:.0f}° true, {el['inside_fraction']:.1%} of points inside",
     ]
+    po = d["probability_outside"]
+    radii = d["containment_radii_m"]
+    if po:
+        word = {"go": "GO supported", "no-go": "NO-GO", "undecided": "undecided"}[po["verdict"]]
+        lines.append(f"For the RSO P(outside the range) {po['p']:.2%} (95 % interval {po['ci_low']:.2%} to "
+                     f"{po['ci_high']:.2%}) against {po['threshold']:.1%}: {word} (advice, not a guarantee)")
+    else:
+        lines.append(f"For the RSO no range boundary; 99.7 % of landings within {radii['0.997']:,.0f} m of the pad")
+    e = d["landing_energy_j"]
+    lines.append(f"            landing energy {e['verdict']}")
     if output:
         lines.append(f"Results written to {output}")
     return "\n".join(lines)
@@ -142,7 +155,8 @@ def main(argv: list[str] | None = None) -> int:
 def _run(a) -> int:
     from .book import run_book, run_json
     progress = Progress(enabled=not a.quiet)
-    kw = dict(points=a.points, seed=a.seed, progress=progress, allow_many_points=a.allow_many_points)
+    kw = dict(points=a.points, seed=a.seed, progress=progress, allow_many_points=a.allow_many_points,
+              need_site=bool(a.kml or a.geojson))
     if a.book.suffix.lower() == ".json":
         outcome = run_json(a.book, a.output, **kw)
     else:
@@ -151,11 +165,19 @@ def _run(a) -> int:
     result = outcome.result
     for w in result.warnings:
         print(f"driftsheet: warning: {w}", file=sys.stderr)
+    from .files import save_atomic
     if a.plot:
-        from .files import save_atomic
         from .plots import overview_figure
         fig = overview_figure(result)
         save_atomic(lambda f: fig.savefig(f, format="png", dpi=110), a.plot)
+    if a.report:
+        from .rsoreport import save_report_pdf
+        save_atomic(lambda f: save_report_pdf(result, outcome.report.data, f, a.book.name), a.report)
+    for path, kind in ((a.kml, "kml"), (a.geojson, "geojson")):
+        if path:
+            from . import export
+            text = export.kml(result, a.book.stem) if kind == "kml" else export.geojson(result)
+            save_atomic(lambda f: f.write(text.encode("utf-8")), path)
     if a.json:
         d = outcome.report.data
         d["output"] = str(outcome.output) if outcome.output else None

@@ -128,6 +128,8 @@ def write_report(book, rep: Report, native_charts: bool = False) -> None:
         for c in sheet.cells:
             ws.range((c.row, c.col)).value = c.value
         _charts(book, rep, ws, sheet.charts, native_charts)
+        for i, (anchor, png) in enumerate(sheet.images):
+            _picture(ws, png, f"driftsheet {sheet.name} {i + 1}", anchor)
     _charts(book, rep, main, rep.main_charts, native_charts)
     for name, (sheet, r, c) in rep.names.items():
         book.names.add(name, f"={L.qualified(sheet, L.ref(r, c))}")
@@ -143,6 +145,18 @@ def _charts(book, rep: Report, ws, charts: list[Chart], native: bool) -> None:
             fig = chart_figure(rep, spec)
             ws.pictures.add(fig, name=name, update=True, anchor=ws.range(spec.anchor))
             plt.close(fig)
+
+
+def _picture(ws, png: bytes, name: str, anchor: str) -> None:
+    import os
+    import tempfile
+    fd, path = tempfile.mkstemp(suffix=".png")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(png)
+        ws.pictures.add(path, name=name, update=True, anchor=ws.range(anchor))
+    finally:
+        os.unlink(path)
 
 
 def _native_chart(book, ws, spec: Chart, name: str) -> None:

@@ -20,8 +20,9 @@ MAIN_SHEET = "Input & Output"
 WIND_SHEET = "Plot 1 - Wind Profile"
 DESCENT_SHEET = "Plot 2 - Descent"
 POINTS_SHEET = "Landing Points"
+REPORT_SHEET = "Report"
 #: Sheets driftsheet owns: replaced on every run.
-OUTPUT_SHEETS = (WIND_SHEET, DESCENT_SHEET, POINTS_SHEET)
+OUTPUT_SHEETS = (WIND_SHEET, DESCENT_SHEET, POINTS_SHEET, REPORT_SHEET)
 
 TITLE_CELL = "B1"
 F214_ROWS = 20               # room for the F214 table (blank rows are ignored)
@@ -70,8 +71,8 @@ class InputArea:
 
 @dataclass(frozen=True)
 class TableArea:
-    """The F214 table: title at ``anchor``, a header row, then ``rows`` rows of four
-    columns. The defined name covers the data rows."""
+    """A table input (the F214 rows, the range polygon): title at ``anchor``, a header row,
+    a units row, then ``rows`` rows. The defined name covers the data rows."""
 
     title: str
     anchor: str
@@ -88,6 +89,10 @@ class TableArea:
 F214_AREA = TableArea("F214 Input", "B3", "f214", F214_ROWS,
                       ("Alt (k ft)", "Heading", "Variable", "Speed"),
                       ("kft AMSL", "° true FROM or VRB", "1 = VRB", "kt"))
+RANGE_AREA = TableArea("Range boundary polygon (or a radius above)", "B77", "range_polygon", 30,
+                       ("East", "North", "Latitude", "Longitude"),
+                       ("m from pad", "m from pad", "° N", "° E"))
+TABLE_AREAS = {a.key: a for a in (F214_AREA, RANGE_AREA)}
 INPUT_AREAS = (
     InputArea("Descent Input", "B27", ("apogee_ft", "main_ft")),
     InputArea("Rocket Data", "B31", ("mass_kg", "body_diameter_in", "body_length_in", "fin_area_sqin",
@@ -98,6 +103,9 @@ INPUT_AREAS = (
     InputArea("Model tuning", "B54", ("slice_ft", "sigma_speed_low_ms", "sigma_speed_high_ms",
                                       "sigma_boundary_ft", "sigma_dir_deg", "var_speed_factor", "var_dir_deg",
                                       "k_random", "k_variability", "correlation_ft", "plot_halfwidth_m")),
+    InputArea("Launch site and range", "B67", ("apogee_offset_m", "apogee_offset_bearing_deg", "launch_lat_deg",
+                                               "launch_lon_deg", "range_radius_m", "outside_threshold_pct",
+                                               "energy_threshold_j")),
 )
 AREA_OF_KEY = {k: a for a in INPUT_AREAS for k in a.keys}
 
@@ -108,11 +116,14 @@ def input_cell(key: str) -> str:
 
 
 # ---------------------------------------------------------------------- results area
-#: The paper's "Results +/-3 sigma": rows of (name stem, label, unit, path into Result.to_dict()).
+#: The paper's "Results +/-3 sigma" (and the same around the pad): rows of (name stem,
+#: label, unit, path into Result.to_dict()).
 STATS_COLUMNS = (("mean", "Mean"), ("sd", "σ"), ("minus_3sd", "Mean − 3σ"), ("plus_3sd", "Mean + 3σ"),
                  ("min", "Min"), ("max", "Max"))
 STATS_ROWS = (("range", "Range", "m", ("scatter", "range_m")),
-              ("bearing", "Bearing", "° true", ("scatter", "bearing_deg")))
+              ("bearing", "Bearing", "° true", ("scatter", "bearing_deg")),
+              ("pad_range", "Range from the pad", "m", ("pad_frame", "scatter", "range_m")),
+              ("pad_bearing", "Bearing from the pad", "° true", ("pad_frame", "scatter", "bearing_deg")))
 
 
 @dataclass(frozen=True)
@@ -143,6 +154,22 @@ SCATTER_LINES = (
     ResultLine("result_sd_north_m", "σ north", "m", ("scatter", "sd_north_m")),
     ResultLine("result_corr_en", "Correlation east-north", "", ("scatter", "corr_en"), "0.000"),
 )
+RSO_LINES = (
+    ResultLine("result_advice", "Go/no-go advice", "", ("advice",), "@"),
+    ResultLine("result_p_outside", "P(landing outside the range)", "", ("probability_outside", "p"), "0.00%"),
+    ResultLine("result_p_outside_ci_low", "  95 % interval, low", "", ("probability_outside", "ci_low"), "0.00%"),
+    ResultLine("result_p_outside_ci_high", "  95 % interval, high", "", ("probability_outside", "ci_high"), "0.00%"),
+    ResultLine("result_boundary", "Range boundary", "", ("boundary", "description"), "@"),
+    ResultLine("result_pad_touchdown_range_m", "Mean-pass touchdown from the pad", "m",
+               ("pad_frame", "mean_pass", "range_m")),
+    ResultLine("result_pad_touchdown_bearing_deg", "  bearing from the pad", "° true",
+               ("pad_frame", "mean_pass", "bearing_deg")),
+    ResultLine("result_radius_50_m", "Radius round the pad holding 50 %", "m", ("containment_radii_m", "0.5")),
+    ResultLine("result_radius_95_m", "  holding 95 %", "m", ("containment_radii_m", "0.95")),
+    ResultLine("result_radius_99_m", "  holding 99 %", "m", ("containment_radii_m", "0.99")),
+    ResultLine("result_radius_997_m", "  holding 99.7 %", "m", ("containment_radii_m", "0.997")),
+    ResultLine("result_energy_verdict", "Landing energy", "", ("landing_energy_j", "verdict"), "@"),
+)
 ELLIPSE_COLUMNS = (("probability", "Holds", "0.0%"), ("semi_major_m", "Semi-major m", "0.0"),
                    ("semi_minor_m", "Semi-minor m", "0.0"), ("orientation_deg", "Major axis ° true", "0.0"),
                    ("inside_fraction", "Share inside", "0.0%"))
@@ -159,7 +186,8 @@ WARNING_ROWS = 8
 
 @dataclass(frozen=True)
 class ResultsLayout:
-    """Positions of every result cell, relative to the Results area's top-left cell."""
+    """Positions of every result cell, relative to the Results area's top-left cell.
+    Sections follow each other down the area with a blank row between them."""
 
     anchor: str = "H3"
 
@@ -167,15 +195,20 @@ class ResultsLayout:
         r, c = rc(self.anchor)
         return r + dr, c + dc
 
-    # row offsets of each section
-    STATS_AT = 1          # header row; value rows follow
-    MEAN_PASS_AT = 5      # section title; lines follow
-    SCATTER_AT = 5 + 1 + len(MEAN_PASS_LINES) + 1
+    # row offsets of each section (each starts with its title or header row)
+    STATS_AT = 1
+    MEAN_PASS_AT = STATS_AT + 1 + len(STATS_ROWS) + 1
+    SCATTER_AT = MEAN_PASS_AT + 1 + len(MEAN_PASS_LINES) + 1
     ELLIPSE_AT = SCATTER_AT + 1 + len(SCATTER_LINES) + 1   # section title, header, 3 rows
-    RUN_AT = ELLIPSE_AT + 2 + 3 + 1
+    RSO_AT = ELLIPSE_AT + 2 + 3 + 1
+    RUN_AT = RSO_AT + 1 + len(RSO_LINES) + 1
     WARN_AT = RUN_AT + 1 + len(RUN_LINES) + 1
     WIDTH = 1 + len(STATS_COLUMNS) + 1
     HEIGHT = WARN_AT + 1 + WARNING_ROWS
+    SECTIONS = ((MEAN_PASS_AT, "Mean pass (no randomness)", MEAN_PASS_LINES),
+                (SCATTER_AT, "Scatter of the randomised passes", SCATTER_LINES),
+                (RSO_AT, "For the RSO: around the pad and the range", RSO_LINES),
+                (RUN_AT, "Run", RUN_LINES))
 
     def title(self) -> tuple[int, int]:
         return self._at(0, 0)
@@ -203,8 +236,7 @@ class ResultsLayout:
         for i, (stem, *_rest) in enumerate(STATS_ROWS):
             for j, (col, _) in enumerate(STATS_COLUMNS):
                 out[f"result_{stem}_{col}"] = self.stats_cell(i, j)
-        for at, lines in ((self.MEAN_PASS_AT, MEAN_PASS_LINES), (self.SCATTER_AT, SCATTER_LINES),
-                          (self.RUN_AT, RUN_LINES)):
+        for at, _title, lines in self.SECTIONS:
             for i, line in enumerate(lines):
                 r, c = self.line_cell(at, i)
                 out[line.name] = (r, c + 1)

@@ -41,13 +41,15 @@ class Locator:
 
     def __init__(self):
         self.cells: dict[str, Place] = {}
-        self.f214_origin: tuple[str, int, int] | None = None  # sheet, first row, first col
+        self.tables: dict[str, tuple[str, int, int]] = {}  # key -> sheet, first row, first col
 
     def place(self, key: str, row: int | None = None, col: int | None = None) -> str:
-        if key == "f214" and self.f214_origin and row is not None:
-            sheet, r0, c0 = self.f214_origin
-            heading = L.F214_AREA.columns[col] if col is not None else "row"
-            return str(Place(sheet, L.ref(r0 + row, c0 + (col or 0)), f"F214 Input row {row + 1}, {heading}"))
+        if key in self.tables and row is not None:
+            sheet, r0, c0 = self.tables[key]
+            area = L.TABLE_AREAS[key]
+            heading = area.columns[col] if col is not None else "row"
+            title = area.title.split(" (")[0]
+            return str(Place(sheet, L.ref(r0 + row, c0 + (col or 0)), f"{title} row {row + 1}, {heading}"))
         if key in self.cells:
             return str(self.cells[key])
         return f"defined name '{key}'"
@@ -79,19 +81,21 @@ def read_inputs(src: CellSource, book: str = "the workbook") -> tuple[dict[str, 
     for spec in SPECS:
         dest = src.destination(spec.key)
         if dest is None:
-            if spec.required:
+            if spec.required or spec.key in ("f214",):
                 raise missing_name(book, spec.key, spec.label)
             continue  # an optional input: its default applies
         sheet, rng = dest
         first = rng.split(":")[0]
         r0, c0 = L.rc(first)
-        if spec.key == "f214":
+        if spec.key in L.TABLE_AREAS:
+            area = L.TABLE_AREAS[spec.key]
+            width = len(area.columns)
             r1, _ = L.rc(rng.split(":")[-1])
-            loc.f214_origin = (sheet, r0, c0)
-            rows = [[get(sheet, L.ref(r, c0 + j)) for j in range(4)] for r in range(r0, r1 + 1)]
-            if rows and isinstance(rows[0][0], str) and rows[0][0].strip().lower().startswith("alt"):
-                rows[0] = [None] * 4  # a header row inside the named range
-            values["f214"] = rows
+            loc.tables[spec.key] = (sheet, r0, c0)
+            rows = [[get(sheet, L.ref(r, c0 + j)) for j in range(width)] for r in range(r0, r1 + 1)]
+            if rows and isinstance(rows[0][0], str) and rows[0][0].strip() == area.columns[0]:
+                rows[0] = [None] * width  # a header row inside the named range
+            values[spec.key] = rows
             continue
         label = src.value(sheet, L.ref(r0, c0 - 1)) if c0 > 1 else None
         label = label if isinstance(label, str) and label.strip() else spec.label

@@ -24,7 +24,7 @@ from .units import KNOT
 # Colours of the chart series (hex RGB, no '#').
 COLOURS = {"points": "4472C4", "origin": "000000", "mean_pass": "C00000", "mean": "00B050",
            "ellipse1": "70AD47", "ellipse2": "ED7D31", "ellipse3": "C00000", "profile": "4472C4",
-           "f214": "C00000"}
+           "f214": "C00000", "boundary": "7030A0", "pad": "FFC000"}
 
 
 @dataclass
@@ -100,6 +100,7 @@ class Sheet:
     tables: list[Table] = field(default_factory=list)
     charts: list[Chart] = field(default_factory=list)
     widths: dict[int, float] = field(default_factory=dict)
+    images: list[tuple[str, bytes]] = field(default_factory=list)  # (anchor cell, PNG)
 
 
 @dataclass
@@ -115,10 +116,11 @@ class Report:
 
 
 def lookup(d: dict | None, path: tuple) -> Any:
-    """The value at ``path`` in ``d``; None throughout for a blank (template) area."""
-    if d is None:
-        return None
+    """The value at ``path`` in ``d``; None where the path runs into nothing (a blank
+    template area, or no range boundary)."""
     for p in path:
+        if d is None:
+            return None
         d = d[p]
     return d
 
@@ -136,9 +138,10 @@ def fit_limits(east: np.ndarray, north: np.ndarray, extra=((0.0, 0.0),)) -> tupl
 
 
 def build_report(result: Result, results_anchor: tuple[int, int] | None = None,
-                 now: _dt.datetime | None = None) -> Report:
+                 now: _dt.datetime | None = None, picture: bool = True) -> Report:
     """Describe the results of ``result`` for a workbook whose Results area starts at
-    ``results_anchor`` (row, col; default the layout's)."""
+    ``results_anchor`` (row, col; default the layout's). ``picture`` adds the one-page RSO
+    report as a PNG on the Report sheet."""
     now = now or _dt.datetime.now(_dt.timezone.utc)
     n_pts = result.points
     shown = min(n_pts, L.CHART_MAX_POINTS)
@@ -154,8 +157,10 @@ def build_report(result: Result, results_anchor: tuple[int, int] | None = None,
     layout = L.ResultsLayout(L.ref(*results_anchor)) if results_anchor else L.RESULTS
     cells, names = _results_cells(layout, data)
     points_sheet, scatter = _points_sheet(result, data, shown, listed, layout)
-    return Report(results_anchor=layout.title(), results_cells=cells, names=names,
-                  sheets=[_wind_sheet(result), _descent_sheet(result), points_sheet],
+    sheets = [_wind_sheet(result), _descent_sheet(result), points_sheet]
+    if picture:
+        sheets.append(_report_sheet(result, data))
+    return Report(results_anchor=layout.title(), results_cells=cells, names=names, sheets=sheets,
                   main_charts=[scatter], data=data)
 
 
@@ -180,16 +185,14 @@ def _results_cells(lay: L.ResultsLayout, data: dict | None):
         for j, (col, _) in enumerate(L.STATS_COLUMNS):
             r, c = lay.stats_cell(i, j)
             cells.append(Cell(r, c, summary[col] if summary else None, "0.0"))
-        cells.append(Cell(hr + 1 + i, c0 + 1 + len(L.STATS_COLUMNS), unit, style="unit"))
+        cells.append(Cell(hr + 1 + i, c0 + 1 + len(L.STATS_COLUMNS), unit or None, style="unit"))
 
-    for at, title, lines in ((lay.MEAN_PASS_AT, "Mean pass (no randomness)", L.MEAN_PASS_LINES),
-                             (lay.SCATTER_AT, "Scatter of the randomised passes", L.SCATTER_LINES),
-                             (lay.RUN_AT, "Run", L.RUN_LINES)):
+    for at, title, lines in lay.SECTIONS:
         cells.append(Cell(r0 + at, c0, title, style="header"))
         for i, line in enumerate(lines):
             r, c = lay.line_cell(at, i)
             cells += [Cell(r, c, line.label, style="label"), Cell(r, c + 1, lookup(data, line.path), line.fmt),
-                      Cell(r, c + 2, line.unit, style="unit")]
+                      Cell(r, c + 2, line.unit or None, style="unit")]
 
     cells.append(Cell(r0 + lay.ELLIPSE_AT, c0, "Containment ellipses (around the scatter mean)", style="header"))
     for j, (_, head, _) in enumerate(L.ELLIPSE_COLUMNS):
@@ -269,28 +272,39 @@ def _descent_sheet(result: Result) -> Sheet:
 
 
 def _points_sheet(result: Result, data: dict, shown: int, listed: int, lay: L.ResultsLayout):
+    rso = result.rso
     rng_m, brg = range_bearing(result.east_m[:listed], result.north_m[:listed])
-    pts = Table(1, 1, ["Pass", "East", "North", "Range", "Bearing"], ["", "m", "m", "m", "° true"],
-                [np.arange(1, listed + 1), result.east_m[:listed], result.north_m[:listed], rng_m, brg],
-                ["0", "0.0", "0.0", "0.0", "0.0"])
+    pts = Table(1, 1, ["Pass", "East", "North", "Range", "Bearing", "East of pad", "North of pad"],
+                ["", "m", "m", "m", "° true", "m", "m"],
+                [np.arange(1, listed + 1), result.east_m[:listed], result.north_m[:listed], rng_m, brg,
+                 rso.pad_east_m[:listed], rso.pad_north_m[:listed]],
+                ["0", "0.0", "0.0", "0.0", "0.0", "0.0", "0.0"])
     sc = data["scatter"]
     me, mn = sc["mean_east_m"], sc["mean_north_m"]
     outlines = []
     for el in result.scatter.ellipses:
         outlines += list(el.outline(me, mn))
-    chart_tab = Table(1, 8, ["Plotted east", "Plotted north"] + sum(
-        ([f"{e.probability:.1%} east", f"{e.probability:.1%} north"] for e in result.scatter.ellipses), []),
-        ["m"] * 8, [result.east_m[:shown], result.north_m[:shown]] + outlines, ["0.0"] * 8)
+    be, bn = rso.boundary.outline()
+    heads = ["Plotted east", "Plotted north"] + sum(
+        ([f"{e.probability:.1%} east", f"{e.probability:.1%} north"] for e in result.scatter.ellipses), [])
+    cols = [result.east_m[:shown], result.north_m[:shown]] + outlines
+    if be.size:  # the range boundary, moved into the sub-apogee frame of the chart
+        heads += ["Boundary east", "Boundary north"]
+        cols += [be - rso.offset_e, bn - rso.offset_n]
+    chart_tab = Table(1, 9, heads, ["m"] * len(heads), cols, ["0.0"] * len(heads))
     mp = data["mean_pass"]
-    marks = Table(1, 17, ["Marker", "East", "North"], ["", "m", "m"],
-                  [np.array(["Sub-apogee point", "Mean-pass touchdown", "Scatter mean"], dtype=object),
-                   np.array([0.0, mp["east_m"], me]), np.array([0.0, mp["north_m"], mn])], ["@", "0.0", "0.0"])
+    marks = Table(1, 20, ["Marker", "East", "North"], ["", "m", "m"],
+                  [np.array(["Sub-apogee point", "Mean-pass touchdown", "Scatter mean", "Pad"], dtype=object),
+                   np.array([0.0, mp["east_m"], me, -rso.offset_e]),
+                   np.array([0.0, mp["north_m"], mn, -rso.offset_n])], ["@", "0.0", "0.0"])
     s = L.POINTS_SHEET
     series = [_series(f"Landings ({shown:,})", s, chart_tab, 0, 1, shown, "markers", COLOURS["points"])]
     for i, e in enumerate(result.scatter.ellipses):
         series.append(_series(f"{e.probability:.1%} ellipse", s, chart_tab, 2 + 2 * i, 3 + 2 * i,
                               len(outlines[2 * i]), "line", COLOURS[f"ellipse{i + 1}"]))
-    for i, key in enumerate(("origin", "mean_pass", "mean")):
+    if be.size:
+        series.append(_series("Range boundary", s, chart_tab, 8, 9, be.size, "line", COLOURS["boundary"]))
+    for i, key in enumerate(("origin", "mean_pass", "mean", "pad")):
         r = marks.first_data_row + i
         series.append(Series(str(marks.columns[0][i]), s, marks.col + 1, marks.col + 2, r, r, "marker",
                              COLOURS[key]))
@@ -298,8 +312,17 @@ def _points_sheet(result: Result, data: dict, shown: int, listed: int, lay: L.Re
     if hw:
         xl, yl = (-hw, hw), (-hw, hw)
     else:
-        xl, yl = fit_limits(result.east_m[:shown], result.north_m[:shown], ((0.0, 0.0), (mp["east_m"], mp["north_m"])))
+        extra = [(0.0, 0.0), (mp["east_m"], mp["north_m"]), (-rso.offset_e, -rso.offset_n)]
+        extra += list(zip(be - rso.offset_e, bn - rso.offset_n))
+        xl, yl = fit_limits(result.east_m[:shown], result.north_m[:shown], extra)
     chart = Chart(L.MAIN_SHEET, lay.chart_anchor(), "Landing scatter around the sub-apogee point",
                   "East (m)", "North (m)", series, xl, yl, L.CHART_SIZE_CM)
-    cells = [Cell(1, 21, data["run"]["chart_note"], style="note")]
-    return Sheet(s, cells, [pts, chart_tab, marks], [], {c: 12.0 for c in range(1, 21)}), chart
+    cells = [Cell(1, 24, data["run"]["chart_note"], style="note")]
+    return Sheet(s, cells, [pts, chart_tab, marks], [], {c: 12.0 for c in range(1, 24)}), chart
+
+
+def _report_sheet(result: Result, data: dict) -> Sheet:
+    from .rsoreport import report_png
+    return Sheet(L.REPORT_SHEET, [Cell(1, 1, "One-page RSO report (also `driftsheet BOOK --report report.pdf`). "
+                                       "Advice from an experimental model, not a guarantee.", style="note")],
+                 images=[("A3", report_png(result, data))])

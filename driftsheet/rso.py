@@ -176,11 +176,21 @@ class RsoResult:
         bd = dict(kind=self.boundary.kind, description=self.boundary.describe(), radius_m=self.boundary.radius_m,
                   polygon_m=None if self.boundary.polygon_m is None else self.boundary.polygon_m.tolist())
         above = self.energy_j > self.energy_threshold_j
+        verdict = (f"{self.energy_j:,.0f} J at touchdown, {'ABOVE' if above else 'below'} the "
+                   f"{self.energy_threshold_j:g} J threshold")
         energy = dict(mean_pass=self.energy_j, mean=self.energy_j, min=self.energy_j, max=self.energy_j,
                       threshold=self.energy_threshold_j, above_threshold_fraction=1.0 if above else 0.0,
+                      verdict=verdict,
                       note=("every pass lands at the mean-pass velocity: the model varies the wind, not the descent "
                             "rate, so the energy has no spread between passes"))
-        return dict(pad_frame=pad, boundary=bd,
+        if self.outside:
+            advice = self.outside.advice
+        else:
+            r = self.radii
+            advice = (f"No range boundary given: around the pad, 50 % of landings fall within {r[0.5]:,.0f} m, "
+                      f"95 % within {r[0.95]:,.0f} m, 99 % within {r[0.99]:,.0f} m and 99.7 % within "
+                      f"{r[0.997]:,.0f} m. Give the range's radius or polygon for a go/no-go line.")
+        return dict(pad_frame=pad, boundary=bd, advice=advice,
                     probability_outside=self.outside.to_dict() if self.outside else None,
                     containment_radii_m={f"{p:g}": v for p, v in self.radii.items()}, landing_energy_j=energy)
 

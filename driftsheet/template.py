@@ -54,6 +54,46 @@ def _validation(spec: Spec, cell: str) -> DataValidation | None:
     return None
 
 
+def _table_validations(area: L.TableArea, col) -> list[DataValidation]:
+    first, last = L.rc(area.data_range().split(":")[0])[0], L.rc(area.data_range().split(":")[1])[0]
+    kw = dict(allow_blank=True, showErrorMessage=True)
+    if area.key == "f214":
+        h = f"{col(1)}{first}"
+        return [
+            DataValidation(type="decimal", operator="greaterThanOrEqual", formula1="0",
+                           error="Altitude in thousands of ft AMSL, 0 or more", **kw),
+            DataValidation(type="custom", formula1=f'OR(UPPER({h})="VRB",AND(ISNUMBER({h}),{h}>=0,{h}<=360))',
+                           error="Heading the wind blows FROM: 0 to 360 degrees true, or VRB", **kw),
+            DataValidation(type="list", formula1='"0,1"', error="Variable: 1 for VRB (variable), else 0", **kw),
+            DataValidation(type="decimal", operator="greaterThanOrEqual", formula1="0",
+                           error="Speed in knots, 0 or more", **kw)]
+    return [DataValidation(type="decimal", operator="between", formula1="-1E+7", formula2="1E+7",
+                           error="East/north in metres from the pad", **kw) for _ in range(2)] + [
+        DataValidation(type="decimal", operator="between", formula1="-90", formula2="90",
+                       error="Latitude in degrees, -90 to 90", **kw),
+        DataValidation(type="decimal", operator="between", formula1="-180", formula2="180",
+                       error="Longitude in degrees east, -180 to 180", **kw)]
+
+
+def _table_area(wb: Workbook, ws, area: L.TableArea, defaults) -> None:
+    ar, ac = L.rc(area.anchor)
+    style_cell(ws.cell(ar, ac, area.title), "title")
+    for j, (head, unit) in enumerate(zip(area.columns, area.units)):
+        style_cell(ws.cell(ar + 1, ac + j, head), "header")
+        style_cell(ws.cell(ar + 2, ac + j, unit), "unit")
+    first = ar + 3
+    for i in range(area.rows):
+        row = defaults[i] if i < len(defaults) else (None,) * len(area.columns)
+        for j, v in enumerate(row):
+            style_cell(ws.cell(first + i, ac + j, v), "input", "General")
+    col = lambda j: L.ref(1, ac + j)[:-1]
+    for j, dv in enumerate(_table_validations(area, col)):
+        ws.add_data_validation(dv)
+        dv.add(f"{col(j)}{first}:{col(j)}{first + area.rows - 1}")
+    _set_name(wb, area.key, L.MAIN_SHEET, first, ac)
+    wb.defined_names[area.key].attr_text = L.qualified(L.MAIN_SHEET, area.data_range())
+
+
 def build_template() -> Workbook:
     """A new driftsheet workbook holding the paper's example values."""
     wb = Workbook()
@@ -64,37 +104,9 @@ def build_template() -> Workbook:
     style_cell(ws.cell(r, c, f"driftsheet {__version__} — where a high-power rocket lands after apogee"), "title")
     style_cell(ws.cell(r + 1, c, INSTRUCTIONS), "note")
 
-    # F214 Input
-    area = L.F214_AREA
-    ar, ac = L.rc(area.anchor)
-    style_cell(ws.cell(ar, ac, area.title), "title")
-    for j, (head, unit) in enumerate(zip(area.columns, area.units)):
-        style_cell(ws.cell(ar + 1, ac + j, head), "header")
-        style_cell(ws.cell(ar + 2, ac + j, unit), "unit")
-    first = ar + 3
-    for i in range(area.rows):
-        row = PAPER_F214[i] if i < len(PAPER_F214) else (None,) * 4
-        for j, v in enumerate(row):
-            style_cell(ws.cell(first + i, ac + j, v), "input", "0" if j != 0 else "0.0")
-    col = lambda j: L.ref(1, ac + j)[:-1]
-    span = lambda j: f"{col(j)}{first}:{col(j)}{first + area.rows - 1}"
-    dvs = [
-        DataValidation(type="decimal", operator="greaterThanOrEqual", formula1="0", allow_blank=True,
-                       showErrorMessage=True, error="Altitude in thousands of ft AMSL, 0 or more"),
-        DataValidation(type="custom", allow_blank=True, showErrorMessage=True,
-                       formula1=f'OR(UPPER({col(1)}{first})="VRB",AND(ISNUMBER({col(1)}{first}),'
-                                f'{col(1)}{first}>=0,{col(1)}{first}<=360))',
-                       error="Heading the wind blows FROM: 0 to 360 degrees true, or VRB"),
-        DataValidation(type="list", formula1='"0,1"', allow_blank=True, showErrorMessage=True,
-                       error="Variable: 1 for VRB (variable), else 0"),
-        DataValidation(type="decimal", operator="greaterThanOrEqual", formula1="0", allow_blank=True,
-                       showErrorMessage=True, error="Speed in knots, 0 or more"),
-    ]
-    for j, dv in enumerate(dvs):
-        ws.add_data_validation(dv)
-        dv.add(span(j))
-    _set_name(wb, area.key, L.MAIN_SHEET, first, ac)
-    wb.defined_names[area.key].attr_text = L.qualified(L.MAIN_SHEET, area.data_range())
+    # table areas: the F214 rows and the range polygon
+    for area in L.TABLE_AREAS.values():
+        _table_area(wb, ws, area, PAPER_F214 if area.key == "f214" else ())
 
     # single-value areas
     for area in L.INPUT_AREAS:

@@ -228,8 +228,8 @@ def save(wb: Workbook, rep: Report | None, f) -> None:
         part = parts[sheet.name]
 
         def fill(xml: bytes, sheet=sheet):
-            last_row = max([t.first_data_row + t.nrows - 1 for t in sheet.tables] + [c.row for c in sheet.cells])
-            last_col = max([t.col + len(t.columns) - 1 for t in sheet.tables] + [c.col for c in sheet.cells])
+            last_row = max([t.first_data_row + t.nrows - 1 for t in sheet.tables] + [c.row for c in sheet.cells] + [1])
+            last_col = max([t.col + len(t.columns) - 1 for t in sheet.tables] + [c.col for c in sheet.cells] + [1])
             rows = _spliced_rows(sheet, first_row_styles(xml, SPLICE_FROM - 1))
             return splice_rows(xml, rows, last_row, L.ref(1, last_col)[:-1])
         todo[part] = fill
@@ -320,4 +320,7 @@ def _write_sheet(wb: Workbook, sheet: Sheet) -> None:
     ws.freeze_panes = "A3"
     for spec in sheet.charts:
         ws.add_chart(_chart(wb, spec), spec.anchor)
+    for anchor, png in sheet.images:
+        from openpyxl.drawing.image import Image
+        ws.add_image(Image(io.BytesIO(png)), anchor)
 

@@ -16,8 +16,11 @@ from driftsheet.template import build_template, normalized_bytes
 HERE = Path(__file__).resolve().parent
 
 SAMPLES = {
-    # The paper's Figures 7-11, with rho0 = 1.225 kg/m3 (MODEL.md).
-    "paper-example.xlsx": dict(),
+    # The paper's Figures 7-11, with rho0 = 1.225 kg/m3 (MODEL.md), placed at an illustrative
+    # site (not a real range) with apogee 150 m west of the pad and a six-sided range boundary.
+    "paper-example.xlsx": dict(
+        apogee_offset_m=150.0, apogee_offset_bearing_deg=270.0, launch_lat_deg=53.0, launch_lon_deg=-1.0,
+        range_polygon=[[-2000, -1500], [-1200, -2200], [1500, -1800], [2200, 500], [800, 1800], [-1600, 1400]]),
     # A CPR flight to 18,000 ft AGL from a 1,000 ft site: drogue from apogee, main at 800 ft,
     # on a brisk westerly day (F214 winds veer and strengthen with height).
     "cpr-18000ft-drogue.xlsx": dict(
@@ -25,14 +28,14 @@ SAMPLES = {
               [1, 225, 0, 12], [0, 215, 0, 8]],
         apogee_ft=18000, main_ft=800, mass_kg=12.5, body_diameter_in=4.0, body_length_in=96.0, fin_area_sqin=40.0,
         drogue_diameter_in=24.0, drogue_cd=1.5, main_diameter_in=84.0, main_cd=2.2, launch_alt_ft=1000.0,
-        points=10000, seed=1),
+        points=10000, seed=1, range_radius_m=3000.0),
     # A motor-ejection flight to 3,000 ft: the main opens at apogee; light winds with a
     # variable (VRB) layer near 2,000 ft, as the F214 often shows under a ridge.
     "motor-ejection-3000ft.xlsx": dict(
         f214=[[10, 300, 0, 18], [5, 300, 0, 10], [2, "VRB", 1, 5], [1, 310, 0, 8], [0, 320, 0, 5]],
         apogee_ft=3000, main_ft=3000, mass_kg=2.4, body_diameter_in=2.6, body_length_in=48.0, fin_area_sqin=12.0,
         drogue_diameter_in=0.0, drogue_cd=1.5, main_diameter_in=36.0, main_cd=1.8, launch_alt_ft=250.0,
-        points=10000, seed=1),
+        points=10000, seed=1, range_radius_m=600.0),
 }
 
 

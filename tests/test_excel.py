@@ -111,11 +111,12 @@ def test_sheets_and_landing_points_are_written(tmp_path):
     added = [a["args"][1] for a in actions if a["func"] == "addSheet"]
     assert added == list(L.OUTPUT_SHEETS)
     r = simulate(paper_example(), points=800, seed=2)
-    pos = 1 + 1 + len(L.OUTPUT_SHEETS) - 1  # Input & Output, xlwings.conf, then the three new sheets
+    pos = 2 + list(L.OUTPUT_SHEETS).index(L.POINTS_SHEET)  # after Input & Output and xlwings.conf
     east = np.array([grid_value(actions, pos, 3 + i, 2) for i in range(800)])
     np.testing.assert_allclose(east, r.east_m, rtol=1e-12)
-    # without native charts on this engine, the five charts arrive as pictures
-    assert sum(a["func"] in ("addPicture", "updatePicture") for a in actions) == 5
+    # without native charts on this engine, the five charts arrive as pictures, and the
+    # Report sheet holds the one-page RSO report
+    assert sum(a["func"] in ("addPicture", "updatePicture") for a in actions) == 5 + 1
 
 
 def test_a_typo_is_shown_in_excel_not_as_a_traceback(tmp_path):

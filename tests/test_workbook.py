@@ -39,8 +39,9 @@ def test_every_input_has_a_defined_name_units_and_an_input_style(tmp_path):
     ws = wb[L.MAIN_SHEET]
     for spec in SPECS:
         assert spec.key in wb.defined_names, spec.key
-        if spec.key == "f214":
-            assert list(wb.defined_names["f214"].destinations)[0][1] == "$B$6:$E$25"
+        if spec.key in L.TABLE_AREAS:
+            rng = L.TABLE_AREAS[spec.key].data_range()
+            assert list(wb.defined_names[spec.key].destinations)[0][1] == L.qualified("x", rng).split("!")[1]
             continue
         r, c = L.rc(L.input_cell(spec.key))
         assert ws.cell(r, c - 1).value == spec.label
@@ -118,9 +119,11 @@ def test_output_sheets_hold_the_model_numbers(tmp_path, capsys):
     np.testing.assert_allclose(col(pts, 4, 2500), rng, atol=1e-3)
     assert pts.cell(2502, 1).value == 2500 and pts.cell(2503, 1).value is None
     # the chart sample holds at most CHART_MAX_POINTS, and says so
-    assert pts.cell(3 + L.CHART_MAX_POINTS - 1, 8).value is not None
-    assert pts.cell(3 + L.CHART_MAX_POINTS, 8).value is None
-    assert "2,000 of 2,500" in pts.cell(1, 21).value
+    assert pts.cell(3 + L.CHART_MAX_POINTS - 1, 9).value is not None
+    assert pts.cell(3 + L.CHART_MAX_POINTS, 9).value is None
+    assert "2,000 of 2,500" in pts.cell(1, 24).value
+    # the pad frame: east/north of the pad (no apogee offset in the paper's example)
+    np.testing.assert_allclose(col(pts, 6, 2500), r.east_m, atol=1e-3)
     d2 = wb[L.DESCENT_SHEET]
     mp = r.mean_pass
     np.testing.assert_allclose(col(d2, 12, mp.n), mp.cum_time_s, rtol=1e-9)
@@ -160,8 +163,8 @@ def test_native_charts_have_the_right_series(tmp_path, capsys):
     assert len(charts[L.MAIN_SHEET]) == 1 and len(charts[L.WIND_SHEET]) == 2 and len(charts[L.DESCENT_SHEET]) == 2
     sc = charts[L.MAIN_SHEET][0]
     refs = re.findall(r"<(?:c:)?f>([^<]*)</(?:c:)?f>", sc)
-    assert "'Landing Points'!$H$3:$H$2002" in refs and "'Landing Points'!$I$3:$I$2002" in refs
-    assert len(re.findall(r"<(?:c:)?ser>", sc)) == 7  # landings, 3 ellipses, 3 markers
+    assert "'Landing Points'!$I$3:$I$2002" in refs and "'Landing Points'!$J$3:$J$2002" in refs
+    assert len(re.findall(r"<(?:c:)?ser>", sc)) == 8  # landings, 3 ellipses, 4 markers (with the pad)
     assert re.search(r'<(c:)?min val="-5000', sc) and re.search(r'<(c:)?max val="5000', sc)
     wind = " ".join(charts[L.WIND_SHEET])
     assert "'Plot 1 - Wind Profile'!$J$3:$J$251" in wind  # speed (kt), 0 to 24,800 ft every 100 ft
