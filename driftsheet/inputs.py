@@ -87,7 +87,8 @@ class Inputs:
     main_diameter_in: float = _spec("main_diameter_in", "Main chute diameter", "in", REQUIRED, "pos")
     main_cd: float = _spec("main_cd", "Main chute Cd", "dimensionless", REQUIRED, "pos")
     # Prog Data
-    points: int = _spec("points", "Number of points", "passes", 200, "count")
+    points: int | str = _spec("points", "Number of points", "passes, or auto", 200, "count",
+                              "auto: until the standard errors are within tolerance")
     launch_alt_ft: float = _spec("launch_alt_ft", "Launch site altitude", "ft AMSL", REQUIRED, "finite")
     seed: int | None = _spec("seed", "Random seed", "blank = new", None, "seed")
     # Atmospheric Density Model
@@ -110,6 +111,10 @@ class Inputs:
     k_variability: float = _spec("k_variability", "Variability scale k_v", "×", 1.0, "nonneg")
     correlation_ft: float | str = _spec("correlation_ft", "Wind error correlation λ", "ft (0 = paper, profile)",
                                         0.0, "correlation")
+    auto_radius_tol_pct: float = _spec("auto_radius_tol_pct", "Auto points: SE of 99.7 % radius", "% of it", 1.0,
+                                       "pos")
+    auto_p_tol_pp: float = _spec("auto_p_tol_pp", "Auto points: SE of P(outside)", "percentage points", 0.2, "pos")
+    auto_max_points: int = _spec("auto_max_points", "Auto points: at most", "passes", 2_000_000, "count")
     plot_halfwidth_m: float | None = _spec("plot_halfwidth_m", "Scatter plot half-width", "m (blank = fit)",
                                            5000.0, "halfwidth")
     # Launch site and range (for the RSO)
@@ -237,7 +242,7 @@ def _expected(s: Spec) -> str:
         "pos": f"a number greater than 0{_unit(s)}",
         "nonneg": f"a number, 0 or more{_unit(s)}",
         "finite": f"a number{_unit(s)}",
-        "count": f"a whole number of passes from 1 to {MAX_POINTS:,}",
+        "count": f"a whole number of passes from 1 to {MAX_POINTS:,}" + (", or auto" if s.key == "points" else ""),
         "seed": "a whole number 0 or more, or blank for a new seed",
         "f214": "at least one row of altitude (kft), heading (0-360 or VRB), variable (0/1), speed (kt)",
         "correlation": "0 (the paper), a length in ft greater than 0, or 'profile'",
@@ -296,6 +301,8 @@ def _convert(s: Spec, v: Any) -> Any:
             raise InputError(s.key, f"is {n}", exp)
         return n
     if s.rule == "count":
+        if s.key == "points" and isinstance(v, str) and v.strip().lower() == "auto":
+            return "auto"
         n = _whole(s.key, v, exp)
         if n < 1:
             raise InputError(s.key, f"is {n}", exp)

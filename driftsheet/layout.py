@@ -89,7 +89,7 @@ class TableArea:
 F214_AREA = TableArea("F214 Input", "B3", "f214", F214_ROWS,
                       ("Alt (k ft)", "Heading", "Variable", "Speed"),
                       ("kft AMSL", "° true FROM or VRB", "1 = VRB", "kt"))
-RANGE_AREA = TableArea("Range boundary polygon (or a radius above)", "B77", "range_polygon", 30,
+RANGE_AREA = TableArea("Range boundary polygon (or a radius above)", "B80", "range_polygon", 30,
                        ("East", "North", "Latitude", "Longitude"),
                        ("m from pad", "m from pad", "° N", "° E"))
 TABLE_AREAS = {a.key: a for a in (F214_AREA, RANGE_AREA)}
@@ -102,8 +102,9 @@ INPUT_AREAS = (
                                                    "gas_constant", "gravity")),
     InputArea("Model tuning", "B54", ("slice_ft", "sigma_speed_low_ms", "sigma_speed_high_ms",
                                       "sigma_boundary_ft", "sigma_dir_deg", "var_speed_factor", "var_dir_deg",
-                                      "k_random", "k_variability", "correlation_ft", "plot_halfwidth_m")),
-    InputArea("Launch site and range", "B67", ("apogee_offset_m", "apogee_offset_bearing_deg", "launch_lat_deg",
+                                      "k_random", "k_variability", "correlation_ft", "auto_radius_tol_pct",
+                                      "auto_p_tol_pp", "auto_max_points", "plot_halfwidth_m")),
+    InputArea("Launch site and range", "B70", ("apogee_offset_m", "apogee_offset_bearing_deg", "launch_lat_deg",
                                                "launch_lon_deg", "range_radius_m", "outside_threshold_pct",
                                                "energy_threshold_j")),
 )
@@ -175,6 +176,15 @@ ELLIPSE_COLUMNS = (("probability", "Holds", "0.0%"), ("semi_major_m", "Semi-majo
                    ("inside_fraction", "Share inside", "0.0%"))
 RUN_LINES = (
     ResultLine("result_points", "Points (randomised passes)", "", ("scatter", "points"), "#,##0"),
+    ResultLine("result_points_mode", "Number of points", "", ("convergence", "mode"), "@"),
+    ResultLine("result_se_mean_east_m", "Standard error: scatter mean east", "m",
+               ("convergence", "standard_errors", "mean_east_m"), "0.00"),
+    ResultLine("result_se_range_sd_m", "Standard error: σ of range", "m",
+               ("convergence", "standard_errors", "range_sd_m"), "0.00"),
+    ResultLine("result_se_radius_997_m", "Standard error: 99.7 % radius", "m",
+               ("convergence", "standard_errors", "radius_997_m"), "0.00"),
+    ResultLine("result_se_p_outside", "Standard error: P(outside)", "",
+               ("convergence", "standard_errors", "p_outside"), "0.000%"),
     ResultLine("result_seed", "Seed used", "", ("scatter", "seed"), "0"),
     ResultLine("result_model", "Wind-error model", "", ("model",), "@"),
     ResultLine("result_run_at", "Run at", "UTC", ("run", "at"), "@"),

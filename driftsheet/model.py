@@ -1,6 +1,7 @@
 """``simulate``: the paper's mean pass, then the randomised passes, then their statistics."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -10,7 +11,8 @@ from .atmosphere import density_mismatch, ideal_gas_density
 from .descent import DescentProfile, mean_pass
 from .errors import InputError
 from .inputs import MAX_POINTS, Inputs
-from .montecarlo import landing_points, model_name, new_seed, slice_sigmas
+from .convergence import points_needed, standard_errors
+from .montecarlo import BLOCK, landing_points, model_name, new_seed, slice_sigmas
 from .rso import RsoResult, rso_result
 from .stats import ScatterStats, range_bearing, summarize
 from .wind import WindProfile
@@ -34,6 +36,7 @@ class Result:
     model: str
     rso: RsoResult
     warnings: list[str] = field(default_factory=list)
+    convergence: dict = field(default_factory=dict)
 
     @property
     def points(self) -> int:
@@ -74,6 +77,7 @@ class Result:
             "inputs": self.inputs.to_dict(),
         }
         out.update(self.rso.to_dict(self.inputs))
+        out["convergence"] = self.convergence
         if include_points:
             out["landing_points"] = dict(east_m=self.east_m.tolist(), north_m=self.north_m.tolist())
         return out
@@ -97,10 +101,14 @@ def check_warnings(inp: Inputs, wind: WindProfile) -> list[str]:
     return out
 
 
-def simulate(inputs: Inputs | dict, points: int | None = None, seed: int | None = None, *,
+AUTO_START = 20 * BLOCK  # first batch of points = auto
+
+
+def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int | None = None, *,
              progress: Callable[[int, int], None] | None = None, workers: int | None = None,
              allow_many_points: bool = False, **overrides: Any) -> Result:
-    """Run the model: the mean pass and ``points`` randomised passes.
+    """Run the model: the mean pass and ``points`` randomised passes (or ``"auto"``: batches
+    until the standard errors meet the tolerances, up to ``auto_max_points``).
 
     ``points``, ``seed`` and any other input key given as a keyword override the inputs.
     With no seed anywhere a new one is drawn and recorded in the result, so every run can
@@ -114,20 +122,57 @@ def simulate(inputs: Inputs | dict, points: int | None = None, seed: int | None 
         changes["seed"] = seed
     if changes:
         inp = inp.replace(**changes)
-    if inp.points > MAX_POINTS and not allow_many_points:
-        raise InputError("points", f"is {inp.points:,}", f"at most {MAX_POINTS:,} (pass allow_many_points, "
+    cap = inp.auto_max_points if inp.points == "auto" else inp.points
+    if cap > MAX_POINTS and not allow_many_points:
+        key = "auto_max_points" if inp.points == "auto" else "points"
+        raise InputError(key, f"is {cap:,}", f"at most {MAX_POINTS:,} (pass allow_many_points, "
                          "or --allow-many-points, to run more)")
+    from .geo import to_east_north
     wind = WindProfile.from_rows(inp.f214)
     warnings = check_warnings(inp, wind)
     prof = mean_pass(inp, wind)
+    noise = slice_sigmas(inp, prof)
     run_seed = inp.seed if inp.seed is not None else new_seed()
-    east, north = landing_points(prof, slice_sigmas(inp, prof), inp.points, run_seed, inp.correlation_ft,
-                                 workers=workers, progress=progress)
-    if inp.points < FEW_POINTS:
-        warnings.append(f"Only {inp.points:,} points: the 99.7 % figures rest on a few landings; "
-                        f"use {FEW_POINTS * 10:,} or more for a go/no-go decision")
-    from .geo import to_east_north
-    rso = rso_result(inp, east, north, prof.landing_east_m, prof.landing_north_m, prof.landing_energy_j,
-                     to_east_north)
+
+    def passes(n: int, first_block: int = 0):
+        return landing_points(prof, noise, n, run_seed, inp.correlation_ft, workers=workers, progress=progress,
+                              first_block=first_block)
+
+    def analyse(e, n):
+        rso = rso_result(inp, e, n, prof.landing_east_m, prof.landing_north_m, prof.landing_energy_j,
+                         to_east_north)
+        ses = standard_errors(e, n, np.hypot(e, n), np.hypot(rso.pad_east_m, rso.pad_north_m),
+                              rso.outside.outside if rso.outside else None)
+        return rso, ses
+
+    if inp.points == "auto":
+        east, north = passes(min(AUTO_START, cap))
+        while True:
+            rso, ses = analyse(east, north)
+            tol_r = inp.auto_radius_tol_pct / 100.0 * rso.radii[0.997]
+            tol_p = inp.auto_p_tol_pp / 100.0
+            need = points_needed(east.size, ses["radius_997_m"], tol_r)
+            if ses["p_outside"] is not None:
+                need = max(need, points_needed(east.size, ses["p_outside"], tol_p))
+            converged = need <= east.size
+            if converged or east.size >= cap:
+                break
+            target = min(cap, max(east.size + BLOCK, int(math.ceil(need * 1.1 / BLOCK)) * BLOCK))
+            more_e, more_n = passes(target - east.size, first_block=east.size // BLOCK)
+            east, north = np.concatenate([east, more_e]), np.concatenate([north, more_n])
+        if not converged:
+            warnings.append(f"points = auto stopped at the cap of {cap:,} points before the standard errors met "
+                            f"their tolerances; raise auto_max_points or loosen the tolerances")
+        mode = "auto: standard errors within tolerance" if converged else "auto: stopped at auto_max_points"
+        convergence = dict(auto=True, mode=mode, converged=converged, points=int(east.size),
+                           radius_tol_m=tol_r, p_tol=tol_p if ses["p_outside"] is not None else None)
+    else:
+        east, north = passes(inp.points)
+        rso, ses = analyse(east, north)
+        convergence = dict(auto=False, mode="fixed", converged=None, points=int(east.size))
+    convergence["standard_errors"] = ses
+    if east.size < FEW_POINTS:
+        warnings.append(f"Only {east.size:,} points: the 99.7 % figures rest on a few landings; "
+                        f"use {FEW_POINTS * 10:,} or more (or points = auto) for a go/no-go decision")
     return Result(inp, wind, prof, east, north, summarize(east, north), run_seed,
-                  model_name(inp.correlation_ft), rso, warnings)
+                  model_name(inp.correlation_ft), rso, warnings, convergence)

@@ -163,11 +163,13 @@ class _Kernel:
 
 def landing_points(prof: DescentProfile, noise: SliceNoise, points: int, seed: int,
                    correlation_ft: float | str = 0.0, workers: int | None = None,
-                   progress: Callable[[int, int], None] | None = None) -> tuple[np.ndarray, np.ndarray]:
+                   progress: Callable[[int, int], None] | None = None,
+                   first_block: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """East and north (m) of ``points`` randomised landings, relative to the sub-apogee point.
 
     ``progress(done, total)`` is called as blocks finish. ``workers`` threads share the
-    blocks (numpy releases the GIL); the result does not depend on it.
+    blocks (numpy releases the GIL); the result does not depend on it. ``first_block``
+    continues an earlier call's stream (its points were ``first_block * BLOCK``).
     """
     kernel = _Kernel(prof, noise, correlation_phi(prof.mid_amsl_ft, correlation_ft))
     east = np.empty(points)
@@ -177,7 +179,7 @@ def landing_points(prof: DescentProfile, noise: SliceNoise, points: int, seed: i
     def one(k: int) -> int:
         lo = starts[k]
         hi = min(lo + BLOCK, points)
-        kernel.run(block_generator(seed, k), hi - lo, east[lo:hi], north[lo:hi])
+        kernel.run(block_generator(seed, first_block + k), hi - lo, east[lo:hi], north[lo:hi])
         return hi - lo
 
     workers = workers or min(2, os.cpu_count() or 1)

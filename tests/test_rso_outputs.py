@@ -123,5 +123,5 @@ def test_map_without_a_launch_site_is_a_clear_error(tmp_path, capsys):
     path = rso_book(tmp_path, launch_lat_deg=None, launch_lon_deg=None, range_polygon=None, range_radius_m=2000)
     before = path.read_bytes()
     rc, out, err = cli(path, "--kml", tmp_path / "x.kml", "-q", capsys=capsys)
-    assert rc == 1 and "latitude and longitude" in err and "cell C70" in err
+    assert rc == 1 and "latitude and longitude" in err and f"cell {L.input_cell('launch_lat_deg')}" in err
     assert path.read_bytes() == before and not (tmp_path / "x.kml").exists()
