@@ -58,11 +58,17 @@ def _new(argv: list[str]) -> int:
     p = argparse.ArgumentParser(prog="driftsheet new", description="Write a fresh driftsheet template workbook.")
     p.add_argument("path", type=Path, help="where to write it (.xlsx, or .xlsm with the Press to Run button)")
     p.add_argument("--force", action="store_true", help="replace an existing file")
+    p.add_argument("--flights", action="store_true", help="write the layout for recorded flights (calibration)")
     a = p.parse_args(argv)
     from .files import save_atomic
     from .template import template_bytes
     suffix = a.path.suffix.lower()
-    if suffix == ".xlsm":
+    if a.flights:
+        if suffix != ".xlsx":
+            raise DriftsheetError(f"{a.path}: a flights workbook must end .xlsx")
+        from .flights import flights_template_bytes
+        data = flights_template_bytes()
+    elif suffix == ".xlsm":
         from .vba import xlsm_template_bytes
         data = xlsm_template_bytes()
     elif suffix == ".xlsx":
@@ -72,7 +78,52 @@ def _new(argv: list[str]) -> int:
     if a.path.exists() and not a.path.is_dir() and not a.force:
         raise DriftsheetError(f"{a.path}: already exists; it was left as it is (use --force to replace it)")
     save_atomic(lambda f: f.write(data), a.path)
-    print(f"Wrote the driftsheet template {a.path}: fill in the yellow cells, then run `driftsheet {a.path}`")
+    if a.flights:
+        print(f"Wrote the flights layout {a.path}: one row per flight on 'Flights', their F214 rows on "
+              f"'Flight F214', then run `driftsheet calibrate {a.path}`")
+    else:
+        print(f"Wrote the driftsheet template {a.path}: fill in the yellow cells, then run `driftsheet {a.path}`")
+    return 0
+
+
+def _calibrate(argv: list[str]) -> int:
+    p = argparse.ArgumentParser(prog="driftsheet calibrate",
+                                description="Fit k_random, k_variability (and lambda) to recorded flights.")
+    p.add_argument("flights", type=Path, help="flights workbook (.xlsx, from `driftsheet new --flights`) or JSON")
+    p.add_argument("-o", "--output", type=Path, help="write the Calibration sheet into a copy here")
+    p.add_argument("--fit-correlation", action="store_true", help="fit the wind-error correlation lambda too")
+    p.add_argument("--correlation-ft", default="0", help="lambda to hold fixed when not fitted (default 0)")
+    p.add_argument("--points", type=int, default=2000, help="simulated passes per flight and evaluation")
+    p.add_argument("--json", action="store_true", help="print the fit as JSON")
+    try:
+        a = p.parse_args(argv)
+    except SystemExit as e:
+        return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
+    from .calibrate import fit
+    from .flights import read_flights, summary, write_calibration
+    flights = read_flights(a.flights)
+    lam = "profile" if a.correlation_ft.strip().lower() == "profile" else float(a.correlation_ft)
+    res = fit(flights, fit_correlation=a.fit_correlation, correlation_ft=lam, points=a.points)
+    target = a.output or (a.flights if a.flights.suffix.lower() == ".xlsx" else None)
+    if target:
+        from .book import load_workbook
+        from .files import read_workbook_bytes, save_atomic
+        src = a.flights if a.flights.suffix.lower() == ".xlsx" else None
+        if src is None:
+            from .flights import flights_template
+            wb = flights_template()
+        else:
+            wb = load_workbook(src, data=read_workbook_bytes(src))
+        write_calibration(wb, res)
+        save_atomic(wb.save, target)
+    if a.json:
+        d = res.to_dict()
+        d["output"] = str(target) if target else None
+        print(json.dumps(_jsonable(d), indent=1))
+    else:
+        print(summary(res))
+        if target:
+            print(f"Written to the '{'Calibration'}' sheet of {target}")
     return 0
 
 
@@ -81,8 +132,9 @@ def _parser() -> argparse.ArgumentParser:
         prog="driftsheet",
         description="Predict where a high-power rocket lands after apogee (Monte-Carlo descent through 100 ft "
                     "slices, driven by the Met Office F214). Results are written back into the workbook.",
-        epilog="Other commands: `driftsheet new PATH` writes a template. Exit codes: 0 ok, 1 input or file "
-               "error, 2 usage.")
+        epilog="Other commands: `driftsheet new PATH` writes a template (`--flights` for recorded flights); "
+               "`driftsheet calibrate FLIGHTS.xlsx` fits the model's scale factors to them. Exit codes: 0 ok, "
+               "1 input or file error, 2 usage.")
     p.add_argument("book", type=Path, help="the workbook (.xlsx/.xlsm) or a JSON file of inputs")
     p.add_argument("-o", "--output", type=Path, help="write the results here and leave BOOK untouched")
     p.add_argument("--points", type=int, help="number of randomised passes (overrides the workbook)")
@@ -132,6 +184,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if argv and argv[0] == "new":
             return _new(argv[1:])
+        if argv and argv[0] == "calibrate":
+            return _calibrate(argv[1:])
         try:
             a = _parser().parse_args(argv)
         except SystemExit as e:

@@ -259,3 +259,20 @@ class ResultsLayout:
 
 RESULTS = ResultsLayout()
 CHART_SIZE_CM = (16.0, 16.0)  # the scatter chart, square so both axes share a scale
+
+
+# ---------------------------------------------------------------------- flights workbook (calibration)
+FLIGHTS_SHEET = "Flights"
+FLIGHT_F214_SHEET = "Flight F214"
+CALIBRATION_SHEET = "Calibration"
+#: Columns of the Flights sheet: input keys (labels and units from the input declaration)
+#: and the observed landing. Row 1 holds labels, row 2 the keys, flights from row 3.
+FLIGHT_INPUT_KEYS = ("apogee_ft", "main_ft", "mass_kg", "body_diameter_in", "body_length_in", "fin_area_sqin",
+                     "drogue_diameter_in", "drogue_cd", "main_diameter_in", "main_cd", "launch_alt_ft",
+                     "apogee_offset_m", "apogee_offset_bearing_deg", "launch_lat_deg", "launch_lon_deg")
+FLIGHT_OBSERVED = (("landed_east_m", "Landed east of the pad", "m"), ("landed_north_m", "Landed north of the pad", "m"),
+                   ("landed_lat_deg", "or landed latitude", "°"), ("landed_lon_deg", "and longitude", "° E"))
+FLIGHT_F214_COLUMNS = (("flight", "Flight", ""), ("alt_kft", "Alt", "k ft AMSL"),
+                       ("heading", "Heading FROM", "° true or VRB"), ("variable", "Variable", "1 = VRB"),
+                       ("speed_kt", "Speed", "kt"))
+FLIGHT_FIRST_ROW = 3

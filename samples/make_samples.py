@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from driftsheet import layout as L
 from driftsheet.book import fill_inputs
 from driftsheet.files import save_atomic
 from driftsheet.inputs import Inputs, paper_example
@@ -39,6 +40,41 @@ SAMPLES = {
 }
 
 
+def synthetic_flights_workbook(path: Path, n: int = 24, k_r: float = 1.5, k_v: float = 0.8, seed: int = 7) -> None:
+    """SYNTHETIC recorded flights (no real flight data is bundled): each landing is one pass of
+    the model with k_random = 1.5 and k_variability = 0.8, so calibration should find them."""
+    import numpy as np
+
+    from driftsheet.descent import mean_pass
+    from driftsheet.flights import flights_template
+    from driftsheet.montecarlo import landing_points, slice_sigmas
+    rng = np.random.default_rng(seed)
+    wb = flights_template()
+    ws, fs = wb[L.FLIGHTS_SHEET], wb[L.FLIGHT_F214_SHEET]
+    keys = [c.value for c in ws[2]]
+    frow = L.FLIGHT_FIRST_ROW
+    for i in range(n):
+        rows = [[alt, round(float(rng.uniform(0, 360))), 0, round(float(rng.uniform(3, 25)))] for alt in (0, 1, 2, 5, 10, 18)]
+        if rng.random() < 0.6:
+            rows[int(rng.integers(1, 4))][2] = 1
+        d = paper_example()
+        d.update(f214=rows, apogee_ft=float(round(rng.uniform(3000, 15000), -2)), main_ft=800.0,
+                 launch_alt_ft=float(round(rng.uniform(0, 1200), -1)), k_random=k_r, k_variability=k_v)
+        inp = Inputs.from_dict(d)
+        prof = mean_pass(inp)
+        e, nn = landing_points(prof, slice_sigmas(inp, prof), 1, int(rng.integers(1 << 30)))
+        rec = dict(flight=f"S{i + 1:02d}", landed_east_m=round(float(e[0]), 1), landed_north_m=round(float(nn[0]), 1),
+                   **{k: d[k] for k in L.FLIGHT_INPUT_KEYS})
+        for j, k in enumerate(keys, start=1):
+            ws.cell(L.FLIGHT_FIRST_ROW + i, j, rec.get(k))
+        for r in rows:
+            for j, v in enumerate([rec["flight"], *r], start=1):
+                fs.cell(frow, j, v)
+            frow += 1
+    data = normalized_bytes(wb)
+    save_atomic(lambda f: f.write(data), path)
+
+
 def main() -> None:
     for name, changes in SAMPLES.items():
         d = paper_example()
@@ -48,6 +84,8 @@ def main() -> None:
         data = normalized_bytes(wb)
         save_atomic(lambda f: f.write(data), HERE / name)
         print("wrote", HERE / name)
+    synthetic_flights_workbook(HERE / "flights-synthetic.xlsx")
+    print("wrote", HERE / "flights-synthetic.xlsx")
 
 
 if __name__ == "__main__":
