@@ -74,6 +74,18 @@ def main():
         print(f"{n:>9,} {t_rng:>8.3f} {t_m1:>10.3f} {t_m:>8.3f} {n / t_m:>11,.0f} {t_m1 / t_rng:>11.2f} "
               f"{t_m / t_rng:>9.2f} {t_nv / t_rng:>9.2f} {peak:>8.1f}")
         n *= 10
+    # the correlated wind-error models (issue 6) cost more: the AR(1) recursion runs down the
+    # slices, but memory stays O(points)
+    n = min(a.max, 100_000)
+    t_rng = best(lambda: standard_normal_baseline(n, prof.n, seed=1), a.repeat)
+    print(f"\nwind-error models at {n:,} points, one thread, as a ratio to rng ({t_rng:.3f} s):")
+    for lam in (0.0, 3000.0, "profile"):
+        t = best(lambda: driftsheet.simulate(inp, points=n, seed=1, workers=1, correlation_ft=lam), a.repeat)
+        tracemalloc.start()
+        driftsheet.simulate(inp, points=n, seed=1, correlation_ft=lam)
+        peak = tracemalloc.get_traced_memory()[1] / 1e6
+        tracemalloc.stop()
+        print(f"  correlation_ft = {lam!s:<8} {t:7.3f} s  {t / t_rng:5.2f} x rng  peak {peak:6.1f} MB")
 
 
 if __name__ == "__main__":

@@ -44,6 +44,14 @@ def load_workbook(path: Path, keep_vba: bool = False, data: bytes | None = None)
     except DriftsheetError:
         raise
     except Exception as e:  # anything openpyxl cannot parse
+        chain, x = [], e
+        while x is not None and len(chain) < 10:
+            chain.append(x)
+            x = x.__cause__ or x.__context__
+        if any(type(x).__module__.startswith("defusedxml") for x in chain):
+            raise FileProblem(f"{path}: contains XML that declares entities or a DTD ({type(e).__name__}), the "
+                              f"way an 'XML bomb' does; Excel never writes that, so driftsheet refuses to read "
+                              f"it") from None
         raise FileProblem(f"{path}: could not be read as a workbook ({type(e).__name__}: {e}). Open it in Excel "
                           f"or LibreOffice and save it again as .xlsx") from None
 
@@ -96,8 +104,8 @@ def run_book(path: Path | str, out: Path | str | None = None, *, points: int | N
     """Run the model on workbook ``path`` and write the results into it (or into ``out``).
     ``need_site`` (for a map) makes a missing launch site an error before anything runs."""
     path = Path(path)
+    data = read_workbook_bytes(path)  # what is wrong with the file itself comes first
     target, keep_vba = _output_target(path, Path(out) if out else None)
-    data = read_workbook_bytes(path)
     if write:
         check_writable(target)  # say so now, not after the passes
     wb = load_workbook(path, keep_vba, data)

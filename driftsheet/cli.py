@@ -192,7 +192,7 @@ def main(argv: list[str] | None = None) -> int:
             return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
         return _run(a)
     except DriftsheetError as e:
-        print(f"driftsheet: error: {e}", file=sys.stderr)
+        print(f"driftsheet: error: {_one_line(e)}", file=sys.stderr)
         return ERROR_EXIT
     except KeyboardInterrupt:
         print("driftsheet: interrupted; the workbook is unchanged", file=sys.stderr)
@@ -201,9 +201,13 @@ def main(argv: list[str] | None = None) -> int:
         print("driftsheet: error: out of memory; try fewer points", file=sys.stderr)
         return ERROR_EXIT
     except Exception as e:  # never a traceback for a user; the file is untouched (atomic save)
-        print(f"driftsheet: error: unexpected {type(e).__name__}: {e}. The workbook is unchanged. Please report "
-              f"this with the workbook attached.", file=sys.stderr)
+        print(f"driftsheet: error: unexpected {type(e).__name__}: {_one_line(e)}. The workbook is unchanged. "
+              f"Please report this with the workbook attached.", file=sys.stderr)
         return ERROR_EXIT
+
+
+def _one_line(e: BaseException) -> str:
+    return " ".join(str(e).split())
 
 
 def _run(a) -> int:

@@ -29,8 +29,10 @@ def se_sd(x: np.ndarray) -> float:
         return math.inf
     d = x - x.mean()
     m2 = float(np.mean(d * d))
+    if not m2 > 1e-100:  # no spread to speak of (and m2² would underflow)
+        return 0.0
     m4 = float(np.mean(d ** 4))
-    kurt = m4 / (m2 * m2) if m2 > 0 else 3.0
+    kurt = m4 / (m2 * m2)
     return math.sqrt(m2) * math.sqrt(max(kurt - 1.0, 0.0) / (4 * n))
 
 
@@ -58,14 +60,18 @@ def se_proportion(k: int, n: int) -> float:
 
 
 def standard_errors(east, north, range_m, pad_distance, outside: int | None) -> dict[str, float | None]:
-    """The Monte-Carlo standard error of each headline statistic."""
-    return dict(mean_east_m=se_mean(east), mean_north_m=se_mean(north), range_sd_m=se_sd(range_m),
-                radius_997_m=se_quantile(pad_distance),
-                p_outside=None if outside is None else se_proportion(outside, east.size))
+    """The Monte-Carlo standard error of each headline statistic; None where too few points
+    make it impossible to estimate (or where there is no boundary)."""
+    ses = dict(mean_east_m=se_mean(east), mean_north_m=se_mean(north), range_sd_m=se_sd(range_m),
+               radius_997_m=se_quantile(pad_distance),
+               p_outside=None if outside is None else se_proportion(outside, east.size))
+    return {k: (v if v is not None and math.isfinite(v) else None) for k, v in ses.items()}
 
 
-def points_needed(n: int, se: float, tol: float) -> float:
+def points_needed(n: int, se: float | None, tol: float) -> float:
     """Points for ``se`` (measured at n points) to fall to ``tol``: se ∝ 1/sqrt(n)."""
+    if se is None:
+        return math.inf
     if se <= tol:
         return n
     if not math.isfinite(se) or tol <= 0:

@@ -21,7 +21,7 @@ from typing import Callable
 from .errors import FileProblem
 
 MAX_UNCOMPRESSED = 512 * 1024 * 1024   # bytes, the whole workbook unpacked
-MAX_RATIO = 200                        # uncompressed / compressed, per member above 1 MB
+MAX_PARSED = 160 * 1024 * 1024         # bytes of parts openpyxl will parse (driftsheet's own sheets aside)
 MAX_MEMBERS = 10_000
 OLE_MAGIC = b"\xd0\xcf\x11\xe0\xa1\xb1\x1a\xe1"
 ZIP_MAGIC = b"PK\x03\x04"
@@ -50,11 +50,14 @@ def check_readable(path: Path) -> None:
     with open(path, "rb") as f:
         head = f.read(8)
     if head.startswith(OLE_MAGIC):
-        if path.suffix.lower() == ".xls":
-            raise FileProblem(f"{path}: is an old Excel 97-2003 .xls file. Open it in Excel or LibreOffice and "
-                              f"save it as .xlsx (or .xlsm)")
-        raise FileProblem(f"{path}: is password-protected (encrypted) or an old .xls saved under another name. "
-                          f"Remove the password (File > Info > Protect Workbook) and save as .xlsx")
+        with open(path, "rb") as f:
+            body = f.read(8 * 1024 * 1024)
+        if "EncryptionInfo".encode("utf-16-le") in body or "EncryptedPackage".encode("utf-16-le") in body:
+            raise FileProblem(f"{path}: is password-protected (an encrypted workbook). driftsheet cannot read it: "
+                              f"open it in Excel, remove the password (File > Info > Protect Workbook > Encrypt "
+                              f"with Password, clear it) and save it as .xlsx")
+        raise FileProblem(f"{path}: is an old Excel 97-2003 (.xls) workbook, whatever its name says. Open it in "
+                          f"Excel or LibreOffice and save it as .xlsx (or .xlsm)")
     if not head.startswith(ZIP_MAGIC):
         kind = "a CSV or text file" if _looks_text(path) else "not an Excel workbook"
         raise FileProblem(f"{path}: is {kind}, not an .xlsx/.xlsm workbook. Start from `driftsheet new book.xlsx`")
@@ -66,6 +69,28 @@ def check_readable(path: Path) -> None:
     if lock is not None:
         raise FileProblem(f"{path}: is open in another program (lock file {lock.name}). Close it there first, "
                           f"or delete the lock file if that program is no longer running")
+    if os_locked(path):
+        raise FileProblem(f"{path}: is locked by another program. Close it there first")
+
+
+def os_locked(path: Path) -> bool:
+    """True when another process holds a POSIX lock on ``path`` (always False elsewhere)."""
+    try:
+        import fcntl
+    except ImportError:  # Windows: the lock-file check and the save itself catch it
+        return False
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return False
+    try:
+        fcntl.lockf(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        fcntl.lockf(fd, fcntl.LOCK_UN)
+        return False
+    except OSError:
+        return True
+    finally:
+        os.close(fd)
 
 
 def _looks_text(path: Path) -> bool:
@@ -99,11 +124,15 @@ def read_workbook_bytes(path: Path) -> bytes:
         if "[Content_Types].xml" not in names or "xl/workbook.xml" not in names:
             raise FileProblem(f"{path}: is a zip file but not an Excel workbook (no xl/workbook.xml). "
                               f"An .ods or other file must be saved as .xlsx first")
+        owned = _owned_parts(zf, path)
+        parsed = sum(i.file_size for i in infos if i.filename not in owned and not i.filename.endswith(".bin")
+                     and not i.filename.startswith("xl/media/"))
+        if parsed > MAX_PARSED:
+            raise FileProblem(f"{path}: its sheets and parts would unpack to {parsed / 1e6:,.0f} MB of XML (limit "
+                              f"{MAX_PARSED / 1e6:,.0f} MB); refusing to open what looks like a zip bomb or a "
+                              f"workbook far too large for driftsheet")
         total = 0
         for info in infos:
-            if info.file_size > 1 << 20 and info.compress_size and info.file_size / info.compress_size > MAX_RATIO:
-                raise FileProblem(f"{path}: part {info.filename} is compressed {info.file_size // max(info.compress_size, 1):,}"
-                                  f" to 1; refusing to open what looks like a zip bomb")
             try:
                 with zf.open(info) as member:
                     size = 0
@@ -124,6 +153,18 @@ def read_workbook_bytes(path: Path) -> bytes:
     return data
 
 
+def _owned_parts(zf: zipfile.ZipFile, path: Path) -> set[str]:
+    """Zip parts of driftsheet's own output sheets (replaced on a run, so never parsed)."""
+    from . import layout as L
+    from .ooxml import sheet_parts
+    try:
+        parts = sheet_parts(zf)
+    except Exception as e:  # defusedxml refuses entity tricks in workbook.xml itself
+        raise FileProblem(f"{path}: its workbook.xml cannot be read safely ({type(e).__name__}); refusing to open "
+                          f"it") from None
+    return {parts[n] for n in L.OUTPUT_SHEETS if n in parts}
+
+
 def check_writable(target: Path) -> None:
     """Raise :class:`FileProblem` unless ``target`` (existing or not) can be replaced."""
     folder = target.parent if str(target.parent) else Path(".")
@@ -131,10 +172,10 @@ def check_writable(target: Path) -> None:
         raise FileProblem(f"{target}: the folder {folder} does not exist")
     if target.exists() and target.is_dir():
         raise FileProblem(f"{target}: is a folder; give a file name ending .xlsx or .xlsm")
-    if target.exists() and not os.access(target, os.W_OK):
+    if target.exists() and not _writable(target):
         raise FileProblem(f"{target}: is read-only, so the results cannot be written into it. Make it writable, "
                           f"or write a copy with -o results.xlsx")
-    if not os.access(folder, os.W_OK | os.X_OK):
+    if not (_writable(folder) and os.access(folder, os.X_OK)):
         raise FileProblem(f"{target}: the folder {folder} is read-only, so no results can be saved there. "
                           f"Write a copy elsewhere with -o /some/writable/folder/results.xlsx")
     if target.exists():
@@ -142,6 +183,12 @@ def check_writable(target: Path) -> None:
         if lock is not None:
             raise FileProblem(f"{target}: is open in another program (lock file {lock.name}). Close it first, or "
                               f"write a copy with -o results.xlsx")
+
+
+def _writable(p: Path) -> bool:
+    """Writable, and not marked read-only: a file or folder with no write bits counts as
+    read-only even for root, who could write it anyway."""
+    return os.access(p, os.W_OK) and bool(p.stat().st_mode & 0o222)
 
 
 def save_atomic(write: Callable[[io.BufferedWriter], None], target: Path) -> None:

@@ -27,6 +27,8 @@ PAPER_F214 = (
 
 #: Above this many points a run needs an explicit ``allow_many_points``.
 MAX_POINTS = 10_000_000
+#: At most this many slices in a descent.
+MAX_SLICES = 100_000
 
 
 @dataclass(frozen=True)
@@ -196,6 +198,11 @@ class Inputs:
         return self.launch_lat_deg is not None and self.launch_lon_deg is not None
 
     def _cross_check(self) -> None:
+        slices = math.ceil(self.apogee_ft / self.slice_ft)
+        if slices > MAX_SLICES:
+            raise InputError("slice_ft", f"is {_fmt(self.slice_ft)} ft, which cuts the {_fmt(self.apogee_ft)} ft descent "
+                             f"into {slices:,} slices", f"at most {MAX_SLICES:,} slices: a thickness of at least "
+                             f"{self.apogee_ft / MAX_SLICES:g} ft (100 ft is the paper's)")
         if (self.launch_lat_deg is None) != (self.launch_lon_deg is None):
             key = "launch_lon_deg" if self.launch_lon_deg is None else "launch_lat_deg"
             raise InputError(key, "is blank while the other coordinate is given",

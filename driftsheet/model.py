@@ -12,11 +12,12 @@ from .descent import DescentProfile, mean_pass
 from .errors import InputError
 from .inputs import MAX_POINTS, Inputs
 from .convergence import points_needed, standard_errors
-from .montecarlo import BLOCK, landing_points, model_name, new_seed, slice_sigmas
+from .montecarlo import BLOCK, block_size, landing_points, model_name, new_seed, slice_sigmas
 from .rso import RsoResult, rso_result
 from .stats import ScatterStats, range_bearing, summarize
 from .wind import WindProfile
 
+TROPOPAUSE_FT = 36_000
 #: Fewer passes than this and the 99.7 % figures rest on a handful of points: say so.
 FEW_POINTS = 1000
 
@@ -95,6 +96,9 @@ def check_warnings(inp: Inputs, wind: WindProfile) -> list[str]:
         out.append(f"Sea level density {inp.density0:g} kg/m³ differs by {mismatch:.1%} from P0/(R T0) = "
                    f"{ideal_gas_density(inp.pressure_mb, inp.temp0_k, inp.gas_constant):.4f} kg/m³: check the "
                    f"Atmospheric Density Model")
+    if inp.top_amsl_ft > TROPOPAUSE_FT:
+        out.append(f"Apogee is {inp.top_amsl_ft:,.0f} ft AMSL, above the tropopause (about {TROPOPAUSE_FT:,} ft): the "
+                   f"paper's density law (a constant lapse rate) and the F214 do not describe the air up there")
     if inp.main_ft > inp.apogee_ft:
         out.append(f"Main chute altitude {inp.main_ft:,.0f} ft is above apogee {inp.apogee_ft:,.0f} ft: treated "
                    f"as motor ejection (the whole descent under the main chute)")
@@ -102,6 +106,7 @@ def check_warnings(inp: Inputs, wind: WindProfile) -> list[str]:
 
 
 AUTO_START = 20 * BLOCK  # first batch of points = auto
+MAX_WORK = 10_000_000_000  # slice-passes (points x slices) a run may take without allow_many_points
 
 
 def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int | None = None, *,
@@ -131,6 +136,12 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
     wind = WindProfile.from_rows(inp.f214)
     warnings = check_warnings(inp, wind)
     prof = mean_pass(inp, wind)
+    if cap * prof.n > MAX_WORK and not allow_many_points:
+        key = "auto_max_points" if inp.points == "auto" else "points"
+        raise InputError(key, f"is {cap:,}: {cap:,} passes through {prof.n:,} slices is {cap * prof.n:.1e} "
+                         f"slice-passes, which would take minutes", f"at most {MAX_WORK // prof.n:,} passes for "
+                         f"this descent (or thicker slices, or --allow-many-points)")
+    block = block_size(prof.n)
     noise = slice_sigmas(inp, prof)
     run_seed = inp.seed if inp.seed is not None else new_seed()
 
@@ -146,7 +157,7 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
         return rso, ses
 
     if inp.points == "auto":
-        east, north = passes(min(AUTO_START, cap))
+        east, north = passes(min(max(AUTO_START // block, 1) * block, cap))
         while True:
             rso, ses = analyse(east, north)
             tol_r = inp.auto_radius_tol_pct / 100.0 * rso.radii[0.997]
@@ -157,8 +168,8 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
             converged = need <= east.size
             if converged or east.size >= cap:
                 break
-            target = min(cap, max(east.size + BLOCK, int(math.ceil(need * 1.1 / BLOCK)) * BLOCK))
-            more_e, more_n = passes(target - east.size, first_block=east.size // BLOCK)
+            target = min(cap, max(east.size + block, int(math.ceil(need * 1.1 / block)) * block))
+            more_e, more_n = passes(target - east.size, first_block=east.size // block)
             east, north = np.concatenate([east, more_e]), np.concatenate([north, more_n])
         if not converged:
             warnings.append(f"points = auto stopped at the cap of {cap:,} points before the standard errors met "

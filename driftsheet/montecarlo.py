@@ -33,6 +33,15 @@ from .inputs import Inputs
 from .units import FT
 
 BLOCK = 512  # passes per block: the work arrays (slices x BLOCK) stay in cache
+BLOCK_ELEMENTS = BLOCK * 2048  # a block's work arrays hold at most this many slice-passes
+
+
+def block_size(slices: int) -> int:
+    """Passes per block: BLOCK, or fewer (a power of 2) for very many slices, so a block's
+    memory stays bounded (about 8 MB an array) whatever the slicing."""
+    if slices * BLOCK <= BLOCK_ELEMENTS:
+        return BLOCK
+    return max(8, 1 << max(0, (BLOCK_ELEMENTS // slices).bit_length() - 1))
 
 
 @dataclass(frozen=True)
@@ -169,16 +178,17 @@ def landing_points(prof: DescentProfile, noise: SliceNoise, points: int, seed: i
 
     ``progress(done, total)`` is called as blocks finish. ``workers`` threads share the
     blocks (numpy releases the GIL); the result does not depend on it. ``first_block``
-    continues an earlier call's stream (its points were ``first_block * BLOCK``).
+    continues an earlier call's stream (its points were ``first_block * block_size(slices)``).
     """
     kernel = _Kernel(prof, noise, correlation_phi(prof.mid_amsl_ft, correlation_ft))
     east = np.empty(points)
     north = np.empty(points)
-    starts = range(0, points, BLOCK)
+    size = block_size(prof.n)
+    starts = range(0, points, size)
 
     def one(k: int) -> int:
         lo = starts[k]
-        hi = min(lo + BLOCK, points)
+        hi = min(lo + size, points)
         kernel.run(block_generator(seed, first_block + k), hi - lo, east[lo:hi], north[lo:hi])
         return hi - lo
 
@@ -201,6 +211,7 @@ def landing_points(prof: DescentProfile, noise: SliceNoise, points: int, seed: i
 def standard_normal_baseline(points: int, slices: int, seed: int = 0) -> None:
     """Draw the 2 x slices standard normals per pass that the paper's model needs, in the same
     blocks, and nothing else: the yardstick for the benchmark."""
-    for k, lo in enumerate(range(0, points, BLOCK)):
-        block_generator(seed, k).standard_normal((2 * slices, min(BLOCK, points - lo)))
+    size = block_size(slices)
+    for k, lo in enumerate(range(0, points, size)):
+        block_generator(seed, k).standard_normal((2 * slices, min(size, points - lo)))
 

@@ -32,18 +32,22 @@ def synthetic_flights(n_flights, k_r, k_v, lam, seed, apogees=(4000, 8000), vrb=
     return flights
 
 
-@pytest.mark.parametrize("seed", [1, 2, 3])
-def test_calibration_recovers_k_r_and_k_v(seed):
+def test_calibration_recovers_k_r_and_k_v_in_most_seeds():
     truth = dict(k_random=1.8, k_variability=0.6)
-    res = fit(synthetic_flights(24, truth["k_random"], truth["k_variability"], 0.0, seed), points=1500)
-    for name, value in truth.items():
-        est, se = res.estimates[name], res.standard_errors[name]
-        assert abs(est - value) < 2.5 * se, (name, est, se)
-        lo, hi = res.intervals[name]
-        assert lo < est < hi
-    assert len(res.flights) == 24 and all(f["z"] >= 0 for f in res.flights)
-    # the observed landings are draws from the fitted model: their z² average about 2
-    assert 1.0 < np.mean([f["z"] ** 2 for f in res.flights]) < 3.5
+    hits = {name: 0 for name in truth}
+    seeds = range(1, 7)
+    for seed in seeds:
+        res = fit(synthetic_flights(24, truth["k_random"], truth["k_variability"], 0.0, seed), points=1000)
+        for name, value in truth.items():
+            est, se = res.estimates[name], res.standard_errors[name]
+            hits[name] += abs(est - value) < 2 * se
+            lo, hi = res.intervals[name]
+            assert lo < est < hi and se > 0
+        assert len(res.flights) == 24 and all(f["z"] >= 0 for f in res.flights)
+        # the observed landings are draws from the fitted model: their z² average about 2
+        assert 1.0 < np.mean([f["z"] ** 2 for f in res.flights]) < 3.5
+    # within two standard errors should happen in about 95 % of seeds: ask for 5 of 6
+    assert all(h >= len(seeds) - 1 for h in hits.values()), hits
 
 
 def test_calibration_recovers_lambda_when_asked():

@@ -11,7 +11,8 @@ import pytest
 
 from helpers import cli
 
-SAMPLES = sorted((Path(__file__).resolve().parent.parent / "samples").glob("*.xlsx"))
+SAMPLES = sorted(p for p in (Path(__file__).resolve().parent.parent / "samples").glob("*.xlsx")
+                 if not p.name.startswith("flights"))  # flights-*.xlsx are for calibration
 
 
 def soffice(*args, cwd: Path, timeout=300):
