@@ -152,18 +152,14 @@ def zip_of(members: dict) -> bytes:
 def patch_sizes(data: bytes, name: bytes, new_size: int) -> bytes:
     """Rewrite the uncompressed size a zip declares for ``name`` (local and central headers)."""
     b = bytearray(data)
-    i = 0
-    while (i := b.find(b"PK\x03\x04", i)) >= 0:
-        n = struct.unpack_from("<H", b, i + 26)[0]
-        if b[i + 30:i + 30 + n] == name:
-            struct.pack_into("<I", b, i + 22, new_size)
-        i += 4
-    i = 0
-    while (i := b.find(b"PK\x01\x02", i)) >= 0:
-        n = struct.unpack_from("<H", b, i + 28)[0]
-        if b[i + 46:i + 46 + n] == name:
-            struct.pack_into("<I", b, i + 24, new_size)
-        i += 4
+    # (signature, offset of the name length, offset of the name, offset of the uncompressed size)
+    for sig, len_at, name_at, size_at in ((b"PK\x03\x04", 26, 30, 22), (b"PK\x01\x02", 28, 46, 24)):
+        i = 0
+        while (i := b.find(sig, i)) >= 0:
+            n = struct.unpack_from("<H", b, i + len_at)[0]
+            if b[i + name_at:i + name_at + n] == name:
+                struct.pack_into("<I", b, i + size_at, new_size)
+            i += 4
     return bytes(b)
 
 
