@@ -25,6 +25,16 @@ REPORT_SHEET = "Report"
 OUTPUT_SHEETS = (WIND_SHEET, DESCENT_SHEET, POINTS_SHEET, REPORT_SHEET)
 
 TITLE_CELL = "B1"
+
+# driftsheet's own sheets: where each table starts (its header row; tables start at row 1),
+# where each chart and picture is anchored, and where notes go.
+WIND_F214_COL, WIND_PROFILE_COL = 1, 9                 # Plot 1: F214 rows, the 100 ft profile
+WIND_CHARTS = ("P2", "P24")                            # speed, direction against altitude
+DESCENT_TABLE_COL = 1                                  # Plot 2: the mean pass per slice
+DESCENT_CHARTS = ("Q2", "Q24")                         # descent time, velocity against altitude
+POINTS_TABLE_COL, POINTS_CHART_COL, POINTS_MARKS_COL = 1, 9, 20   # Landing Points: every pass, chart data
+POINTS_NOTE = (1, 24)
+REPORT_NOTE, REPORT_PICTURE = (1, 1), "A3"
 F214_ROWS = 20               # room for the F214 table (blank rows are ignored)
 CHART_MAX_POINTS = 2000      # the scatter chart plots at most this many landings
 EXCEL_MAX_ROWS = 1_048_576

@@ -226,25 +226,25 @@ def _series(title, sheet, table: Table, x_i, y_i, n, style, colour):
 def _wind_sheet(result: Result) -> Sheet:
     w = result.wind
     h, spd, hdg, var = wind_table(w, top_ft=max(24000.0, result.inputs.top_amsl_ft))
-    f214 = Table(1, 1, ["Alt", "Alt", "Heading FROM", "Variable", "Speed", "Speed"],
+    f214 = Table(1, L.WIND_F214_COL, ["Alt", "Alt", "Heading FROM", "Variable", "Speed", "Speed"],
                  ["k ft AMSL", "ft AMSL", "° true", "1 = VRB", "kt", "m/s"],
                  [w.alt_ft / 1000, w.alt_ft, w.heading_deg, w.variable.astype(int), w.speed_kt, w.speed_kt * KNOT],
                  ["0.0", "#,##0", "0", "0", "0.0", "0.00"])
-    prof = Table(1, 9, ["Altitude", "Speed", "Speed", "Direction FROM", "Variable"],
+    prof = Table(1, L.WIND_PROFILE_COL, ["Altitude", "Speed", "Speed", "Direction FROM", "Variable"],
                  ["ft AMSL", "kt", "m/s", "° true", "1 = VRB"],
                  [h, spd, spd * KNOT, hdg, var.astype(int)], ["#,##0", "0.00", "0.00", "0.0", "0"])
     nf, nh = len(w.alt_ft), len(h)
     charts = [
-        Chart(L.WIND_SHEET, "P2", "Wind speed against altitude", "Speed (kt)", "Altitude (ft AMSL)",
+        Chart(L.WIND_SHEET, L.WIND_CHARTS[0], "Wind speed against altitude", "Speed (kt)", "Altitude (ft AMSL)",
               [_series("Interpolated (100 ft)", L.WIND_SHEET, prof, 1, 0, nh, "line", COLOURS["profile"]),
                _series("F214 rows", L.WIND_SHEET, f214, 4, 1, nf, "marker", COLOURS["f214"])]),
-        Chart(L.WIND_SHEET, "P24", "Wind direction (FROM) against altitude", "Direction (° true)",
+        Chart(L.WIND_SHEET, L.WIND_CHARTS[1], "Wind direction (FROM) against altitude", "Direction (° true)",
               "Altitude (ft AMSL)",
               [_series("Interpolated (100 ft)", L.WIND_SHEET, prof, 3, 0, nh, "line", COLOURS["profile"]),
                _series("F214 rows", L.WIND_SHEET, f214, 2, 1, nf, "marker", COLOURS["f214"])],
               x_lim=(0.0, 360.0)),
     ]
-    return Sheet(L.WIND_SHEET, [Cell(nf + 4, 1, "F214 rows as read (sorted); the profile is interpolated every "
+    return Sheet(L.WIND_SHEET, [Cell(nf + 4, L.WIND_F214_COL, "F214 rows as read (sorted); the profile is interpolated every "
                                     "100 ft, direction along the shorter arc", style="note")],
                  [f214, prof], charts, {c: 11.0 for c in range(1, 15)})
 
@@ -252,7 +252,7 @@ def _wind_sheet(result: Result) -> Sheet:
 def _descent_sheet(result: Result) -> Sheet:
     p = result.mean_pass
     mid_agl = (p.top_agl_ft + p.bottom_agl_ft) / 2
-    t = Table(1, 1, ["Top", "Bottom", "Mid", "Mid", "Phase", "Density", "Wind speed", "Wind FROM", "Variable",
+    t = Table(1, L.DESCENT_TABLE_COL, ["Top", "Bottom", "Mid", "Mid", "Phase", "Density", "Wind speed", "Wind FROM", "Variable",
                      "Descent velocity", "Time in slice", "Time since apogee", "Drift east", "Drift north"],
               ["ft AGL", "ft AGL", "ft AGL", "ft AMSL", "1 drogue, 2 main", "kg/m³", "m/s", "° true", "1 = VRB",
                "m/s", "s", "s", "m", "m"],
@@ -262,9 +262,9 @@ def _descent_sheet(result: Result) -> Sheet:
                "0.0"])
     n = p.n
     charts = [
-        Chart(L.DESCENT_SHEET, "Q2", "Descent time against altitude", "Time since apogee (s)", "Altitude (ft AGL)",
+        Chart(L.DESCENT_SHEET, L.DESCENT_CHARTS[0], "Descent time against altitude", "Time since apogee (s)", "Altitude (ft AGL)",
               [_series("Mean pass", L.DESCENT_SHEET, t, 11, 2, n, "line", COLOURS["profile"])]),
-        Chart(L.DESCENT_SHEET, "Q24", "Descent velocity against altitude", "Descent velocity (m/s)",
+        Chart(L.DESCENT_SHEET, L.DESCENT_CHARTS[1], "Descent velocity against altitude", "Descent velocity (m/s)",
               "Altitude (ft AGL)",
               [_series("Mean pass", L.DESCENT_SHEET, t, 9, 2, n, "line", COLOURS["mean_pass"])]),
     ]
@@ -274,7 +274,7 @@ def _descent_sheet(result: Result) -> Sheet:
 def _points_sheet(result: Result, data: dict, shown: int, listed: int, lay: L.ResultsLayout):
     rso = result.rso
     rng_m, brg = range_bearing(result.east_m[:listed], result.north_m[:listed])
-    pts = Table(1, 1, ["Pass", "East", "North", "Range", "Bearing", "East of pad", "North of pad"],
+    pts = Table(1, L.POINTS_TABLE_COL, ["Pass", "East", "North", "Range", "Bearing", "East of pad", "North of pad"],
                 ["", "m", "m", "m", "° true", "m", "m"],
                 [np.arange(1, listed + 1), result.east_m[:listed], result.north_m[:listed], rng_m, brg,
                  rso.pad_east_m[:listed], rso.pad_north_m[:listed]],
@@ -291,9 +291,9 @@ def _points_sheet(result: Result, data: dict, shown: int, listed: int, lay: L.Re
     if be.size:  # the range boundary, moved into the sub-apogee frame of the chart
         heads += ["Boundary east", "Boundary north"]
         cols += [be - rso.offset_e, bn - rso.offset_n]
-    chart_tab = Table(1, 9, heads, ["m"] * len(heads), cols, ["0.0"] * len(heads))
+    chart_tab = Table(1, L.POINTS_CHART_COL, heads, ["m"] * len(heads), cols, ["0.0"] * len(heads))
     mp = data["mean_pass"]
-    marks = Table(1, 20, ["Marker", "East", "North"], ["", "m", "m"],
+    marks = Table(1, L.POINTS_MARKS_COL, ["Marker", "East", "North"], ["", "m", "m"],
                   [np.array(["Sub-apogee point", "Mean-pass touchdown", "Scatter mean", "Pad"], dtype=object),
                    np.array([0.0, mp["east_m"], me, -rso.offset_e]),
                    np.array([0.0, mp["north_m"], mn, -rso.offset_n])], ["@", "0.0", "0.0"])
@@ -317,12 +317,12 @@ def _points_sheet(result: Result, data: dict, shown: int, listed: int, lay: L.Re
         xl, yl = fit_limits(result.east_m[:shown], result.north_m[:shown], extra)
     chart = Chart(L.MAIN_SHEET, lay.chart_anchor(), "Landing scatter around the sub-apogee point",
                   "East (m)", "North (m)", series, xl, yl, L.CHART_SIZE_CM)
-    cells = [Cell(1, 24, data["run"]["chart_note"], style="note")]
+    cells = [Cell(*L.POINTS_NOTE, data["run"]["chart_note"], style="note")]
     return Sheet(s, cells, [pts, chart_tab, marks], [], {c: 12.0 for c in range(1, 24)}), chart
 
 
 def _report_sheet(result: Result, data: dict) -> Sheet:
     from .rsoreport import report_png
-    return Sheet(L.REPORT_SHEET, [Cell(1, 1, "One-page RSO report (also `driftsheet BOOK --report report.pdf`). "
+    return Sheet(L.REPORT_SHEET, [Cell(*L.REPORT_NOTE, "One-page RSO report (also `driftsheet BOOK --report report.pdf`). "
                                        "Advice from an experimental model, not a guarantee.", style="note")],
-                 images=[("A3", report_png(result, data))])
+                 images=[(L.REPORT_PICTURE, report_png(result, data))])

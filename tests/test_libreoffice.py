@@ -40,11 +40,16 @@ def test_there_are_samples():
     assert {"paper-example.xlsx", "cpr-18000ft-drogue.xlsx", "motor-ejection-3000ft.xlsx"} <= names
 
 
+def convert(d, books, fmt, folder):
+    out = d / folder
+    p = soffice("--convert-to", fmt, "--outdir", str(out), *map(str, books), cwd=d)
+    assert p.returncode == 0, p.stderr
+    return out, p
+
+
 def test_workbooks_convert_to_pdf(produced):
     d, books = produced
-    out = d / "pdf"
-    p = soffice("--convert-to", "pdf", "--outdir", str(out), *map(str, books), cwd=d)
-    assert p.returncode == 0, p.stderr
+    out, p = convert(d, books, "pdf", "pdf")
     for b in books:
         pdf = out / f"{b.stem}.pdf"
         assert pdf.exists() and pdf.stat().st_size > 10_000, p.stdout + p.stderr
@@ -53,9 +58,7 @@ def test_workbooks_convert_to_pdf(produced):
 
 def test_charts_are_parsed_with_their_data(produced):
     d, books = produced
-    out = d / "roundtrip"
-    p = soffice("--convert-to", 'xlsx:Calc MS Excel 2007 XML', "--outdir", str(out), *map(str, books), cwd=d)
-    assert p.returncode == 0, p.stderr
+    out, _ = convert(d, books, 'xlsx:Calc MS Excel 2007 XML', "roundtrip")
     for b in books:
         with zipfile.ZipFile(out / b.name) as z:
             charts = [z.read(n).decode() for n in z.namelist() if re.match(r"xl/charts/chart\d+\.xml", n)]
