@@ -134,7 +134,7 @@ def build_template() -> Workbook:
     for name, (sheet, r, c) in names.items():
         _set_name(wb, name, sheet, r, c)
 
-    widths = {"A": 2, "B": 30, "C": 11, "D": 17, "E": 10, "F": 2, "G": 2, "H": 27, "O": 9}
+    widths = {"A": 2, "B": 30, "C": 11, "D": 17, "E": 10, "F": 2, "G": 2, "H": 34, "O": 9}
     for k, w in widths.items():
         ws.column_dimensions[k].width = w
     for k in "IJKLMN":
