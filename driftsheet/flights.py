@@ -20,7 +20,7 @@ from .errors import DriftsheetError, FileProblem, InputError
 from .files import read_workbook_bytes
 from .geo import to_east_north
 from .inputs import SPEC_BY_KEY, Inputs, paper_example
-from .template import normalized_bytes
+from .template import FIXED_TIME, normalized_bytes
 from .xlsx import style_cell
 
 
@@ -38,6 +38,8 @@ def flights_template() -> openpyxl.Workbook:
     for j, (key, label, unit) in enumerate(L.FLIGHT_F214_COLUMNS, start=1):
         style_cell(f.cell(1, j, f"{label} ({unit})" if unit else label), "header")
         style_cell(f.cell(2, j, key), "unit")
+    wb.properties.creator = "driftsheet"
+    wb.properties.created = wb.properties.modified = FIXED_TIME
     note = wb.create_sheet("Read me")
     for i, text in enumerate((
             "One row per recorded flight on 'Flights', from row 3: its inputs and where it landed (east/north "
