@@ -14,7 +14,6 @@ import math
 
 import numpy as np
 
-Z = 1.959963984540054
 RADIUS_P = 0.997
 
 

@@ -136,7 +136,7 @@ def write_report(book, rep: Report, native_charts: bool = False) -> None:
 
 
 def _charts(book, rep: Report, ws, charts: list[Chart], native: bool) -> None:
-    for i, spec in enumerate(charts):
+    for spec in charts:
         name = f"driftsheet {spec.title}"[:60]
         if native:
             _native_chart(book, ws, spec, name)

@@ -410,7 +410,7 @@ def parse_f214(rows: Any) -> tuple[F214Row, ...]:
         raise InputError("f214", "every heading is VRB", "at least one row with a heading in degrees",
                          parsed[0][0], 1)
     out = []
-    for (i, a, h, flag, s) in parsed:
+    for (_, a, h, flag, s) in parsed:
         vrb = h is None
         if vrb:  # nearest row with a heading; ties go to the lower row
             h = min(known, key=lambda k: (abs(k[0] - a), k[0]))[1]

@@ -30,7 +30,6 @@ import numpy as np
 
 from .descent import DescentProfile
 from .inputs import Inputs
-from .units import FT
 
 BLOCK = 512  # passes per block: the work arrays (slices x BLOCK) stay in cache
 BLOCK_ELEMENTS = BLOCK * 2048  # a block's work arrays hold at most this many slice-passes

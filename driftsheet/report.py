@@ -179,7 +179,7 @@ def _results_cells(lay: L.ResultsLayout, data: dict | None):
     for j, (_, head) in enumerate(L.STATS_COLUMNS):
         cells.append(Cell(hr, c0 + 1 + j, head, style="header"))
     cells.append(Cell(hr, c0 + 1 + len(L.STATS_COLUMNS), "unit", style="header"))
-    for i, (stem, label, unit, path) in enumerate(L.STATS_ROWS):
+    for i, (_, label, unit, path) in enumerate(L.STATS_ROWS):
         cells.append(Cell(hr + 1 + i, c0, label, style="label"))
         summary = lookup(data, path)
         for j, (col, _) in enumerate(L.STATS_COLUMNS):

@@ -17,7 +17,7 @@ from openpyxl.worksheet.datavalidation import DataValidation
 
 from . import __version__
 from . import layout as L
-from .inputs import PAPER_F214, SPEC_BY_KEY, Spec, paper_example
+from .inputs import PAPER_F214, Spec, paper_example
 from .report import blank_results
 from .xlsx import _set_name, style_cell
 
@@ -55,7 +55,7 @@ def _validation(spec: Spec, cell: str) -> DataValidation | None:
 
 
 def _table_validations(area: L.TableArea, col) -> list[DataValidation]:
-    first, last = L.rc(area.data_range().split(":")[0])[0], L.rc(area.data_range().split(":")[1])[0]
+    first = L.rc(area.data_range().split(":")[0])[0]
     kw = dict(allow_blank=True, showErrorMessage=True)
     if area.key == "f214":
         h = f"{col(1)}{first}"

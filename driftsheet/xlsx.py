@@ -9,16 +9,14 @@ from __future__ import annotations
 import datetime as _dt
 import io
 import zipfile
-from dataclasses import dataclass
 from itertools import chain
 from typing import Any, Iterator
 from xml.sax.saxutils import escape
 
 from openpyxl.chart import Reference, ScatterChart
 from openpyxl.chart import Series as XlSeries
-from openpyxl.chart.layout import Layout, ManualLayout
 from openpyxl.chart.marker import Marker
-from openpyxl.styles import Alignment, Border, Font, PatternFill, Side
+from openpyxl.styles import Border, Font, PatternFill, Side
 from openpyxl.workbook.defined_name import DefinedName
 from openpyxl.workbook.workbook import Workbook
 from openpyxl.worksheet.worksheet import Worksheet
@@ -199,7 +197,7 @@ def _row_chunks(lo: int, hi: int, present, chunk: int = 4096) -> Iterator[str]:
 
 def _one_row(r: int, plans, loose) -> str:
     parts: list[tuple[int, str]] = []
-    for first, n, full, col0, cols in plans:
+    for first, n, _full, _col0, cols in plans:
         i = r - first
         if 0 <= i < n:
             for col, letter, st, values, text, fmt in cols:

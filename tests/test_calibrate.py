@@ -1,5 +1,4 @@
 """Calibration recovers known values from flights simulated with them."""
-import math
 
 import numpy as np
 import pytest

@@ -1,6 +1,5 @@
 """What the RSO is handed: the results cells, the one-page report, and the maps."""
 import json
-import re
 import shutil
 import subprocess
 import xml.etree.ElementTree as ET

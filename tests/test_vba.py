@@ -18,7 +18,7 @@ from driftsheet.template import committed_template_path
 from driftsheet.vba import (DOC_SHEET, MACRO, Module, bas_source, dir_stream, driftsheet_modules,
                             vba_project_bin, xlsm_template_bytes)
 
-from helpers import cli, digest
+from helpers import cli
 
 TEXT = (b"Public Sub PressToRun()\r\n    RunPython \"import driftsheet.excel; driftsheet.excel.press_to_run()\"\r\n"
         b"End Sub\r\n' comment line with some repetition repetition repetition\r\n")

@@ -96,7 +96,7 @@ def test_result_cells_equal_simulate(tmp_path, capsys):
     path, wb = run_and_load(tmp_path, capsys)
     d = simulate(paper_example(), points=3000, seed=7).to_dict()
     names = L.RESULTS.names()
-    for i, (stem, _, _, p) in enumerate(L.STATS_ROWS):
+    for stem, _, _, p in L.STATS_ROWS:
         for col, _ in L.STATS_COLUMNS:
             assert named_value(wb, f"result_{stem}_{col}") == pytest.approx(lookup(d, p)[col], rel=1e-12)
     for line in L.MEAN_PASS_LINES + L.SCATTER_LINES + L.RUN_LINES[:3]:
