@@ -19,7 +19,7 @@ from .calibrate import Flight, FitResult
 from .errors import DriftsheetError, FileProblem, InputError
 from .files import read_workbook_bytes
 from .geo import to_east_north
-from .inputs import SPEC_BY_KEY, Inputs, paper_example
+from .inputs import SPEC_BY_KEY, Inputs, to_number
 from .template import FIXED_TIME, normalized_bytes
 from .xlsx import style_cell
 
@@ -87,8 +87,11 @@ def read_flights(path: Path) -> list[Flight]:
     for r, row in rows:
         rec = {k: v for k, v in zip(keys, row) if isinstance(k, str)}
         name = str(rec.get("flight") or f"row {r}").strip()
-        where = lambda key: f"{path.name}: sheet '{L.FLIGHTS_SHEET}' cell {L.ref(r, keys.index(key) + 1)} " \
-                            f"(flight '{name}', {key})" if key in keys else f"{path.name}: flight '{name}'"
+        def where(key: str) -> str:
+            if key in keys:
+                return f"{path.name}: sheet '{L.FLIGHTS_SHEET}' cell {L.ref(r, keys.index(key) + 1)} (flight '{name}', {key})"
+            return (f"{path.name}: flight '{name}', {key} (sheet '{L.FLIGHTS_SHEET}' has no column headed '{key}' "
+                    f"in row 2)")
         levels = f214.get(name)
         if not levels:
             raise DriftsheetError(f"{where('flight')}: has no rows on sheet '{L.FLIGHT_F214_SHEET}'; expected its "
@@ -102,7 +105,7 @@ def read_flights(path: Path) -> list[Flight]:
                 fr = levels[e.row][0] if e.row < len(levels) else levels[-1][0]
                 place = f"{path.name}: sheet '{L.FLIGHT_F214_SHEET}' cell {L.ref(fr, 2 + (e.col or 0))} (flight '{name}')"
             else:
-                place = where(e.key if e.key in keys else "flight")
+                place = where(e.key)
             raise DriftsheetError(f"{place}: {e.problem}" + (f"; expected {e.expected}" if e.expected else "")) from None
     if not flights:
         raise DriftsheetError(f"{path.name}: sheet '{L.FLIGHTS_SHEET}' has no flights from row {L.FLIGHT_FIRST_ROW}")
@@ -110,14 +113,10 @@ def read_flights(path: Path) -> list[Flight]:
 
 
 def _flight(name: str, d: dict, observed: dict) -> Flight:
-    base = paper_example()
-    base.update({k: None for k in ("apogee_ft", "main_ft", "mass_kg", "launch_alt_ft")})
-    base.update({k: v for k, v in d.items()})
-    inp = Inputs.from_dict(base)
+    inp = Inputs.from_dict(d)  # optional inputs take their defaults; a missing required one is named
     e, n = observed.get("landed_east_m"), observed.get("landed_north_m")
     lat, lon = observed.get("landed_lat_deg"), observed.get("landed_lon_deg")
     if e not in (None, "") and n not in (None, ""):
-        from .inputs import to_number
         e = to_number("landed_east_m", e, "metres east of the pad")
         n = to_number("landed_north_m", n, "metres north of the pad")
     elif lat not in (None, "") and lon not in (None, ""):

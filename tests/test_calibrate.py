@@ -117,3 +117,26 @@ def test_new_flights_layout_and_a_bad_cell_is_named(tmp_path, capsys):
     rc, out, err = cli("calibrate", book, capsys=capsys)
     col = L.ref(3, keys.index("mass_kg") + 1)
     assert rc == 1 and f"cell {col} (flight 'A', mass_kg)" in err and "'heavy'" in err
+
+
+def test_a_missing_rocket_column_is_an_error_not_a_default(tmp_path, capsys):
+    import openpyxl
+
+    from driftsheet import layout as L
+    from helpers import cli
+    book = tmp_path / "flights.xlsx"
+    assert cli("new", "--flights", book, capsys=capsys)[0] == 0
+    wb = openpyxl.load_workbook(book)
+    ws, fs = wb[L.FLIGHTS_SHEET], wb[L.FLIGHT_F214_SHEET]
+    keys = [c.value for c in ws[2]]
+    ws.cell(2, keys.index("body_diameter_in") + 1).value = None  # the column is gone
+    d = paper_example()
+    rec = dict(flight="A", landed_east_m=-1000, landed_north_m=-500, **{k: d[k] for k in L.FLIGHT_INPUT_KEYS})
+    for j, k in enumerate(keys, start=1):
+        ws.cell(3, j, rec.get(k))
+    for i, r in enumerate(d["f214"]):
+        for j, v in enumerate(["A", *r], start=1):
+            fs.cell(3 + i, j, v)
+    wb.save(book)
+    rc, out, err = cli("calibrate", book, capsys=capsys)
+    assert rc == 1 and "flight 'A'" in err and "body_diameter_in" in err and "missing" in err
