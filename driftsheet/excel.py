@@ -81,11 +81,7 @@ class _Excel:
 
 
 def results_anchor(book) -> tuple[int, int]:
-    src = XlwingsSource(book)
-    dest = src.destination(L.RESULTS_NAME)
-    if dest and dest[0] == L.MAIN_SHEET:
-        return L.rc(dest[1].split(":")[0])
-    return L.rc(L.RESULTS.anchor)
+    return reader.results_anchor(XlwingsSource(book))
 
 
 def _runs(cells, key):
@@ -201,10 +197,7 @@ def _show_error(book, ui: _Excel, message: str) -> None:
     """The message in a message box and in the Results area's warnings."""
     ui.alert(message)
     try:
-        r, c = L.RESULTS.warning_cell(0)
-        r0, c0 = results_anchor(book)
-        dr, dc = r - L.rc(L.RESULTS.anchor)[0], c - L.rc(L.RESULTS.anchor)[1]
-        cell = book.sheets[L.MAIN_SHEET].range((r0 + dr, c0 + dc))
+        cell = book.sheets[L.MAIN_SHEET].range(L.ResultsLayout(L.ref(*results_anchor(book))).warning_cell(0))
         cell.value = f"driftsheet could not run: {message}"
     except Exception:
         pass

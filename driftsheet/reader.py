@@ -58,6 +58,15 @@ class Locator:
         return e.describe(self.place(e.key, e.row, e.col))
 
 
+def results_anchor(src: CellSource) -> tuple[int, int]:
+    """(row, col) of the Results area: the defined name ``results`` where the user moved it,
+    else the layout's place."""
+    dest = src.destination(L.RESULTS_NAME)
+    if dest and dest[0] == L.MAIN_SHEET:
+        return L.rc(dest[1].split(":")[0])
+    return L.rc(L.RESULTS.anchor)
+
+
 def missing_name(book: str, key: str, label: str) -> DriftsheetError:
     return DriftsheetError(
         f"{book}: the defined name '{key}' ({label}) is missing or does not point to a cell; this does not look "

@@ -102,10 +102,7 @@ def _set_name(wb: Workbook, name: str, sheet: str, row: int, col: int) -> None:
 
 
 def results_anchor(wb: Workbook) -> tuple[int, int]:
-    dest = name_destination(wb, L.RESULTS_NAME)
-    if dest and dest[0] == L.MAIN_SHEET:
-        return L.rc(dest[1].split(":")[0])
-    return L.rc(L.RESULTS.anchor)
+    return reader.results_anchor(OpenpyxlSource(wb))
 
 
 def _replace_sheet(wb: Workbook, name: str) -> Worksheet:
