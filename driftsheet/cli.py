@@ -100,22 +100,20 @@ def _calibrate(argv: list[str]) -> int:
     except SystemExit as e:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
     from .calibrate import fit
-    from .flights import read_flights, summary, write_calibration
+    from .flights import read_flights, save_calibration, summary
+    from .files import check_writable
+    book = a.flights.suffix.lower() == ".xlsx"
+    target = a.output or (a.flights if book else None)
+    try:
+        lam = "profile" if a.correlation_ft.strip().lower() == "profile" else float(a.correlation_ft)
+    except ValueError:
+        raise DriftsheetError(f"--correlation-ft is {a.correlation_ft!r}; expected a length in ft, 0 or profile") from None
     flights = read_flights(a.flights)
-    lam = "profile" if a.correlation_ft.strip().lower() == "profile" else float(a.correlation_ft)
-    res = fit(flights, fit_correlation=a.fit_correlation, correlation_ft=lam, points=a.points)
-    target = a.output or (a.flights if a.flights.suffix.lower() == ".xlsx" else None)
     if target:
-        from .book import load_workbook
-        from .files import read_workbook_bytes, save_atomic
-        src = a.flights if a.flights.suffix.lower() == ".xlsx" else None
-        if src is None:
-            from .flights import flights_template
-            wb = flights_template()
-        else:
-            wb = load_workbook(src, data=read_workbook_bytes(src))
-        write_calibration(wb, res)
-        save_atomic(wb.save, target)
+        check_writable(target)  # say so now, not after the fit
+    res = fit(flights, fit_correlation=a.fit_correlation, correlation_ft=lam, points=a.points)
+    if target:
+        save_calibration(res, a.flights if book else None, target)
     if a.json:
         d = res.to_dict()
         d["output"] = str(target) if target else None
@@ -123,7 +121,7 @@ def _calibrate(argv: list[str]) -> int:
     else:
         print(summary(res))
         if target:
-            print(f"Written to the '{'Calibration'}' sheet of {target}")
+            print(f"Written to the 'Calibration' sheet of {target}")
     return 0
 
 

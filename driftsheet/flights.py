@@ -17,7 +17,7 @@ from . import layout as L
 from .book import load_workbook
 from .calibrate import Flight, FitResult
 from .errors import DriftsheetError, FileProblem, InputError
-from .files import read_workbook_bytes
+from .files import read_workbook_bytes, save_atomic
 from .geo import to_east_north
 from .inputs import SPEC_BY_KEY, Inputs, to_number
 from .template import FIXED_TIME, normalized_bytes
@@ -186,6 +186,14 @@ def write_calibration(wb: openpyxl.Workbook, res: FitResult) -> None:
             ws.cell(r, j, f[k]).number_format = "0.000" if k in ("z", "p_value") else "0.0"
     for j in range(1, 10):
         ws.column_dimensions[L.ref(1, j)[:-1]].width = 16
+
+
+def save_calibration(res: FitResult, source: Path | None, target: Path) -> None:
+    """Write the Calibration sheet into a copy of the flights workbook ``source`` (or a fresh
+    flights layout when the flights came from JSON), saved atomically to ``target``."""
+    wb = load_workbook(source, data=read_workbook_bytes(source)) if source else flights_template()
+    write_calibration(wb, res)
+    save_atomic(wb.save, target)
 
 
 def summary(res: FitResult) -> str:

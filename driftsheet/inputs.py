@@ -11,6 +11,7 @@ from dataclasses import dataclass, field, fields
 from typing import Any, Iterable, Sequence
 
 from .errors import InputError
+from .units import FT
 
 REQUIRED = object()  # sentinel: no default
 
@@ -224,7 +225,7 @@ class Inputs:
         # T0 - L h must stay positive over the whole descent (the density law's base).
         lapse = self.lapse_k_per_km / 1000.0
         for h_ft in (self.launch_alt_ft, self.top_amsl_ft):
-            t = self.temp0_k - lapse * h_ft * 0.3048
+            t = self.temp0_k - lapse * h_ft * FT
             if not t > 0:
                 raise InputError("lapse_k_per_km", f"with T0 = {_fmt(self.temp0_k)} K gives a temperature of "
                                  f"{t:.1f} K at {_fmt(h_ft)} ft AMSL", "T0 - L*h > 0 over the descent "
