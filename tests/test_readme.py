@@ -22,7 +22,7 @@ def test_every_result_stem_is_in_the_readme():
 
 def test_setup_commands_point_at_real_files():
     assert "samples/paper-example.xlsx" in README and (ROOT / "samples/paper-example.xlsx").exists()
-    assert "bash .ci/run" in README and "python3 -m pytest -q" in (ROOT / ".ci/run").read_text()
+    assert "bash .ci/run" in README and "python3 -m pytest -q -n auto" in (ROOT / ".ci/run").read_text()
     assert (ROOT / "samples/paper-example.png").exists()
 
 
