@@ -63,22 +63,21 @@ def _new(argv: list[str]) -> int:
     p.add_argument("--flights", action="store_true", help="write the layout for recorded flights (calibration)")
     a = p.parse_args(argv)
     from .workbook.safe_io import save_atomic
+    from .workbook.targets import Target, check_targets
     from .workbook.template import template_bytes
     suffix = a.path.suffix.lower()
+    check_targets([Target("the new book", a.path, "xlsx" if a.flights else "book",
+                          elsewhere="give a name in a writable folder")])
+    if a.path.exists() and not a.force:
+        raise DriftsheetError(f"{a.path}: already exists; it was left as it is (use --force to replace it)")
     if a.flights:
-        if suffix != ".xlsx":
-            raise DriftsheetError(f"{a.path}: a flights workbook must end .xlsx")
         from .workbook.flights import flights_template_bytes
         data = flights_template_bytes()
     elif suffix == ".xlsm":
         from .excel.xlsm import xlsm_template_bytes
         data = xlsm_template_bytes()
-    elif suffix == ".xlsx":
-        data = template_bytes()
     else:
-        raise DriftsheetError(f"{a.path}: a template must end .xlsx (or .xlsm for the Press to Run button)")
-    if a.path.exists() and not a.path.is_dir() and not a.force:
-        raise DriftsheetError(f"{a.path}: already exists; it was left as it is (use --force to replace it)")
+        data = template_bytes()
     save_atomic(data, a.path)
     if a.flights:
         print(f"Wrote the flights layout {a.path}: one row per flight on 'Flights', their F214 rows on "
@@ -95,7 +94,7 @@ def _calibrate(argv: list[str]) -> int:
     p.add_argument("-o", "--output", type=Path, help="write the Calibration sheet into a copy here")
     p.add_argument("--fit-correlation", action="store_true", help="fit the wind-error correlation lambda too")
     p.add_argument("--correlation-ft", default="0", help="lambda to hold fixed when not fitted (default 0)")
-    p.add_argument("--points", type=int, default=2000, help="simulated passes per flight and evaluation")
+    p.add_argument("--points", default="2000", help="simulated passes per flight and evaluation (default 2000)")
     p.add_argument("--json", action="store_true", help="print the fit as JSON")
     try:
         a = p.parse_args(argv)
@@ -103,17 +102,23 @@ def _calibrate(argv: list[str]) -> int:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
     from .model.calibrate import fit
     from .workbook.flights import read_flights, save_calibration, summary
-    from .workbook.safe_io import check_writable
+    from .workbook.targets import Target, check_targets
     book = a.flights.suffix.lower() == ".xlsx"
+    points = _option("--points", a.points, "auto_max_points")
+    if points > 1_000_000:
+        raise DriftsheetError(f"option --points is {points:,}; expected a whole number of passes per flight from 1 "
+                              f"to 1,000,000 (2,000 is plenty for a fit)")
+    lam = _option("--correlation-ft", a.correlation_ft, "correlation_ft")
+    if a.output:
+        targets = [Target("the flights", a.flights, written=False), Target("-o", a.output, "xlsx")]
+    elif book:
+        targets = [Target("the flights book", a.flights, "xlsx", elsewhere="write a copy with -o calibrated.xlsx")]
+    else:
+        targets = []
+    check_targets(targets)  # say so now, not after the fit
     target = a.output or (a.flights if book else None)
-    try:
-        lam = "profile" if a.correlation_ft.strip().lower() == "profile" else float(a.correlation_ft)
-    except ValueError:
-        raise DriftsheetError(f"--correlation-ft is {a.correlation_ft!r}; expected a length in ft, 0 or profile") from None
     flights = read_flights(a.flights)
-    if target:
-        check_writable(target)  # say so now, not after the fit
-    res = fit(flights, fit_correlation=a.fit_correlation, correlation_ft=lam, points=a.points)
+    res = fit(flights, fit_correlation=a.fit_correlation, correlation_ft=lam, points=points)
     if target:
         save_calibration(res, a.flights if book else None, target)
     if a.json:
@@ -125,6 +130,18 @@ def _calibrate(argv: list[str]) -> int:
         if target:
             print(f"Written to the 'Calibration' sheet of {target}")
     return 0
+
+
+def _option(option: str, text: str, key: str):
+    """A command-line option's value, checked by the rule of the input ``key``: an error
+    names the option, what it is and what would be right."""
+    from .errors import InputError
+    from .model.inputs import SPEC_BY_KEY
+    spec = SPEC_BY_KEY[key]
+    try:
+        return spec.rule.convert(key, text, spec.unit)
+    except InputError as e:
+        raise DriftsheetError(f"option {option} {e.problem}; expected {e.expected}") from None
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -213,8 +230,10 @@ def _macros(argv: list[str]) -> int:
     from .excel.xlsm import macro_problems, repair_macros
     from .workbook.package import Package
     from .workbook.safe_io import BookLock, digest, read_workbook_bytes, real_target, save_atomic
+    from .workbook.targets import Target, check_targets
     if a.book.suffix.lower() != ".xlsm":
         raise DriftsheetError(f"{a.book}: only an .xlsm carries macros; start from `driftsheet new book.xlsm`")
+    check_targets([Target("the book", a.book, "book", elsewhere="copy it to a writable folder first")])
     with BookLock(a.book):
         data = read_workbook_bytes(real_target(a.book))
         pkg = Package.from_bytes(data)
@@ -259,6 +278,9 @@ def _wind(argv: list[str]) -> int:
     except SystemExit as e:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
     from .wind_command import fetch_winds
+    from .workbook.targets import Target, book_targets, check_targets
+    reads = [Target(f"--{k}", v, written=False) for k, v in (("sounding", a.sounding), ("csv", a.csv)) if v]
+    check_targets(book_targets(a.book, a.output) + reads)
     o = fetch_winds(a.book, a.output, lat=a.lat, lon=a.lon, time=a.time, hours=a.hours, model=a.model,
                     ensemble=a.ensemble, sounding=a.sounding, csv=a.csv, atmosphere=a.atmosphere)
     SAVED.paths.append(o.output)
@@ -290,9 +312,9 @@ def _window(argv: list[str]) -> int:
     except SystemExit as e:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
     from .window_command import run_window
-    from .workbook.safe_io import check_writable, real_target, save_atomic
-    if a.report:
-        check_writable(real_target(a.report))
+    from .workbook.safe_io import save_atomic
+    from .workbook.targets import book_targets, check_targets, outputs
+    check_targets(book_targets(a.book, a.output) + outputs(report=a.report))
     progress = Progress(enabled=not a.quiet, unit="hours")
     o = run_window(a.book, a.output, start=a.start, end=a.end, points=a.points, seed=a.seed, progress=progress)
     SAVED.paths.append(o.output)
@@ -399,11 +421,14 @@ def _one_line(e: BaseException) -> str:
 
 
 def _check_outputs(a) -> None:
-    """Every file the run will write can be written: say so before the passes, not after the save."""
-    from .workbook.safe_io import check_writable, real_target
-    for path in (a.plot, a.report, a.kml, a.geojson):
-        if path:
-            check_writable(real_target(path))
+    """Every file the run will write can be written and is a file of its own: say so
+    before the passes, not after the save."""
+    from .workbook.targets import Target, book_targets, check_targets, outputs
+    if a.book.suffix.lower() == ".json":
+        book = [Target("the inputs", a.book, written=False)] + ([Target("-o", a.output, "xlsx")] if a.output else [])
+    else:
+        book = book_targets(a.book, a.output)
+    check_targets(book + outputs(plot=a.plot, report=a.report, kml=a.kml, geojson=a.geojson))
 
 
 def _run(a) -> int:

@@ -20,7 +20,8 @@ from .workbook.forecast_sheets import winds_of_book
 from .workbook.package import Package
 from .workbook.plan import WritePlan, build_plan
 from .workbook.reader import Locator, check_inputs
-from .workbook.safe_io import (BookLock, check_readable, check_writable, digest, hard_link_note, output_target,
+from .workbook.targets import output_target
+from .workbook.safe_io import (BookLock, check_readable, check_writable, digest, hard_link_note,
                                read_workbook_bytes, real_target, remove_stale_temps, save_atomic)
 from .workbook.template import build_template, fill_inputs
 from .workbook.writer import write_plan

@@ -26,7 +26,8 @@ from .workbook import layout as L
 from .workbook.forecast_sheets import Provenance, forecast_sheet
 from .workbook.package import Package
 from .workbook.reader import Locator
-from .workbook.safe_io import (BookLock, check_writable, digest, output_target, read_workbook_bytes, real_target,
+from .workbook.targets import output_target
+from .workbook.safe_io import (BookLock, check_writable, digest, read_workbook_bytes, real_target,
                                save_atomic)
 from .workbook.template import write_inputs
 from .workbook.writer import write_owned_sheets

@@ -188,24 +188,33 @@ def _owned_parts(zf: zipfile.ZipFile, path: Path) -> set[str]:
     return {parts[n] for n in L.OUTPUT_SHEETS if n in parts}
 
 
-def check_writable(target: Path) -> None:
-    """Raise :class:`FileProblem` unless ``target`` (existing or not) can be replaced."""
+#: Where else a workbook can be written, for the messages about a read-only file or folder.
+BOOK_ELSEWHERE = "write a copy with -o results.xlsx"
+
+
+def check_writable(target: Path, elsewhere: str | None = None) -> None:
+    """Raise :class:`FileProblem` unless ``target`` (existing or not) can be replaced by a
+    regular file. ``elsewhere`` says what else the user can do (default: -o, for a book)."""
+    elsewhere = BOOK_ELSEWHERE if elsewhere is None else elsewhere
     folder = target.parent if str(target.parent) else Path(".")
     if not folder.exists():
         raise FileProblem(f"{target}: the folder {folder} does not exist")
     if target.exists() and target.is_dir():
-        raise FileProblem(f"{target}: is a folder; give a file name ending .xlsx or .xlsm")
+        raise FileProblem(f"{target}: is a folder; give the name of a file")
+    if target.exists() and not stat.S_ISREG(target.stat().st_mode):
+        raise FileProblem(f"{target}: is not a regular file (a pipe, a device or a socket); driftsheet writes only "
+                          f"regular files")
     if target.exists() and not _writable(target):
-        raise FileProblem(f"{target}: is read-only, so the results cannot be written into it. Make it writable, "
-                          f"or write a copy with -o results.xlsx")
+        raise FileProblem(f"{target}: is read-only, so nothing can be written into it. Make it writable, "
+                          f"or {elsewhere}")
     if not (_writable(folder) and os.access(folder, os.X_OK)):
-        raise FileProblem(f"{target}: the folder {folder} is read-only, so no results can be saved there. "
-                          f"Write a copy elsewhere with -o /some/writable/folder/results.xlsx")
+        raise FileProblem(f"{target}: the folder {folder} is read-only, so nothing can be saved there. "
+                          f"Make it writable, or {elsewhere} in a writable folder")
     if target.exists():
         lock = lock_file(target)
         if lock is not None:
             raise FileProblem(f"{target}: is open in another program (lock file {lock.name}). Close it first, or "
-                              f"write a copy with -o results.xlsx")
+                              f"{elsewhere}")
 
 
 def _writable(p: Path) -> bool:
@@ -418,26 +427,3 @@ def _umask() -> int:
     m = os.umask(0)
     os.umask(m)
     return m
-
-
-def output_target(path: Path, out: Path | None) -> tuple[Path, bool]:
-    """Where a command on the book ``path`` saves (``out``, or the book itself), and whether
-    the VBA project is kept (.xlsm to .xlsm); refuses an output that cannot hold the book."""
-    target = Path(out) if out else path
-    if target.suffix.lower() not in (".xlsx", ".xlsm"):
-        raise FileProblem(f"{target}: the output must end .xlsx (or .xlsm for a macro workbook)")
-    keep_vba = path.suffix.lower() == ".xlsm" and target.suffix.lower() == ".xlsm"
-    if target.suffix.lower() == ".xlsm" and path.suffix.lower() != ".xlsm":
-        raise FileProblem(f"{target}: an .xlsm output needs an .xlsm input (it has no macros to keep); "
-                          f"use an .xlsx name, or start from `driftsheet new book.xlsm`")
-    if out and _same_file(path, target):
-        raise FileProblem(f"{target}: -o names the book itself; leave -o out to write the results into the book, or "
-                          f"give another file name to leave the book as it is")
-    return target, keep_vba
-
-
-def _same_file(a: Path, b: Path) -> bool:
-    try:
-        return os.path.samefile(a, b)
-    except OSError:
-        return os.path.realpath(a) == os.path.realpath(b)

@@ -357,8 +357,8 @@ def test_ctrl_c_after_the_save_says_what_was_saved(tmp_path, capsys, monkeypatch
 def test_an_output_path_in_a_missing_folder_is_refused_before_the_run(tmp_path, capsys):
     path = new_book(tmp_path)
     before = digest(path)
-    for opt in ("--plot", "--report", "--kml", "--geojson"):
-        rc, out, err = cli(path, "--points", 200, opt, tmp_path / "missing" / "x.out", capsys=capsys)
+    for opt, ext in (("--plot", "png"), ("--report", "pdf"), ("--kml", "kml"), ("--geojson", "geojson")):
+        rc, out, err = cli(path, "--points", 200, opt, tmp_path / "missing" / f"x.{ext}", capsys=capsys)
         assert rc == 1 and "does not exist" in err and digest(path) == before
 
 

@@ -1,0 +1,168 @@
+"""Where a command may write: the book, ``-o`` and every output option, checked together
+before anything runs.
+
+One rule for every command and every option that names a file to write:
+
+* the name ends as the option's kind of file does (``--report`` a .pdf, ``--plot`` a .png...);
+* a path that exists is a regular file, or a symlink to one: never a folder, a named pipe,
+  a device or a socket (writing "to" ``/dev/full`` would replace the device node);
+* it can be written (the folder exists and is writable, the file is not read-only or open);
+* no two of them, and none of them and a file the command reads, are the same file,
+  compared through symlinks and hard links, so ``--report book.xlsx`` can never replace
+  the workbook with a PDF, nor two outputs overwrite each other.
+
+Paths are compared as the operating system resolves them: on Windows without regard to
+case (``os.path.normcase``), as its file systems do.
+"""
+from __future__ import annotations
+
+import os
+import stat
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+from ..errors import FileProblem
+from . import safe_io
+
+#: What each kind of output must end with, and what it is in words.
+KINDS = {
+    "book": ((".xlsx", ".xlsm"), "a workbook"),
+    "xlsx": ((".xlsx",), "a workbook"),
+    "pdf": ((".pdf",), "a PDF page"),
+    "png": ((".png",), "a PNG picture"),
+    "kml": ((".kml",), "a KML map"),
+    "geojson": ((".geojson", ".json"), "a GeoJSON map"),
+}
+
+
+@dataclass(frozen=True)
+class Target:
+    """A file a command reads or writes: the option that names it (``"-o"``, ``"--report"``,
+    ``"the book"``), its path, and its kind (a key of :data:`KINDS`, or None for a file
+    that is only read)."""
+
+    option: str
+    path: Path
+    kind: str | None = None
+    written: bool = True
+    elsewhere: str = "give a file name in a writable folder"
+
+    def where(self) -> str:
+        return f"{self.option} {self.path}" if self.option.startswith("-") else f"{self.option} ({self.path})"
+
+
+def what_it_is(path: Path) -> str | None:
+    """What a path that exists but is not a regular file is, in words (None for a regular
+    file, a symlink to one, or a path that does not exist)."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return None
+    if stat.S_ISREG(mode):
+        return None
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    if stat.S_ISFIFO(mode):
+        return "a named pipe (FIFO)"
+    if stat.S_ISCHR(mode):
+        return "a character device"
+    if stat.S_ISBLK(mode):
+        return "a block device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "not a regular file"
+
+
+def _resolved(path: Path) -> str:
+    """The path as the system resolves it (symlinks followed), for comparing names."""
+    return os.path.normcase(os.path.realpath(path))
+
+
+def same_file(a: Path, b: Path) -> bool:
+    """Do ``a`` and ``b`` name one file: the same resolved path, or (both existing) the
+    same file through a hard link?"""
+    if _resolved(a) == _resolved(b):
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
+def check_target(t: Target) -> None:
+    """One output: its name, what it is, whether it can be written. The book a command
+    works on in place is first checked as a workbook to read."""
+    if t.option == "the book":
+        safe_io.check_readable(safe_io.real_target(t.path))
+    exts, words = KINDS[t.kind]
+    it = what_it_is(t.path)
+    if it == "a folder":
+        raise FileProblem(f"{t.path}: {t.option} names a folder; give a file name ending {exts[0]}")
+    if it is not None:
+        raise FileProblem(f"{t.path}: {t.option} names {it}, not a file; driftsheet writes only regular files "
+                          f"(a name ending {exts[0]})")
+    if t.path.suffix.lower() not in exts:
+        raise FileProblem(f"{t.path}: {t.option} writes {words}: give a name ending "
+                          + " or ".join(exts))
+    safe_io.check_writable(safe_io.real_target(t.path), t.elsewhere)
+
+
+def _clash(w: Target, other: Target) -> str:
+    """How output ``w`` collides with ``other``, in words."""
+    if other.option == "the book":
+        if w.option == "-o":
+            return ("the book itself; leave -o out to write the results into the book, or give another file name "
+                    "to leave the book as it is")
+        return "the book itself" if other.written else "the book, which -o leaves as it is"
+    if not other.written:
+        return f"the file {other.option} reads"
+    return f"the same file as {other.option}"
+
+
+def check_targets(targets: Sequence[Target]) -> None:
+    """Every file a command will write can be written, and names a file of its own: say
+    so before anything runs. ``targets`` holds the files it reads too (``written`` False)."""
+    for i, a in enumerate(targets):
+        for b in targets[:i]:
+            if not (a.written or b.written) or not same_file(a.path, b.path):
+                continue
+            w, other = (a, b) if a.written and a.option != "the book" else (b, a)
+            raise FileProblem(f"{w.path}: {w.option} names {_clash(w, other)}. Nothing was written")
+    for t in targets:
+        if t.written:
+            check_target(t)
+        elif t.option == "the book":
+            safe_io.check_readable(safe_io.real_target(t.path))
+
+
+def book_targets(book: Path, out: Path | None, kind: str = "book") -> list[Target]:
+    """The book a command works on, and where its results go: into the book, or into
+    ``out`` with the book only read."""
+    if out is None:
+        return [Target("the book", Path(book), kind, elsewhere=safe_io.BOOK_ELSEWHERE)]
+    return [Target("the book", Path(book), None, written=False), Target("-o", Path(out), kind)]
+
+
+#: The kind of file each output option writes.
+OPTION_KIND = {"plot": "png", "report": "pdf", "kml": "kml", "geojson": "geojson"}
+
+
+def outputs(**options: Path | None) -> list[Target]:
+    """The output options a command was given: ``outputs(report=p, kml=None)`` gives one
+    Target, for ``--report``."""
+    return [Target(f"--{name}", Path(p), OPTION_KIND[name]) for name, p in options.items() if p]
+
+
+def output_target(path: Path, out: Path | None) -> tuple[Path, bool]:
+    """Where a command on the book ``path`` saves (``out``, or the book itself), and whether
+    the VBA project is kept (.xlsm to .xlsm); refuses an output that cannot hold the book."""
+    targets = book_targets(path, out)
+    target = targets[-1].path
+    if out is not None:
+        check_targets(targets)
+    keep_vba = path.suffix.lower() == ".xlsm" and target.suffix.lower() == ".xlsm"
+    if target.suffix.lower() == ".xlsm" and path.suffix.lower() != ".xlsm":
+        raise FileProblem(f"{target}: an .xlsm output needs an .xlsm input (it has no macros to keep); "
+                          f"use an .xlsx name, or start from `driftsheet new book.xlsm`")
+    return target, keep_vba
