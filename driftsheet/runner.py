@@ -16,7 +16,8 @@ from .errors import DriftsheetError, FileProblem, InputError
 from .excel.xlsm import drop_macros, macro_problems
 from .model.inputs import Inputs, upgrade_keys
 from .model.simulate import Result, simulate
-from .workbook.forecast_sheets import winds_of_book
+from .workbook.forecast_sheets import foreign_sheet_notes, winds_of_book
+from .workbook.ownership import owned_sheet_names
 from .workbook.package import Package
 from .workbook.plan import WritePlan, build_plan
 from .workbook.reader import Locator, check_inputs
@@ -73,10 +74,18 @@ class BookRun:
     inp: Inputs
     overrides: dict[str, Any]
     notes: list[str]
+    _owned: set[str] | None = None
 
     @property
     def sheet_names(self) -> set[str]:
         return {s.name for s in self.pkg.sheets()}
+
+    @property
+    def owned_sheets(self) -> set[str]:
+        """The book's sheets that are driftsheet's own (in its record, with its marker)."""
+        if self._owned is None:
+            self._owned = owned_sheet_names(self.pkg)
+        return self._owned
 
     def error(self, e: InputError) -> DriftsheetError:
         """The model's complaint about an input, naming the option or the cell it came from."""
@@ -141,15 +150,15 @@ def run_book(path: Path | str, out: Path | str | None = None, *, points: int | s
     with open_run(path, out, points=points, seed=seed, write=write, lock_wait_s=lock_wait_s) as run:
         if need_site:
             require_site(run.inp, run.path.name, run.book.locator)
-        source, ensemble, wind_notes = winds_of_book(run.path, run.data, run.inp, run.book.locator, run.sheet_names)
-        run.notes += wind_notes
+        source, ensemble, wind_notes = winds_of_book(run.path, run.data, run.inp, run.book.locator, run.owned_sheets)
+        run.notes += foreign_sheet_notes(run.sheet_names, run.owned_sheets) + wind_notes
         try:
             result = simulate(run.inp, progress=progress, allow_many_points=allow_many_points, ensemble=ensemble,
                               wind_source=source)
         except InputError as e:
             raise run.error(e) from None
         plan = build_plan(result, run.book.results_anchor)
-        write_plan(run.pkg, plan, run.path.name)
+        run.notes += write_plan(run.pkg, plan, run.path.name)
         run.save()
     return Outcome(result, plan, run.target if write else None, run.notes)
 

@@ -183,7 +183,7 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
         if atmos:
             new_values.update(atmos)
         write_inputs(pkg, new_values)
-        write_owned_sheets(pkg, sheets, book.name)
+        notes += write_owned_sheets(pkg, sheets, book.name)
         if book.suffix.lower() == ".xlsm" and not keep_vba:
             drop_macros(pkg)
         save_atomic(pkg.write, target, expect=None if out else digest(data))

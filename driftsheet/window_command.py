@@ -24,7 +24,7 @@ from .runner import open_run
 from .utc import hour_text, parse_utc
 from .wind_command import parse_time
 from .workbook import layout as L
-from .workbook.forecast_sheets import Stored, read_stored
+from .workbook.forecast_sheets import Stored, foreign_sheet_notes, read_stored
 from .workbook.window_sheet import window_sheet
 from .workbook.writer import write_owned_sheets
 
@@ -128,11 +128,12 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
     into the book (or into ``out``)."""
     with open_run(path, out, points=points, seed=seed, write=write, lock_wait_s=lock_wait_s) as run:
         name = run.path.name
-        forecast = read_stored(run.path, run.data, L.FORECAST_SHEET, run.sheet_names)
+        forecast = read_stored(run.path, run.data, L.FORECAST_SHEET, run.owned_sheets)
+        run.notes += foreign_sheet_notes(run.sheet_names, run.owned_sheets)
         if forecast is None or not forecast.times:
-            raise DriftsheetError(f"{name}: has no '{L.FORECAST_SHEET}' sheet of hourly profiles; store the "
+            raise DriftsheetError(f"{name}: has no '{L.FORECAST_SHEET}' sheet of driftsheet's with hourly profiles; store the "
                                   f"window's hours first with `driftsheet wind {name} --time START --hours N`")
-        ensemble = read_stored(run.path, run.data, L.ENSEMBLE_SHEET, run.sheet_names)
+        ensemble = read_stored(run.path, run.data, L.ENSEMBLE_SHEET, run.owned_sheets)
         run_seed = run.inp.seed if run.inp.seed is not None else new_seed()
         inp = run.inp.replace(seed=run_seed)
         planned = plan_hours(inp, forecast, ensemble, hours_asked(forecast, start, end, now))
@@ -154,6 +155,6 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
                  ("Passes an hour, seed", f"{inp.points} passes, seed {run_seed} (the same every hour)"),
                  ("Error model", next((h.result.model for h in hours if h.ok), "")),
                  ("Failure modes", "set: P(outside) is combined over them" if any_failure(inp) else "none set")]
-        write_owned_sheets(run.pkg, [window_sheet(win, about)], name)
+        run.notes += write_owned_sheets(run.pkg, [window_sheet(win, about)], name)
         run.save()
     return WindowOutcome(win, run.target if write else None, run_seed, inp.points, run.notes, about)

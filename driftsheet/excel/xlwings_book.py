@@ -27,9 +27,11 @@ from ..workbook import layout as L
 from ..workbook import reader
 from ..workbook.plan import Cell, Chart, WritePlan, build_plan
 from ..workbook.forecast_sheets import winds_of_book
-from ..workbook.record import LEGACY_FIRST_ROW, Record, legacy_record, record_from_values
+from ..workbook.names import BadReference, reference
+from ..workbook.ownership import (check_sheets, claim_problem, main_sheet_names, marked, record_written, results_claim,
+                                  rows_to_read, shifts_of)
+from ..workbook.record import Record, legacy_record, record_from_values
 from ..workbook.safe_io import read_workbook_bytes
-from ..workbook.writer import taken_cells_problem
 
 TITLE = "driftsheet"
 XL_XY_SCATTER, XL_XY_SCATTER_LINES_NO_MARKERS = -4169, 75
@@ -45,16 +47,24 @@ class XlwingsSource:
         self.book = book
         self._sheets: dict[str, Any] = {}
 
-    def destination(self, name: str) -> tuple[str, str] | None:
+    def _name(self, name: str) -> tuple[tuple[str, str] | None, str | None]:
+        """(sheet, range) of a defined name, or why it points at no usable cells."""
         if name not in self.book.names:
-            return None
+            return None, None
         try:
-            rng = self.book.names[name].refers_to_range
-        except (AttributeError, KeyError, ValueError, OSError):  # a name that is a formula or constant, not a range
-            return None
-        if rng is None:
-            return None
-        return rng.sheet.name, rng.address.replace("$", "")
+            text = str(self.book.names[name].refers_to)
+        except (AttributeError, KeyError, ValueError, OSError) as e:
+            return None, f"cannot be read through Excel ({type(e).__name__})"
+        try:
+            return reference(text), None
+        except BadReference as e:
+            return None, str(e)
+
+    def destination(self, name: str) -> tuple[str, str] | None:
+        return self._name(name)[0]
+
+    def problem(self, name: str) -> str | None:
+        return self._name(name)[1]
 
     def value(self, sheet: str, cell: str) -> Any:
         if sheet not in self._sheets:
@@ -113,14 +123,23 @@ def _runs(cells, key):
 
 def _values(ws, rows: int | None = None) -> dict[tuple[int, int], Any]:
     """The values of a sheet (its first ``rows`` rows, or all it uses) by (row, column)."""
-    rng = ws.range("A1:C1") if rows == 1 else ws.used_range
-    grid = rng.value
-    if not isinstance(grid, list):
-        grid = [[grid]]
-    elif grid and not isinstance(grid[0], list):
-        grid = [grid]
+    used = ws.used_range
+    rng = ws.range((1, 1), (rows, used.column + used.columns.count - 1)) if rows else used
+    return _block(rng)
+
+
+def _block(rng) -> dict[tuple[int, int], Any]:
+    grid = rng.options(ndim=2).value or []
     r0, c0 = rng.row, rng.column
     return {(r0 + i, c0 + j): v for i, row in enumerate(grid) for j, v in enumerate(row) if v is not None}
+
+
+def _first_row(book, name: str) -> tuple:
+    if name not in [s.name for s in book.sheets]:
+        return ()
+    row = _values(book.sheets[name], 1)
+    last = max((c for _, c in row), default=0)
+    return tuple(row.get((1, c)) for c in range(1, last + 1))
 
 
 def read_record(book, anchor: tuple[int, int]) -> Record:
@@ -128,12 +147,35 @@ def read_record(book, anchor: tuple[int, int]) -> Record:
     names = [s.name for s in book.sheets]
     if L.RECORD_SHEET in names:
         return record_from_values(_values(book.sheets[L.RECORD_SHEET]))
-    first = {}
-    for name in LEGACY_FIRST_ROW:
-        if name in names:
-            v = _values(book.sheets[name], 1)
-            first[name] = tuple(v.get((1, c)) for c in range(1, 4))
-    return legacy_record(first, anchor)
+    return legacy_record({name: _first_row(book, name) for name in L.OUTPUT_SHEETS if name in names}, anchor)
+
+
+def _names(book):
+    """(name, the text it refers to) of the book's defined names, read through Excel."""
+    for n in book.names:
+        try:
+            yield n.name, str(n.refers_to)
+        except (AttributeError, OSError):  # a name Excel cannot show: it points at nothing of ours
+            continue
+
+
+def _current(main, cells: set[tuple[int, int]]) -> dict[tuple[int, int], Any]:
+    """The values of ``cells`` of the main sheet, read a block of rows at a time."""
+    out: dict[tuple[int, int], Any] = {}
+    rows = sorted({r for r, _ in cells})
+    cols = [c for _, c in cells]
+    if not rows:
+        return out
+    c0, c1 = min(cols), max(cols)
+    start = prev = rows[0]
+    for r in rows[1:] + [None]:
+        if r is not None and r <= prev + 20:
+            prev = r
+            continue
+        out.update(_block(main.range((start, c0), (prev, c1))))
+        if r is not None:
+            start = prev = r
+    return out
 
 
 def _write_cells(ws, cells: list[tuple[int, int, Any]]) -> None:
@@ -142,36 +184,34 @@ def _write_cells(ws, cells: list[tuple[int, int, Any]]) -> None:
         ws.range((run[0].row, run[0].col), (run[-1].row, run[-1].col)).value = [[c.value for c in run]]
 
 
-def write_plan(book, rep: WritePlan, native_charts: bool = False) -> None:
-    """Apply ``rep`` to an open xlwings book, changing only what driftsheet owns."""
+def write_plan(book, rep: WritePlan, native_charts: bool = False) -> list[str]:
+    """Apply ``rep`` to an open xlwings book, changing only what driftsheet owns (the same
+    decisions as the package writer: :mod:`driftsheet.workbook.ownership`). Returns notes on
+    the record's claims that were ignored."""
     record = read_record(book, rep.results_anchor)
-    existing = [s.name for s in book.sheets]
-    for sheet in rep.sheets:
-        if sheet.name in existing and sheet.name not in record.sheets:
-            raise DriftsheetError(f"{book.name}: has a sheet '{sheet.name}' that driftsheet did not create, and "
-                                  f"driftsheet writes its results on a sheet of that name. Rename your sheet and "
-                                  f"press again; nothing was changed")
+    check_sheets([s.name for s in book.sheets], [s.name for s in rep.sheets], record,
+                 lambda n: _first_row(book, n), book.name, "press again")
     main = book.sheets[L.MAIN_SHEET]
+    at, inputs = main_sheet_names(_names(book))
     written = {(c.row, c.col) for c in rep.results_cells}
-    new = written - record.cells.get(L.MAIN_SHEET, set())
-    if new:  # a grown Results area never writes over the user's entry
-        r0, c0 = min(r for r, _ in new), min(c for _, c in new)
-        r1, c1 = max(r for r, _ in new), max(c for _, c in new)
-        block = main.range((r0, c0), (r1, c1)).options(ndim=2).value or []
-        values = {(r, c): block[r - r0][c - c0] for r, c in new if r - r0 < len(block) and c - c0 < len(block[0])}
-        problem = taken_cells_problem(values, new, book.name)
-        if problem:
-            raise DriftsheetError(problem.replace("run again", "press again"))
-    stale = sorted(record.cells.get(L.MAIN_SHEET, set()) - written)
-    _write_cells(main, [(r, c, None) for r, c in stale])
+    shifts = shifts_of(record, rep.results_anchor, lambda n: at.get(n.lower()))
+    rows = rows_to_read(record, written, shifts)
+    look = {(r + dr, c + dc) for r, c in record.claimed(L.MAIN_SHEET) for dr, dc in shifts} | written
+    current = _current(main, {p for p in look if p[0] in rows and 1 <= p[1] <= L.EXCEL_MAX_COLUMNS})
+    claim = results_claim(record, written, current, set(inputs), shifts)
+    problem = claim_problem(claim, current, book.name, lambda p: f"the input '{inputs[p]}'", "press again")
+    if problem:
+        raise DriftsheetError(problem)
+    _write_cells(main, [(r, c, None) for r, c in sorted(claim.clear)])
     _write_cells(main, [(c.row, c.col, c.value) for c in rep.results_cells])
     for run in _runs([c for c in rep.results_cells if c.fmt not in ("General", "@") and c.value is not None],
                      key=lambda c: c.fmt):
         main.range((run[0].row, run[0].col), (run[-1].row, run[-1].col)).number_format = run[0].fmt
-    record.cells[L.MAIN_SHEET] = written
+    record_written(record, rep.results_anchor, rep.results_cells)
 
     last = book.sheets[-1]
     for sheet in rep.sheets:
+        sheet = marked(sheet)
         if sheet.name in [s.name for s in book.sheets]:
             book.sheets[sheet.name].delete()
             last = book.sheets[-1]
@@ -189,10 +229,12 @@ def write_plan(book, rep: WritePlan, native_charts: bool = False) -> None:
         for i, (anchor, png) in enumerate(sheet.images):
             _picture(ws, png, f"driftsheet {sheet.name} {i + 1}", anchor)
         record.sheets.add(sheet.name)
+        record.marked.add(sheet.name)
     _charts(book, rep, main, rep.main_charts, native_charts)
     for name, (sheet, r, c) in rep.names.items():
         book.names.add(name, f"={L.qualified(sheet, L.ref(r, c))}")
     _write_record(book, record)
+    return list(record.problems) + claim.notes
 
 
 def _write_record(book, record: Record) -> None:
@@ -308,7 +350,8 @@ def run(book) -> WritePlan:
     result.warnings += notes
     plan = build_plan(result, results_anchor(book))
     ui.status("driftsheet: writing the results...")
-    write_plan(book, plan, native_charts=ui.native_charts)
+    for note in write_plan(book, plan, native_charts=ui.native_charts):
+        _say(f"warning: {note}")
     return plan
 
 

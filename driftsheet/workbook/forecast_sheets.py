@@ -13,11 +13,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import DriftsheetError, InputError
+from ..errors import DriftsheetError, InputError, cell_place
+from ..model.parsing import to_number
+from ..utc import hour_text, parse_utc
 from ..model.inputs import Inputs
 from ..model.profiles import TYPED, Ensemble, Level, Profile, WindSource, f214_rows
 from ..units import FT
 from . import layout as L
+from .ownership import owned_sheet_names
+from .package import Package
 from .plan import Cell, Sheet, Table
 from .reader import Locator
 from .xlsx_reader import open_book
@@ -70,10 +74,31 @@ class Stored:
     profiles: dict[str, list[Profile]]     # valid time -> [member]
 
 
-def read_stored(path: Path, data: bytes, sheet: str, names: set[str] | None = None) -> Stored | None:
-    """The profiles on ``sheet`` of the book (None where it has no such sheet; ``names``, the
-    book's sheet names where the caller knows them, saves opening a book without it)."""
-    if names is not None and sheet not in names:
+def _stored_cell(path: Path, sheet: str, r: int, c: int, v, what: str) -> DriftsheetError:
+    text = repr(v) if not isinstance(v, str) or len(v) <= 40 else repr(v[:40] + "...")
+    return DriftsheetError(f"{path.name}: {cell_place(sheet, L.ref(r, c), f'{HEADER[c - 1]}, {UNITS[c - 1]}')}: is "
+                           f"{text}; expected {what}, as `driftsheet wind` wrote it (fetch the winds again to rebuild "
+                           f"the sheet)")
+
+
+def _number(path, sheet, r, c, v, what, lo, hi) -> float:
+    try:
+        x = to_number("stored", v, what)
+    except InputError:
+        raise _stored_cell(path, sheet, r, c, v, what) from None
+    if not lo <= x <= hi:
+        raise _stored_cell(path, sheet, r, c, v, what)
+    return x
+
+
+def read_stored(path: Path, data: bytes, sheet: str, owned: set[str] | None = None) -> Stored | None:
+    """The profiles on driftsheet's sheet ``sheet`` of the book (None where the book has no
+    such sheet of driftsheet's: a sheet of the user's of that name is never read). ``owned``
+    is the set of the book's sheets that are driftsheet's, where the caller knows it. A cell
+    that does not hold what driftsheet wrote is an error naming the cell."""
+    if owned is None:
+        owned = owned_sheet_names(Package.from_bytes(data))
+    if sheet not in owned:
         return None
     wb = open_book(path, data)
     try:
@@ -87,14 +112,22 @@ def read_stored(path: Path, data: bytes, sheet: str, names: set[str] | None = No
         for r, row in enumerate(ws.iter_rows(values_only=True), start=1):
             if 2 <= r < L.FORECAST_TABLE_ROW and row and row[0]:
                 prov.items.append((str(row[0]), row[1] if len(row) > 1 else None))
-            elif r >= L.FORECAST_TABLE_ROW + 2 and row and row[0]:
+            elif r >= L.FORECAST_TABLE_ROW + 2 and row and any(v is not None for v in row[:7]):
                 t, m, level, h_m, _kft, from_deg, kt = (list(row) + [None] * 7)[:7]
-                t, m = str(t), int(m or 0)
+                try:
+                    t = hour_text(parse_utc(str(t)))
+                except ValueError:
+                    raise _stored_cell(path, sheet, r, 1, t, "a valid time in UTC such as 2027-06-12T08:00Z") from None
+                m = int(_number(path, sheet, r, 2, m if m is not None else 0, "a member number, 0 or more", 0, 10_000))
+                by_height = level in (SURFACE, BY_HEIGHT, None, "")
+                hpa = None if by_height else _number(path, sheet, r, 3, level, f"a pressure in hPa, '{SURFACE}' or "
+                                                     f"'{BY_HEIGHT}'", 1, 1100)
+                lv = Level(_number(path, sheet, r, 4, h_m, "a height in m AMSL, -500 to 30,000", -500, 30_000),
+                           _number(path, sheet, r, 6, from_deg, "a direction FROM in degrees, 0 to 360", 0, 360),
+                           _number(path, sheet, r, 7, kt, "a speed in knots, 0 to 400", 0, 400), hpa)
                 if t not in levels:
                     levels[t] = {}
                     order.append(t)
-                by_height = level in (SURFACE, BY_HEIGHT, None, "")
-                lv = Level(float(h_m), float(from_deg), float(kt), None if by_height else float(level))
                 if level == SURFACE:
                     surfaces[(t, m)] = lv
                 else:
@@ -108,19 +141,37 @@ def read_stored(path: Path, data: bytes, sheet: str, names: set[str] | None = No
         wb.close()
 
 
+def _hour(text, default: str | None) -> str | None:
+    """A stored valid time as driftsheet writes it, or ``default`` where it is not a time."""
+    try:
+        return hour_text(parse_utc(str(text)))
+    except ValueError:
+        return default
+
+
+def foreign_sheet_notes(sheets: set[str], owned: set[str]) -> list[str]:
+    """Notes for the user's own sheets named like driftsheet's wind sheets (never read)."""
+    return [f"the sheet '{n}' is not driftsheet's (it has no driftsheet marker), so it was not read as winds; "
+            f"rename it if driftsheet should write its own '{n}' sheet" for n in (L.FORECAST_SHEET, L.ENSEMBLE_SHEET)
+            if n in sheets and n not in owned]
+
+
 def winds_of_book(path: Path, data: bytes, inp: Inputs, loc: Locator,
                   names: set[str] | None = None) -> tuple[WindSource, Ensemble | None, list]:
     """Where the book's winds came from, and its ensemble members: those use_ensemble flies,
     or, with use_ensemble no, those of the F214's hour, for the advice by error model.
 
     The F214 rows count as the forecast's only while they are the rows ``driftsheet wind``
-    wrote (compared to a thousandth); once edited, they are "F214, typed"."""
+    wrote (compared to a thousandth); once edited, they are "F214, typed". ``names`` are
+    the book's sheets that are driftsheet's, where the caller knows them."""
     notes: list[str] = []
+    if names is None:
+        names = owned_sheet_names(Package.from_bytes(data))
     stored = read_stored(path, data, L.FORECAST_SHEET, names)
     source = TYPED
     first_time = None
     if stored and stored.times:
-        first_time = str(stored.provenance.get("Valid time (UTC)") or stored.times[0])
+        first_time = _hour(stored.provenance.get("Valid time (UTC)"), stored.times[0])
         profile = stored.profiles.get(first_time, [None])[0]
         if profile is not None:
             want = f214_rows(profile, inp.launch_alt_ft, L.F214_AREA.rows).rows

@@ -27,6 +27,7 @@ WIND_SHEET = "Plot 1 - Wind Profile"
 DESCENT_SHEET = "Plot 2 - Descent"
 POINTS_SHEET = "Landing Points"
 REPORT_SHEET = "Report"
+CALIBRATION_SHEET = "Calibration"   # driftsheet calibrate's fitted values
 #: Sheets driftsheet owns: replaced on every run.
 OUTPUT_SHEETS = (WIND_SHEET, DESCENT_SHEET, POINTS_SHEET, REPORT_SHEET)
 #: The hidden sheet that records which sheets and cells driftsheet owns in this book.
@@ -42,6 +43,11 @@ WINDOW_SHEET = "Launch Window"
 WINDOW_TABLE_ROW = 12
 WINDOW_CHARTS = ("Q2", "Q24")
 
+#: Every sheet driftsheet may own in a book, and so write whole. A sheet of one of these
+#: names counts as driftsheet's only where the record lists it and carries driftsheet's marker.
+OWNED_SHEETS = (WIND_SHEET, DESCENT_SHEET, POINTS_SHEET, REPORT_SHEET, RECORD_SHEET, FORECAST_SHEET, ENSEMBLE_SHEET,
+                WINDOW_SHEET, CALIBRATION_SHEET)
+
 TITLE_CELL = "B1"
 
 # driftsheet's own sheets: where each table starts (its header row; tables start at row 1),
@@ -56,6 +62,7 @@ REPORT_NOTE, REPORT_PICTURE = (1, 1), "A3"
 F214_ROWS = 40               # room for the F214 table: a forecast's levels (blank rows are ignored)
 CHART_MAX_POINTS = 2000      # the scatter chart plots at most this many landings
 EXCEL_MAX_ROWS = 1_048_576
+EXCEL_MAX_COLUMNS = 16_384   # XFD
 POINTS_HEADER_ROWS = 2       # Landing Points: header and units rows
 RESULTS_NAME = "results"     # defined name of the Results area's top-left cell
 BUTTON_CELLS = "Q1:S2"       # the .xlsm's "Press to Run" button covers these cells
@@ -422,12 +429,15 @@ class ResultsLayout:
 
 RESULTS = ResultsLayout()
 CHART_SIZE_CM = (16.0, 16.0)  # the scatter chart, square so both axes share a scale
+#: Columns the scatter chart covers at Excel's default width (about 1.7 cm a column).
+CHART_COLUMNS = 10
+#: Rows and columns the Results area takes from its top-left cell, its chart included.
+RESULTS_EXTENT = (ResultsLayout.HEIGHT, ResultsLayout.WIDTH + 1 + CHART_COLUMNS)
 
 
 # ---------------------------------------------------------------------- flights workbook (calibration)
 FLIGHTS_SHEET = "Flights"
 FLIGHT_F214_SHEET = "Flight F214"
-CALIBRATION_SHEET = "Calibration"
 #: Columns of the Flights sheet: input keys (labels and units from the input declaration)
 #: and the observed landing. Row 1 holds labels, row 2 the keys, flights from row 3.
 FLIGHT_INPUT_KEYS = ("apogee_ft", "main_ft", "mass_kg", "body_diameter_in", "body_length_in", "fin_area_sqin",

@@ -25,6 +25,10 @@ class CellSource(Protocol):
     def value(self, sheet: str, cell: str) -> Any:
         """A cell's value (a formula's saved result); may raise FormulaWithoutValue."""
 
+    def problem(self, name: str) -> str | None:
+        """Why the defined name points at no usable cells ("points to a deleted cell
+        (#REF!)"), or None where it is fine or missing."""
+
 
 @dataclass(frozen=True)
 class Place:
@@ -58,19 +62,42 @@ class Locator:
         return e.describe(self.place(e.key, e.row, e.col))
 
 
-def results_anchor(src: CellSource) -> tuple[int, int]:
+def results_anchor(src: CellSource, book: str = "the workbook") -> tuple[int, int]:
     """(row, col) of the Results area: the defined name ``results`` where the user moved it,
-    else the layout's place."""
+    else the layout's place. An error where the name is broken or the area would not fit
+    on the sheet from there."""
+    problem = name_problem(src, L.RESULTS_NAME)
+    if problem:
+        raise DriftsheetError(f"{book}: the defined name '{L.RESULTS_NAME}' (the top-left cell of the Results area) "
+                              f"{problem}; expected a cell on '{L.MAIN_SHEET}' with room for the area below and "
+                              f"right of it. Point it at a free cell in Formulas > Name Manager, or delete the name "
+                              f"to put the area back at {L.RESULTS.anchor}")
     dest = src.destination(L.RESULTS_NAME)
-    if dest and dest[0] == L.MAIN_SHEET:
-        return L.span(dest[1])[:2]
-    return L.rc(L.RESULTS.anchor)
+    anchor = L.span(dest[1])[:2] if dest and dest[0] == L.MAIN_SHEET else L.rc(L.RESULTS.anchor)
+    rows, cols = L.RESULTS_EXTENT
+    if anchor[0] + rows - 1 > L.EXCEL_MAX_ROWS or anchor[1] + cols - 1 > L.EXCEL_MAX_COLUMNS:
+        raise DriftsheetError(f"{book}: the defined name '{L.RESULTS_NAME}' points at {L.ref(*anchor)}, where the "
+                              f"Results area ({rows} rows by {cols} columns with its chart) does not fit on the sheet; "
+                              f"expected a cell with room for it, up to {L.ref(L.EXCEL_MAX_ROWS - rows + 1, 1)[1:]} "
+                              f"rows down and column {L.ref(1, L.EXCEL_MAX_COLUMNS - cols + 1)[:-1]}")
+    return anchor
 
 
-def missing_name(book: str, key: str, label: str) -> DriftsheetError:
+def missing_name(book: str, key: str, label: str, problem: str | None = None) -> DriftsheetError:
+    if problem:
+        what = "a block of cells such as 'Input & Output'!$B$6:$E$45" if key in L.TABLE_AREAS else \
+            "a single cell such as 'Input & Output'!$C$52"
+        return DriftsheetError(f"{book}: the defined name '{key}' ({label}) {problem}; expected {what}. Point it at "
+                               f"the input's cell in Formulas > Name Manager")
     return DriftsheetError(
         f"{book}: the defined name '{key}' ({label}) is missing or does not point to a cell; this does not look "
         f"like a driftsheet workbook. Run `driftsheet new book.xlsx` for a template and copy your values into it")
+
+
+def name_problem(src: CellSource, name: str) -> str | None:
+    """What is wrong with a defined name, where the source can tell."""
+    problem = getattr(src, "problem", None)
+    return problem(name) if problem else None
 
 
 def read_inputs(src: CellSource, book: str = "the workbook") -> tuple[dict[str, Any], Locator, list[tuple[str, str]]]:
@@ -90,8 +117,9 @@ def read_inputs(src: CellSource, book: str = "the workbook") -> tuple[dict[str, 
     for spec in SPECS:
         dest = src.destination(spec.key)
         if dest is None:
-            if spec.required or spec.key == L.F214_AREA.key:
-                raise missing_name(book, spec.key, spec.label)
+            problem = name_problem(src, spec.key)
+            if spec.required or spec.key == L.F214_AREA.key or problem:
+                raise missing_name(book, spec.key, spec.label, problem)
             continue  # an optional input: its default applies
         sheet, rng = dest
         r0, c0, r1, _ = L.span(rng)

@@ -2,47 +2,118 @@
 user's sheets. It lives on a very hidden sheet, so that a rerun replaces exactly those and
 never a sheet or a cell of the user's.
 
+The record is a claim, not a licence (:mod:`driftsheet.workbook.ownership` checks it): each
+cell it lists carries a fingerprint of what driftsheet wrote there, so a cell that no longer
+holds that is the user's; the top-left cell the Results area was written from is kept, so
+an area moved or split by inserted rows is found again; a sheet counts as driftsheet's only
+where it also carries driftsheet's marker. Claims that do not parse, or that are larger than
+any area driftsheet writes, are left out and said in :attr:`Record.problems`.
+
 A book written by driftsheet 0.1 has no record. Then a sheet counts as driftsheet's only
 where it has a name and a first row that driftsheet writes, and the cells of the Results
 area as driftsheet's only where the layout puts a result.
 """
 from __future__ import annotations
 
+import hashlib
 import re
 from dataclasses import dataclass, field
 
 from . import layout as L
+from .names import BadReference, cell_block
 from .package import Package
 from .plan import Cell, Sheet, blank_results
 from .sheetxml import read_cells
 from .xmltext import parse, unesc
 
 TITLE = "driftsheet owns these sheets and cells of this book; a run replaces exactly them. Do not edit."
+VERSION = 2
+#: A fingerprint the record does not know (cells recorded by driftsheet 0.2.0, or 0.1).
+UNKNOWN = "-"
+#: No claim of cells may cover more than this: the Results area is a few hundred cells.
+MAX_CLAIM_CELLS = 20_000
+#: A cell reference in a claim: A1 to XFD1048576.
+_RUN = re.compile(r"^[A-Z]{1,3}[1-9]\d{0,6}(:[A-Z]{1,3}[1-9]\d{0,6})?$")
+
+
+#: Significant digits a number is compared to: programs that save a book write numbers with
+#: 15 to 17 digits (openpyxl drops the 17th), so a number is the same number to 12.
+NUMBER_DIGITS = 12
+
+
+def canonical(value) -> str:
+    """A cell's value as one text, the same whether it was just written or read back from
+    the file or through Excel: numbers to :data:`NUMBER_DIGITS` significant digits,
+    booleans, text as is."""
+    if value is None or (isinstance(value, str) and value == ""):
+        return ""
+    if isinstance(value, bool):
+        return "TRUE" if value else "FALSE"
+    if isinstance(value, (int, float)) or hasattr(value, "__float__"):
+        try:
+            return f"{float(value):.{NUMBER_DIGITS}g}"
+        except (TypeError, ValueError):
+            pass
+    return str(value)
+
+
+def fingerprint(value) -> str:
+    """What driftsheet wrote in a cell, in 8 hex digits (empty cells have an empty one)."""
+    text = canonical(value)
+    return hashlib.sha1(text.encode("utf-8")).hexdigest()[:8] if text else ""
 
 
 @dataclass
 class Record:
+    """What driftsheet owns: its sheets, and on the user's sheets each cell it wrote with the
+    fingerprint of what it wrote (None where not known), and where the Results area was
+    written from."""
+
     sheets: set[str] = field(default_factory=set)
-    cells: dict[str, set[tuple[int, int]]] = field(default_factory=dict)
+    marked: set[str] = field(default_factory=set)     # sheets written with driftsheet's marker
+    cells: dict[str, dict[tuple[int, int], str | None]] = field(default_factory=dict)
+    anchor: tuple[int, int] | None = None
+    version: int = VERSION
     legacy: bool = False
+    problems: list[str] = field(default_factory=list)
+
+    def claimed(self, sheet: str) -> dict[tuple[int, int], str | None]:
+        return self.cells.get(sheet, {})
+
+    def results_anchor(self) -> tuple[int, int]:
+        """Where the Results area was written from: as recorded, else its top-left cell."""
+        if self.anchor is not None:
+            return self.anchor
+        cells = self.claimed(L.MAIN_SHEET)
+        if cells:
+            return min(r for r, _ in cells), min(c for _, c in cells)
+        return L.rc(L.RESULTS.anchor)
 
     def to_sheet(self) -> Sheet:
         """The very hidden sheet that holds the record."""
         cells = [Cell(1, 1, TITLE, style="note"), Cell(2, 1, "kind", style="header"),
-                 Cell(2, 2, "sheet", style="header"), Cell(2, 3, "cells", style="header")]
-        r = 3
+                 Cell(2, 2, "sheet", style="header"), Cell(2, 3, "cells", style="header"),
+                 Cell(2, 4, "what driftsheet wrote (fingerprints)", style="header"),
+                 Cell(3, 1, "version", "@", "label"), Cell(3, 2, str(VERSION), "@", "label")]
+        r = 4
+        if self.anchor is not None:
+            cells += [Cell(r, 1, "results at", "@", "label"), Cell(r, 2, L.MAIN_SHEET, "@", "label"),
+                      Cell(r, 3, L.ref(*self.anchor), "@", "label")]
+            r += 1
         for name in sorted(self.sheets):
             cells += [Cell(r, 1, "sheet", "@", "label"), Cell(r, 2, name, "@", "label")]
+            if name in self.marked:
+                cells.append(Cell(r, 3, "marked", "@", "label"))
             r += 1
         for name, cs in sorted(self.cells.items()):
-            for chunk in _chunks(compress(cs)):
+            for runs, prints in _chunks(compress(cs), cs):
                 cells += [Cell(r, 1, "cells", "@", "label"), Cell(r, 2, name, "@", "label"),
-                          Cell(r, 3, chunk, "@", "label")]
+                          Cell(r, 3, runs, "@", "label"), Cell(r, 4, prints, "@", "label")]
                 r += 1
         return Sheet(L.RECORD_SHEET, cells, freeze_rows=0, state="veryHidden")
 
 
-def compress(cells: set[tuple[int, int]]) -> str:
+def compress(cells) -> str:
     """Cells as space-separated runs of each row: 'H3 I4:N4'."""
     out = []
     by_row: dict[int, list[int]] = {}
@@ -61,25 +132,39 @@ def compress(cells: set[tuple[int, int]]) -> str:
     return " ".join(out)
 
 
+def run_cells(run: str) -> list[tuple[int, int]]:
+    """The cells of one run, row by row; ValueError for anything that is not a run."""
+    if not _RUN.match(run):
+        raise ValueError(run)
+    try:
+        r0, c0, r1, c1 = cell_block(run)
+    except BadReference:
+        raise ValueError(run) from None
+    if (r1 - r0 + 1) * (c1 - c0 + 1) > MAX_CLAIM_CELLS:
+        raise ValueError(run)
+    return [(r, c) for r in range(r0, r1 + 1) for c in range(c0, c1 + 1)]
+
+
 def expand(text: str) -> set[tuple[int, int]]:
+    """The cells of runs 'H3 I4:N4' (the record's text); ValueError for a bad run."""
     out = set()
     for run in text.split():
-        r0, c0, r1, c1 = L.span(run)
-        out |= {(r, c) for r in range(r0, r1 + 1) for c in range(c0, c1 + 1)}
+        out.update(run_cells(run))
     return out
 
 
-def _chunks(text: str, size: int = 30_000) -> list[str]:
-    """A cell holds at most 32,767 characters: long lists go on several rows."""
-    if len(text) <= size:
-        return [text]
+def _chunks(text: str, prints: dict, size: int = 30_000) -> list[tuple[str, str]]:
+    """Runs and their cells' fingerprints, in rows that fit a cell (32,767 characters)."""
     out, cur = [], []
-    for run in text.split():
-        if sum(len(x) + 1 for x in cur) + len(run) > size:
-            out.append(" ".join(cur))
+    for run in text.split() + [None]:
+        if run is None or (cur and sum(len(x) + 1 for x in cur) + len(run) > size // 3):
+            if cur:
+                fps = [UNKNOWN if prints.get(c) is None else prints[c] for x in cur for c in run_cells(x)]
+                out.append((" ".join(cur), " ".join(fp if fp else "0" for fp in fps)))
             cur = []
-        cur.append(run)
-    return out + [" ".join(cur)]
+        if run is not None:
+            cur.append(run)
+    return out
 
 
 # ---------------------------------------------------------------------- reading a sheet
@@ -111,7 +196,7 @@ def sheet_values(pkg: Package, part: str, rows: set[int] | None = None) -> dict[
         text = unesc(v.group(1).decode())
         if kind == "s":
             sst = shared_strings(pkg) if sst is None else sst
-            out[(r, c)] = sst[int(text)] if int(text) < len(sst) else None
+            out[(r, c)] = sst[int(text)] if text.isdigit() and int(text) < len(sst) else None
         elif kind in ("str", "e"):
             out[(r, c)] = text
         elif kind == "b":
@@ -145,38 +230,111 @@ def legacy_results_cells(anchor: tuple[int, int]) -> set[tuple[int, int]]:
     return {(r, c) for r, c in out if r0 <= r < r0 + rows and c0 <= c < c0 + cols}
 
 
-#: What the first row of each of driftsheet 0.1's output sheets starts with.
+#: What the first row of each of driftsheet's sheets starts with, for books whose record
+#: predates the marker (driftsheet 0.1 and 0.2.0).
 LEGACY_FIRST_ROW = {L.WIND_SHEET: ("Alt", "Alt", "Heading FROM"), L.DESCENT_SHEET: ("Top", "Bottom", "Mid"),
-                    L.POINTS_SHEET: ("Pass", "East", "North"), L.REPORT_SHEET: ("One-page RSO report",)}
+                    L.POINTS_SHEET: ("Pass", "East", "North"), L.REPORT_SHEET: ("One-page RSO report",),
+                    L.FORECAST_SHEET: ("Where the winds came from",), L.ENSEMBLE_SHEET: ("The ensemble's members",),
+                    L.WINDOW_SHEET: ("Launch window: the same flight",),
+                    L.CALIBRATION_SHEET: ("Calibration: copy these values",)}
+
+
+def signature_matches(name: str, first: tuple) -> bool:
+    """Does a sheet's first row start as driftsheet's sheet ``name`` did before it had a
+    marker?"""
+    want = LEGACY_FIRST_ROW.get(name)
+    if want is None:
+        return False
+    got = tuple(str(v if v is not None else "") for v in first[:len(want)])
+    return got == want or (len(want) == 1 and bool(got) and got[0].startswith(want[0]))
+
+
+def _where(r: int) -> str:
+    return f"the record of what driftsheet owns (sheet '{L.RECORD_SHEET}', row {r})"
 
 
 def record_from_values(values: dict[tuple[int, int], object]) -> Record:
-    """A record from the values of its sheet (read from the XML or through Excel)."""
-    rec = Record()
-    r = 3
-    while (r, 1) in values:
+    """A record from the values of its sheet (read from the XML or through Excel). A row that
+    does not parse, claims more cells than driftsheet ever writes, or a sheet that is not one
+    of driftsheet's is left out, and said in ``problems``."""
+    rec = Record(version=1)
+    budget = MAX_CLAIM_CELLS
+    for r in sorted({r for r, _ in values if r >= 3}):
         kind, name = values.get((r, 1)), values.get((r, 2))
-        if kind == "sheet" and name:
-            rec.sheets.add(str(name))
+        kind = str(kind).strip() if kind is not None else ""
+        name = str(name) if name is not None else ""
+        if not kind and not name:
+            continue
+        if kind == "version":
+            rec.version = int(name) if name.isdigit() else 1
+        elif kind == "sheet" and name:
+            if name in L.OWNED_SHEETS:
+                rec.sheets.add(name)
+                if values.get((r, 3)) == "marked":
+                    rec.marked.add(name)
+            else:
+                rec.problems.append(f"{_where(r)} claims the sheet '{name}', which is not one of driftsheet's; the "
+                                    f"claim was ignored and the sheet left as it is")
+        elif kind == "results at" and name == L.MAIN_SHEET:
+            try:
+                rec.anchor = run_cells(str(values.get((r, 3)) or ""))[0]
+            except (ValueError, IndexError):
+                rec.problems.append(f"{_where(r)} gives the Results area's place as "
+                                    f"{_short(values.get((r, 3)))}, not a cell; it was ignored")
         elif kind == "cells" and name:
-            rec.cells.setdefault(str(name), set()).update(expand(str(values.get((r, 3)) or "")))
-        r += 1
+            text = str(values.get((r, 3)) or "")
+            prints = str(values.get((r, 4)) or "").split()
+            if not text.split():
+                rec.problems.append(f"{_where(r)} claims cells of '{name}' but names none; it was ignored")
+                continue
+            try:
+                cells = [c for run in text.split() for c in run_cells(run)]
+            except ValueError as e:
+                rec.problems.append(f"{_where(r)} claims {_short(e.args[0])}, which is not a cell or a block of "
+                                    f"cells of at most {MAX_CLAIM_CELLS:,}; the claim was ignored")
+                continue
+            if len(cells) > budget:
+                rec.problems.append(f"{_where(r)} claims {len(cells):,} cells, more than driftsheet ever writes; the "
+                                    f"claim was ignored")
+                continue
+            budget -= len(cells)
+            if prints and len(prints) != len(cells):
+                prints = []
+            got = rec.cells.setdefault(name, {})
+            for i, c in enumerate(cells):
+                fp = prints[i] if prints else UNKNOWN
+                got[c] = None if fp == UNKNOWN else ("" if fp == "0" else fp)
+        else:
+            rec.problems.append(f"{_where(r)} holds {_short(kind)}, which driftsheet does not write; it was ignored")
     rec.sheets.add(L.RECORD_SHEET)
     return rec
+
+
+def _short(v, limit: int = 40) -> str:
+    text = str(v)
+    return repr(text if len(text) <= limit else text[:limit] + "...")
 
 
 def legacy_record(first_rows: dict[str, tuple], anchor: tuple[int, int]) -> Record:
     """What driftsheet 0.1 evidently wrote, from the first rows of the sheets named like its
     output sheets (sheet -> values of row 1 from column A)."""
-    rec = Record(legacy=True)
-    for name, first in LEGACY_FIRST_ROW.items():
-        if name not in first_rows:
-            continue
-        got = tuple(str(v if v is not None else "") for v in first_rows[name][:len(first)])
-        if got == first or (len(first) == 1 and got and got[0].startswith(first[0])):
+    rec = Record(legacy=True, version=0, anchor=anchor)
+    for name, first in first_rows.items():
+        if name in L.OUTPUT_SHEETS and signature_matches(name, first):
             rec.sheets.add(name)
-    rec.cells[L.MAIN_SHEET] = legacy_results_cells(anchor)
+    rec.cells[L.MAIN_SHEET] = {c: None for c in legacy_results_cells(anchor)}
     return rec
+
+
+def first_row(pkg: Package, name: str) -> tuple:
+    """The values of row 1 of the sheet ``name`` from column A, as far as it goes (() for
+    no such sheet)."""
+    p = pkg.sheet_part(name)
+    if not p or p not in pkg:
+        return ()
+    row = sheet_values(pkg, p, {1})
+    last = max((c for _, c in row), default=0)
+    return tuple(row.get((1, c)) for c in range(1, last + 1))
 
 
 def read_record(pkg: Package, anchor: tuple[int, int]) -> Record:
@@ -184,10 +342,4 @@ def read_record(pkg: Package, anchor: tuple[int, int]) -> Record:
     part = pkg.sheet_part(L.RECORD_SHEET)
     if part and part in pkg:
         return record_from_values(sheet_values(pkg, part))
-    first_rows = {}
-    for name in LEGACY_FIRST_ROW:
-        p = pkg.sheet_part(name)
-        if p and p in pkg:
-            row = sheet_values(pkg, p, {1})
-            first_rows[name] = tuple(row.get((1, c)) for c in range(1, 4))
-    return legacy_record(first_rows, anchor)
+    return legacy_record({name: first_row(pkg, name) for name in L.OUTPUT_SHEETS}, anchor)

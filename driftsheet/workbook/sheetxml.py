@@ -158,7 +158,8 @@ def _one_row(r: int, plans, loose) -> str:
 
 
 # ---------------------------------------------------------------------- a whole sheet
-def _extent(sheet) -> tuple[int, int]:
+def extent(sheet) -> tuple[int, int]:
+    """The last row and column a plan Sheet's cells and tables reach."""
     rows = [t.first_data_row + t.nrows - 1 for t in sheet.tables] + [t.row + 1 for t in sheet.tables]
     rows += [c.row for c in sheet.cells]
     cols = [t.col + len(t.columns) - 1 for t in sheet.tables] + [c.col for c in sheet.cells]
@@ -196,7 +197,7 @@ def worksheet_xml(sheet, style_of: StyleOf, drawing_rid: str | None = None,
                   legacy_rid: str | None = None) -> Iterator[bytes]:
     """A whole worksheet part for ``sheet`` (a plan Sheet), as chunks of bytes."""
     code_name = sheet.code_name
-    last_row, last_col = _extent(sheet)
+    last_row, last_col = extent(sheet)
     fit, tail = page_setup_xml(sheet.print_setup)
     code = f' codeName="{code_name}"' if code_name else ""
     pr = f"<sheetPr{code}>{fit}</sheetPr>" if fit else (f"<sheetPr{code}/>" if code else "")

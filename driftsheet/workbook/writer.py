@@ -19,7 +19,9 @@ from .drawing import (OUR_NAME, anchor_name, anchor_rids, anchors, chart_anchor,
                       max_shape_id, picture_anchor, replace_anchors)
 from .package import CT, REL_CHART, REL_DRAWING, REL_IMAGE, DefinedName, Package
 from .plan import Sheet, WritePlan
-from .record import Record, read_record, sheet_values
+from .ownership import (check_sheets, claim_problem, main_sheet_names, marked, record_written, results_claim,
+                        rows_to_read, shifts_of)
+from .record import Record, first_row, read_record, sheet_values
 from .sheetxml import cell_xml, ensure_drawing, patch_cells, worksheet_xml
 from .styles import Styles
 
@@ -136,13 +138,7 @@ def print_names(pkg: Package, sheet: Sheet) -> dict:
 
 def check_ownership(pkg: Package, names: list[str], record: Record, book: str) -> None:
     """Stop, changing nothing, where a sheet driftsheet would write is one the user made."""
-    existing = {s.name for s in pkg.sheets()}
-    for name in names:
-        if name in existing and name not in record.sheets:
-            raise DriftsheetError(
-                f"{book}: has a sheet '{name}' that driftsheet did not create, and driftsheet writes its results on a "
-                f"sheet of that name. Rename your sheet (right-click its tab > Rename) and run again; nothing was "
-                f"changed")
+    check_sheets([s.name for s in pkg.sheets()], names, record, lambda n: first_row(pkg, n), book)
 
 
 def _is_ours(pkg: Package, dpart: str, anchor: bytes) -> bool:
@@ -185,45 +181,57 @@ def write_main_charts(pkg: Package, main_part: str, charts) -> None:
     pkg.set(dpart, replace_anchors(xml, ours, new))
 
 
-def write_owned_sheets(pkg: Package, sheets: list[Sheet], book: str = "the workbook") -> None:
+def write_owned_sheets(pkg: Package, sheets: list[Sheet], book: str = "the workbook") -> list[str]:
     """Write driftsheet's own ``sheets`` (a Calibration sheet, a Forecast sheet ...) into a
-    book, never over a sheet of the user's, and record them as driftsheet's."""
+    book, never over a sheet of the user's, and record them as driftsheet's. Returns notes
+    on the record's claims that were ignored."""
     record = read_record(pkg, L.rc(L.RESULTS.anchor))
     check_ownership(pkg, [s.name for s in sheets], record, book)
     styles = StylesPart(pkg)
     names: dict = {}
     for sheet in sheets:
-        write_sheet(pkg, sheet, styles)
+        write_sheet(pkg, marked(sheet), styles)
         record.sheets.add(sheet.name)
+        record.marked.add(sheet.name)
         names.update(print_names(pkg, sheet))
     write_record(pkg, record, styles)
     pkg.set_defined_names(names)
     styles.save()
+    return list(record.problems)
 
 
-def write_plan(pkg: Package, plan: WritePlan, book: str = "the workbook", extra_names: dict | None = None) -> Record:
-    """Apply ``plan`` to ``pkg``; returns the updated record of what driftsheet owns."""
+def write_plan(pkg: Package, plan: WritePlan, book: str = "the workbook", extra_names: dict | None = None) -> list[str]:
+    """Apply ``plan`` to ``pkg``. Returns notes for the user: the record's claims that were
+    ignored (see :mod:`driftsheet.workbook.ownership`)."""
     record = read_record(pkg, plan.results_anchor)
     owned_names = [s.name for s in plan.sheets]
     check_ownership(pkg, owned_names, record, book)
     main_part = pkg.sheet_part(L.MAIN_SHEET)
     if main_part is None:
         raise DriftsheetError(f"{book}: has no sheet '{L.MAIN_SHEET}'")
+    at, inputs = main_sheet_names((d.name, d.text) for d in pkg.defined_names() if d.local_sheet_id is None)
+    writes_at = {(c.row, c.col) for c in plan.results_cells}
+    shifts = shifts_of(record, plan.results_anchor, lambda n: at.get(n.lower()))
+    current = sheet_values(pkg, main_part, rows_to_read(record, writes_at, shifts))
+    claim = results_claim(record, writes_at, current, set(inputs), shifts)
+    problem = claim_problem(claim, current, book, lambda p: f"the input '{inputs[p]}'")
+    if problem:
+        raise DriftsheetError(problem)
     styles = StylesPart(pkg)
     names: dict = legacy_names(pkg)
     for sheet in plan.sheets:
-        write_sheet(pkg, sheet, styles)
+        write_sheet(pkg, marked(sheet), styles)
         record.sheets.add(sheet.name)
+        record.marked.add(sheet.name)
         names.update(print_names(pkg, sheet))
 
     writes = {}
     for c in plan.results_cells:
         writes[(c.row, c.col)] = cell_xml(L.ref(c.row, c.col), c.value, styles.xf(c.style, c.fmt))
-    before = record.cells.get(L.MAIN_SHEET, set())
-    check_new_cells(pkg, main_part, set(writes) - before, book)
-    pkg.set(main_part, patch_cells(pkg.get(main_part), writes, before - set(writes)))
-    record.cells[L.MAIN_SHEET] = set(writes)
-    if plan.main_charts or record.legacy or before:
+    had = bool(record.claimed(L.MAIN_SHEET))
+    pkg.set(main_part, patch_cells(pkg.get(main_part), writes, claim.clear))
+    record_written(record, plan.results_anchor, plan.results_cells)
+    if plan.main_charts or record.legacy or had:
         write_main_charts(pkg, main_part, plan.main_charts)
 
     for name, (sheet, r, c) in plan.names.items():
@@ -232,30 +240,7 @@ def write_plan(pkg: Package, plan: WritePlan, book: str = "the workbook", extra_
     write_record(pkg, record, styles)
     pkg.set_defined_names(names)
     styles.save()
-    return record
-
-
-def taken_cells_problem(values: dict, cells: set[tuple[int, int]], book: str) -> str | None:
-    """The message for the first of ``cells`` (new to the Results area) that holds the
-    user's entry in ``values``, or None when they are all empty."""
-    taken = sorted(rc for rc in cells if values.get(rc) not in (None, ""))
-    if not taken:
-        return None
-    r, c = taken[0]
-    more = f" (and {len(taken) - 1} more cell(s) near it)" if len(taken) > 1 else ""
-    return (f"{book}: cell '{L.MAIN_SHEET}'!{L.ref(r, c)} holds {values[(r, c)]!r}{more}, and this version of "
-            f"driftsheet writes its results there (the Results area has grown). Move your entry to another cell and "
-            f"run again; nothing was changed")
-
-
-def check_new_cells(pkg: Package, part: str, cells: set[tuple[int, int]], book: str) -> None:
-    """Stop, changing nothing, where the Results area now reaches a cell that holds the
-    user's text (a newer driftsheet's area is larger than the one the book's record lists)."""
-    if not cells:
-        return
-    problem = taken_cells_problem(sheet_values(pkg, part, {r for r, _ in cells}), cells, book)
-    if problem:
-        raise DriftsheetError(problem)
+    return list(record.problems) + claim.notes
 
 
 def legacy_names(pkg: Package) -> dict:

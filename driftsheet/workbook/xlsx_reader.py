@@ -19,6 +19,7 @@ from ..errors import DriftsheetError, FileProblem, cell_place
 from ..model.inputs import LEGACY_KEYS
 from . import layout as L
 from . import reader
+from .names import BadReference, reference
 from .reader import FormulaWithoutValue, Locator
 
 
@@ -28,9 +29,14 @@ class OpenpyxlSource:
 
     def __init__(self, wb, cached: dict[tuple[str, str], Any] | None = None):
         self.wb, self.cached = wb, cached
-        self._names = {}
+        self._names: dict[str, tuple[str, str]] = {}
+        self._problems: dict[str, str] = {}
         for name in wb.defined_names:
-            dest = _destination(wb, name)
+            try:
+                dest = _destination(wb, name)
+            except BadReference as e:
+                self._problems[name] = str(e)
+                continue
             if dest:
                 self._names[name] = dest
         self._values: dict[str, dict[tuple[int, int], Any]] = {}
@@ -38,6 +44,10 @@ class OpenpyxlSource:
 
     def destination(self, name: str) -> tuple[str, str] | None:
         return self._names.get(name)
+
+    def problem(self, name: str) -> str | None:
+        """Why the defined name ``name`` points at no usable cells, in words, or None."""
+        return self._problems.get(name)
 
     def _load(self, sheet: str) -> None:
         spans = [L.span(rng) for s, rng in self._names.values() if s == sheet]
@@ -73,17 +83,15 @@ class OpenpyxlSource:
 
 
 def _destination(wb, name: str) -> tuple[str, str] | None:
-    """(sheet title, range) of a workbook-scope defined name, or None."""
+    """(sheet title, range) of a workbook-scope defined name; None where there is no such
+    name; :class:`BadReference` where it points at no usable block of cells."""
     dn = wb.defined_names.get(name)
     if dn is None:
         return None
-    try:
-        dests = list(dn.destinations)
-    except (TypeError, ValueError, AttributeError, IndexError):  # a formula or constant, not a range
-        return None
-    if len(dests) != 1 or dests[0][0] not in wb.sheetnames:
-        return None
-    return dests[0][0], dests[0][1].replace("$", "")
+    sheet, rng = reference(dn.attr_text or "")
+    if sheet not in wb.sheetnames:
+        raise BadReference(f"points to the sheet '{sheet}', which the book does not have")
+    return sheet, rng
 
 
 def open_book(path: Path, data: bytes, data_only: bool = False):
@@ -115,6 +123,9 @@ class _Aliased:
 
     def destination(self, name: str):
         return self.src.destination(self.aliases.get(name, name))
+
+    def problem(self, name: str):
+        return self.src.problem(self.aliases.get(name, name))
 
     def value(self, sheet: str, cell: str):
         return self.src.value(sheet, cell)
@@ -148,7 +159,7 @@ def read_book_inputs(path: Path, data: bytes) -> BookInputs:
                  for new, old in aliases.items()]
         source = _Aliased(src, aliases)
         values, loc, formulas = reader.read_inputs(source, path.name)
-        anchor = reader.results_anchor(src)
+        anchor = reader.results_anchor(src, path.name)
     finally:
         wb.close()
     if formulas:

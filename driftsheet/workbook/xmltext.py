@@ -31,9 +31,23 @@ def esc(text: str, quote: bool = True) -> str:
     return t.replace('"', "&quot;") if quote else t
 
 
+_NAMED = {"quot": '"', "apos": "'", "lt": "<", "gt": ">", "amp": "&"}
+_ENTITY = re.compile(r"&(#[0-9]+|#x[0-9a-fA-F]+|quot|apos|lt|gt|amp);")
+
+
+def _entity(m: re.Match) -> str:
+    e = m.group(1)
+    if e.startswith("#x"):
+        return chr(int(e[2:], 16))
+    if e.startswith("#"):
+        return chr(int(e[1:]))
+    return _NAMED[e]
+
+
 def unesc(text: str) -> str:
-    return (text.replace("&quot;", '"').replace("&apos;", "'").replace("&lt;", "<").replace("&gt;", ">")
-            .replace("&amp;", "&"))
+    """XML text with its entity and character references read (in one pass: "&amp;lt;" is
+    "&lt;"): the five named entities and numeric ones such as openpyxl's "&#177;"."""
+    return _ENTITY.sub(_entity, text)
 
 
 def num(x: float | int, digits: int | None = None) -> str:

@@ -129,7 +129,7 @@ def test_an_output_is_never_a_fifo_a_device_or_a_folder(files, tmp_path, capsys,
 
 
 def test_a_plot_with_the_wrong_name_and_a_json_output_that_is_not_a_workbook(files, tmp_path, capsys):
-    err = check(files, capsys, CASES[1], tmp_path / "x.txt", ("--plot writes a PNG picture: give a name ending .png",))
+    check(files, capsys, CASES[1], tmp_path / "x.txt", ("--plot writes a PNG picture: give a name ending .png",))
     assert not (tmp_path / "x.txt").exists()
     check(files, capsys, CASES[5], tmp_path / "r.xlsm", ("-o writes a workbook: give a name ending .xlsx",))
 

@@ -193,6 +193,9 @@ def workbook_state(path: Path):
                     cells[(ws.title, c.coordinate)] = c.value
     run_at = list(wb.defined_names["result_run_at"].destinations)[0]
     cells.pop((run_at[0], run_at[1].replace("$", "")), None)
+    # the record's fingerprints of what was written include the run's time: leave them out too
+    for key in [k for k in cells if k[0] == L.RECORD_SHEET and k[1].startswith("D")]:
+        cells.pop(key)
     names = {n: dn.attr_text for n, dn in wb.defined_names.items()}
     with zipfile.ZipFile(path) as z:
         charts = sorted(n for n in z.namelist() if n.startswith("xl/charts/"))

@@ -136,7 +136,7 @@ def drawing_without_ours(path: Path) -> bytes | None:
 
 def owned_cells(path: Path) -> set[tuple[int, int]]:
     pkg = Package.from_bytes(path.read_bytes())
-    return read_record(pkg, L.RESULTS.title()).cells.get(L.MAIN_SHEET, set())
+    return set(read_record(pkg, L.RESULTS.title()).claimed(L.MAIN_SHEET))
 
 
 def zip_io(data: bytes) -> zipfile.ZipFile:
