@@ -241,7 +241,10 @@ def _macros(argv: list[str]) -> int:
         if not problems:
             print(f"{a.book}: the VBA project, its code names and the Press to Run button are in place; nothing to do")
             return 0
-        repair_macros(pkg)
+        try:
+            repair_macros(pkg)
+        except DriftsheetError as e:
+            raise DriftsheetError(f"{a.book}: {e}") from None
         save_atomic(pkg.write, a.book, expect=digest(data))
     print(f"{a.book}: put back driftsheet's VBA project, the code names and the Press to Run button "
           f"(it had: {'; '.join(problems)}). Open it in Excel and enable macros")

@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import hashlib
+import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -63,3 +65,13 @@ def rewrite(data: bytes, changes: dict) -> bytes:
     for name, f in changes.items():
         pkg.set(name, f(pkg.get(name)))
     return package_bytes(pkg)
+
+
+def soffice(*args, cwd: Path, timeout=300):
+    """Run headless LibreOffice with a profile of its own in ``cwd``."""
+    exe = shutil.which("soffice") or shutil.which("libreoffice")
+    assert exe, "LibreOffice is needed for this test: apt-get install libreoffice-calc-nogui (.ci/run does)"
+    profile = cwd / "lo-profile"
+    env = dict(os.environ, HOME=str(cwd))
+    return subprocess.run([exe, f"-env:UserInstallation=file://{profile}", "--headless", *args], cwd=cwd,
+                          env=env, capture_output=True, text=True, timeout=timeout)

@@ -27,7 +27,7 @@ MACRO = "PressToRun"
 
 @dataclass(frozen=True)
 class Module:
-    """A VBA module: its name, source text and kind ("standard" or "document")."""
+    """A VBA module: its name, source text and kind ("standard", "class" or "document")."""
 
     name: str
     source: str
@@ -133,7 +133,8 @@ def project_stream(modules: list[Module], project_id: str = PROJECT_ID) -> bytes
     gc = _encrypt(bytes([0xFF]), project_id, 0x45)  # visibility: visible
     lines = [f'ID="{project_id}"']
     for m in modules:
-        lines.append(f"Document={m.name}/&H00000000" if m.kind == "document" else f"Module={m.name}")
+        lines.append({"document": f"Document={m.name}/&H00000000", "class": f"Class={m.name}"}.get(
+            m.kind, f"Module={m.name}"))
     lines += ['Name="VBAProject"', 'HelpContextID="0"', 'VersionCompatible32="393222000"',
               f'CMG="{cmg}"', f'DPB="{dpb}"', f'GC="{gc}"',
               "", "[Host Extender Info]", "&H00000001={3832D640-CF90-11CF-8E43-00A0C911005A};VBE;&H00000000",

@@ -179,6 +179,113 @@ def project_facts(vba_bin: bytes) -> dict:
     return dict(modules=modules, references=refs)
 
 
+#: How the PROJECT stream names each kind of module (MS-OVBA 2.3.1.3 to 2.3.1.6).
+_PROJECT_KINDS = {"Module": "standard", "Class": "class", "Document": "document", "BaseClass": "form"}
+
+
+def project_modules(vba_bin: bytes) -> list[Module]:
+    """Every module of a vbaProject.bin with its source, as the project stores it (MS-OVBA:
+    the ``dir`` stream names each module's stream and where its source starts; the
+    PROJECT stream says whether it is a standard, class or document module or a form)."""
+    ole = olefile.OleFileIO(io.BytesIO(vba_bin))
+    try:
+        records = list(_dir_records(decompress(ole.openstream("VBA/dir").read())))
+        kinds = {}
+        for line in ole.openstream("PROJECT").read().decode("cp1252", "replace").splitlines():
+            key, _, value = line.partition("=")
+            if key in _PROJECT_KINDS and value:
+                kinds[value.split("/")[0]] = _PROJECT_KINDS[key]
+        codepage = 1252
+        found, current = [], None
+        for rid, data in records:
+            if rid == 0x0003 and len(data) >= 2:      # PROJECTCODEPAGE
+                codepage = struct.unpack("<H", data[:2])[0]
+            elif rid == 0x0019:                       # MODULENAME
+                current = {"name": data.decode(f"cp{codepage}", "replace"), "offset": 0}
+                found.append(current)
+            elif rid == 0x001A and current is not None:  # MODULESTREAMNAME
+                current["stream"] = data.decode(f"cp{codepage}", "replace")
+            elif rid == 0x0031 and current is not None and len(data) >= 4:  # MODULEOFFSET
+                current["offset"] = struct.unpack("<I", data[:4])[0]
+            elif rid in (0x0021, 0x0022) and current is not None:  # MODULETYPE: procedural, or not
+                current["procedural"] = rid == 0x0021
+        out = []
+        for m in found:
+            raw = ole.openstream(f"VBA/{m.get('stream', m['name'])}").read()
+            source = decompress(raw[m["offset"]:]).decode(f"cp{codepage}")
+            out.append(Module(m["name"], source, _kind(m, kinds.get(m["name"]), source)))
+        return out
+    finally:
+        ole.close()
+
+
+#: VB_Base of a UserForm, and of the workbook's and a sheet's document modules.
+FORM_BASE = "0{C62A69F0-16DC-11CE-9E98-00AA00574A4F}"
+DOCUMENT_BASES = ("0{00020819-0000-0000-C000-000000000046}", "0{00020820-0000-0000-C000-000000000046}")
+
+
+def _kind(module: dict, listed: str | None, source: str) -> str:
+    """A module's kind from its MODULETYPE record, the PROJECT stream's line for it (which
+    LibreOffice leaves out for class modules) and its VB_Base attribute."""
+    if module.get("procedural", True):
+        return "standard"
+    if listed in ("document", "form"):
+        return listed
+    base = re.search(r'^Attribute VB_Base = "([^"]*)"', source, re.M)
+    if base and base.group(1).upper() == FORM_BASE:
+        return "form"
+    if base and base.group(1).upper() in DOCUMENT_BASES:
+        return "document"
+    return "class"
+
+
+def _body(source: str) -> str:
+    """A module's code without its Attribute lines (which say what kind of module it is)."""
+    lines = source.replace("\r\n", "\n").split("\n")
+    return "\r\n".join(line for line in lines if not line.startswith("Attribute VB_")).strip("\r\n")
+
+
+def users_modules(pkg: Package, code_names: set[str]) -> tuple[list[Module], dict[str, str]]:
+    """What the user added to the book's VBA project: their own standard and class modules
+    as they are, and the code they wrote in a document module (ThisWorkbook, a sheet's), by
+    module name. Raises where a module cannot be carried into a rebuilt project."""
+    rel = next((r for r in pkg.rels(pkg.workbook_part) if r.type == VBA_REL), None)
+    if rel is None or rel.target not in pkg:
+        return [], {}
+    try:
+        modules = project_modules(pkg.get(rel.target))
+    except (OSError, ValueError, IndexError, struct.error, UnicodeDecodeError, LookupError) as e:
+        raise DriftsheetError(f"its VBA project cannot be read ({type(e).__name__}: {e}), so the modules in it cannot "
+                              f"be carried over; nothing was changed. Copy your own modules out of it in Excel "
+                              f"(File > Export File) first") from None
+    own, code = [], {}
+    for m in modules:
+        if m.name == MODULE:
+            continue
+        if m.kind == "form":
+            raise DriftsheetError(f"its VBA project holds the UserForm '{m.name}', which driftsheet cannot carry into "
+                                  f"a rebuilt project; nothing was changed. Export it in Excel (File > Export "
+                                  f"File), run `driftsheet macros` again and import it back")
+        try:
+            m.source.encode("cp1252")
+        except UnicodeEncodeError:
+            raise DriftsheetError(f"its VBA module '{m.name}' holds characters outside the Western code page "
+                                  f"(cp1252) that driftsheet's project is written in; nothing was changed. Export "
+                                  f"it in Excel (File > Export File) first") from None
+        if m.kind == "document":
+            body = _body(m.source)
+            if body.strip() and not all(x.strip().lower().startswith("option ") for x in body.splitlines()
+                                        if x.strip()):
+                if m.name not in code_names:
+                    raise DriftsheetError(f"its VBA project holds code in the document module '{m.name}', which no "
+                                          f"sheet of the book has as its code name any longer; nothing was changed. "
+                                          f"Copy that code into a module of its own first")
+                code[m.name] = body
+        else:
+            own.append(m)
+    return own, code
+
+
 def macro_problems(pkg: Package) -> list[str]:
     """What keeps Press to Run from working in Excel, in words; [] when all is in place."""
     wb = pkg.workbook_part
@@ -235,8 +342,10 @@ def _drop_button_controls(pkg: Package, part: str) -> None:
 
 
 def repair_macros(pkg: Package) -> None:
-    """Put back our VBA project, the code names and the button, keeping every input and the
-    user's own sheets: a document module for each sheet, in the order of the sheet list."""
+    """Put back our VBA project, the code names and the button, keeping every input, the
+    user's own sheets and every module of the user's with its code unchanged: a document
+    module for each sheet, in the order of the sheet list (the code the user wrote in a
+    document module goes back into the module of the same name)."""
     sheets = [s for s in pkg.sheets() if s.part]
     code = {}
     used = set(CODE_NAMES.values())
@@ -249,12 +358,15 @@ def repair_macros(pkg: Package) -> None:
                 n += 1
             code[s.name] = f"Sheet{n}"
             used.add(code[s.name])
+    own, bodies = users_modules(pkg, {"ThisWorkbook"} | set(code.values()))
     for s in sheets:
         _set_sheet_code_name(pkg, s.name, code[s.name])
     from .vba_project import DOC_SHEET, DOC_WORKBOOK, bas_source, document_module
     modules = [document_module("ThisWorkbook", DOC_WORKBOOK)]
     modules += [document_module(code[s.name], DOC_SHEET) for s in sheets]
+    modules = [Module(m.name, m.source + bodies[m.name] + "\r\n", m.kind) if m.name in bodies else m for m in modules]
     modules.append(Module(MODULE, bas_source()))
+    modules += own
     main = pkg.sheet_part(L.MAIN_SHEET)
     _drop_button_controls(pkg, main)
     for r in pkg.rels(main):  # the old button, in whatever shape LibreOffice left it

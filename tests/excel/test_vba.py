@@ -184,3 +184,83 @@ def test_pressing_the_button_calls_runpython_with_the_driftsheet_command(tmp_pat
 def test_document_module_attributes():
     m = driftsheet_modules()[1]
     assert m.kind == "document" and f'VB_Base = "{DOC_SHEET}"' in m.source
+
+
+# ---------------------------------------------------------------------- the user's own modules survive a repair
+USER_MODULE = ('Attribute VB_Name = "MyImportantMacro"\r\nOption Explicit\r\n\r\n'
+               'Public Sub ClubChecklist()\r\n    MsgBox "Check the range with the RSO"\r\nEnd Sub\r\n')
+USER_CLASS = ('Attribute VB_Name = "Counter"\r\nAttribute VB_GlobalNameSpace = False\r\nAttribute VB_Creatable = False\r\n'
+              'Attribute VB_PredeclaredId = False\r\nAttribute VB_Exposed = False\r\nOption Explicit\r\n'
+              'Private n As Long\r\nPublic Sub Add()\r\n    n = n + 1\r\nEnd Sub\r\n')
+SHEET_CODE = "Private Sub Worksheet_Change(ByVal Target As Range)\r\n    Application.StatusBar = \"edited\"\r\nEnd Sub"
+BOOK_CODE = "Private Sub Workbook_Open()\r\n    Application.StatusBar = \"welcome\"\r\nEnd Sub"
+
+
+def users_xlsm(path, modules=None):
+    """The macro-enabled template with the user's own standard and class modules and code in
+    the main sheet's and the workbook's document modules."""
+    from driftsheet.excel.vba_project import DOC_WORKBOOK, document_module
+    from driftsheet.excel.xlsm import add_macros, build_xlsm, button_vml
+    from driftsheet.workbook.template import package_bytes
+    if modules is None:
+        base = driftsheet_modules()
+        book, sheet = document_module("ThisWorkbook", DOC_WORKBOOK), document_module("Sheet1", DOC_SHEET)
+        base[0] = Module("ThisWorkbook", book.source + BOOK_CODE + "\r\n", "document")
+        base[1] = Module("Sheet1", sheet.source + SHEET_CODE + "\r\n", "document")
+        modules = base + [Module("MyImportantMacro", USER_MODULE), Module("Counter", USER_CLASS, "class")]
+    pkg = build_xlsm()
+    add_macros(pkg, vba_project_bin(modules), button_vml())
+    path.write_bytes(package_bytes(pkg))
+    return path
+
+
+def code_of(path):
+    return {name: code for _, _, name, code in VBA_Parser(str(path)).extract_macros()}
+
+
+@pytest.mark.libreoffice
+def test_macros_carries_the_users_own_modules_through_a_repair(tmp_path, capsys):
+    from helpers import soffice
+    book = users_xlsm(tmp_path / "book.xlsm")
+    p = soffice("--convert-to", "xlsm", "--outdir", str(tmp_path / "lo"), str(book), cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    lo = tmp_path / "lo" / "book.xlsm"
+    before = code_of(lo)
+    assert "MyImportantMacro" in before["MyImportantMacro.bas"] and SHEET_CODE in before["Sheet1.cls"]
+    rc, out, err = cli("macros", lo, capsys=capsys)
+    assert rc == 0, err
+    after = code_of(lo)
+    assert after["MyImportantMacro.bas"] == before["MyImportantMacro.bas"]
+    assert USER_MODULE.rstrip() in after["MyImportantMacro.bas"]
+    # LibreOffice leaves the class module out of its PROJECT stream (olevba then calls it
+    # .vba); the repaired project lists it as a class again, with the same code
+    assert after["Counter.cls"] == before.get("Counter.cls", before.get("Counter.vba"))
+    assert USER_CLASS.split("Option Explicit")[1].strip() in after["Counter.cls"]
+    assert SHEET_CODE in after["Sheet1.cls"] and BOOK_CODE in after["ThisWorkbook.cls"]
+    assert after["driftsheet.bas"] == bas_source()
+    from driftsheet.excel.xlsm import macro_problems
+    from driftsheet.workbook.package import Package
+    assert macro_problems(Package.from_bytes(lo.read_bytes())) == []
+
+
+def test_macros_refuses_what_it_cannot_carry_and_names_it(tmp_path, capsys):
+    """A UserForm (it needs its designer's storage) and code in a document module of no
+    sheet are refused by name, the book unchanged."""
+    from driftsheet.excel.vba_project import document_module
+    from driftsheet.excel.xlsm import FORM_BASE
+    from driftsheet.workbook.package import Package
+    from driftsheet.workbook.template import package_bytes
+    from helpers import digest
+    form = Module("FlightForm", f'Attribute VB_Name = "FlightForm"\r\nAttribute VB_Base = "{FORM_BASE}"\r\n'
+                                'Option Explicit\r\n', "class")
+    lost = Module("Sheet9", document_module("Sheet9", DOC_SHEET).source + SHEET_CODE, "document")
+    for extra, words in ((form, "holds the UserForm 'FlightForm'"), (lost, "code in the document module 'Sheet9'")):
+        book = users_xlsm(tmp_path / "book.xlsm", driftsheet_modules() + [extra])
+        pkg = Package.from_bytes(book.read_bytes())
+        wb = pkg.workbook_part   # the workbook lost its code name, as LibreOffice leaves it: a repair to do
+        pkg.set(wb, pkg.get(wb).replace(b' codeName="ThisWorkbook"', b""))
+        book.write_bytes(package_bytes(pkg))
+        before = digest(book)
+        rc, out, err = cli("macros", book, capsys=capsys)
+        assert rc == 1 and words in err and "nothing was changed" in err and err.count("\n") == 1, err
+        assert digest(book) == before

@@ -223,7 +223,7 @@ def test_a_0_1_json_file_with_f214_runs_with_a_note(tmp_path, capsys):
 def test_the_results_book_prints_on_a_handful_of_pages_with_nothing_cut_off(tmp_path):
     res = tmp_path / "res.xlsx"
     assert cli(ROOT / "samples" / "paper-example.xlsx", "--points", 10_000, "--seed", 1, "-q", "-o", res)[0] == 0
-    from test_libreoffice import soffice
+    from helpers import soffice
     p = soffice("--convert-to", "pdf", "--outdir", str(tmp_path), str(res), cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     pdf = tmp_path / "res.pdf"
@@ -257,7 +257,7 @@ def test_after_a_libreoffice_round_trip_driftsheet_warns_and_puts_the_macros_bac
     from oletools.olevba import VBA_Parser
     from driftsheet.excel.vba_project import XLWINGS_REFERENCE, bas_source
     from driftsheet.excel.xlsm import macro_problems, project_facts
-    from test_libreoffice import soffice
+    from helpers import soffice
     book = tmp_path / "book.xlsm"
     shutil.copy(committed_template_path(".xlsm"), book)
     assert cli(book, "--points", 300, "--seed", 1, "-q", capsys=capsys)[0] == 0

@@ -1,29 +1,16 @@
 """Every produced workbook opens in LibreOffice (headless): it converts to PDF, and every
 chart comes back with data points, so LibreOffice really parsed its series."""
-import os
 import re
-import shutil
-import subprocess
 import zipfile
-from pathlib import Path
 
 import pytest
 
-from helpers import ROOT, cli
+from helpers import ROOT, cli, soffice
 
 pytestmark = pytest.mark.libreoffice
 
 SAMPLES = sorted(p for p in (ROOT / "samples").glob("*.xlsx")
                  if not p.name.startswith("flights"))  # flights-*.xlsx are for calibration
-
-
-def soffice(*args, cwd: Path, timeout=300):
-    exe = shutil.which("soffice") or shutil.which("libreoffice")
-    assert exe, "LibreOffice is needed for this test: apt-get install libreoffice-calc-nogui (.ci/run does)"
-    profile = cwd / "lo-profile"
-    env = dict(os.environ, HOME=str(cwd))
-    return subprocess.run([exe, f"-env:UserInstallation=file://{profile}", "--headless", *args], cwd=cwd,
-                          env=env, capture_output=True, text=True, timeout=timeout)
 
 
 @pytest.fixture(scope="module")
