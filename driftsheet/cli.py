@@ -268,14 +268,17 @@ def _wind(argv: list[str]) -> int:
     p.add_argument("--lat", type=float, help="latitude of the launch site (default: the book's)")
     p.add_argument("--lon", type=float, help="longitude of the launch site, east positive (default: the book's)")
     p.add_argument("--time", help="valid time, ISO 8601 in UTC, a whole hour (default: the next whole hour)")
-    p.add_argument("--hours", type=int, default=1, help="hourly profiles to store from --time (for a launch window)")
-    p.add_argument("--model", default=DEFAULT_MODEL, help=f"forecast model (default {DEFAULT_MODEL}; also "
-                                                          "best_match, ecmwf_ifs025, gfs_seamless, icon_seamless...)")
+    p.add_argument("--hours", type=int, help="hourly profiles to store from --time, for a launch window (default 1; "
+                                             "with --csv, every hour the table holds)")
+    p.add_argument("--model", help=f"forecast model (default {DEFAULT_MODEL}; also best_match, ecmwf_ifs025, "
+                                   "gfs_seamless, icon_seamless...)")
     p.add_argument("--ensemble", metavar="MODEL", help="also fetch this ensemble's members (ecmwf_ifs025, gfs05)")
     p.add_argument("--sounding", type=Path, metavar="FILE", help="a University of Wyoming TEXT:LIST sounding")
     p.add_argument("--csv", type=Path, metavar="FILE", help="a CSV table: height (ft or m AMSL), direction, speed")
     p.add_argument("--atmosphere", action="store_true", help="also set the density model's sea-level pressure, "
                                                              "temperature and density from the forecast")
+    p.add_argument("--heights-agl", action="store_true", help="the --csv table's heights are above the launch site "
+                                                              "(AGL): add the book's launch-site altitude")
     try:
         a = p.parse_args(argv)
     except SystemExit as e:
@@ -285,7 +288,8 @@ def _wind(argv: list[str]) -> int:
     reads = [Target(f"--{k}", v, written=False) for k, v in (("sounding", a.sounding), ("csv", a.csv)) if v]
     check_targets(book_targets(a.book, a.output) + reads)
     o = fetch_winds(a.book, a.output, lat=a.lat, lon=a.lon, time=a.time, hours=a.hours, model=a.model,
-                    ensemble=a.ensemble, sounding=a.sounding, csv=a.csv, atmosphere=a.atmosphere)
+                    ensemble=a.ensemble, sounding=a.sounding, csv=a.csv, atmosphere=a.atmosphere,
+                    heights_agl=a.heights_agl)
     SAVED.paths.append(o.output)
     for n in o.notes:
         print(f"driftsheet: warning: {n}", file=sys.stderr)

@@ -9,7 +9,7 @@ writes, saves atomically and leaves the book untouched on any failure.
 from __future__ import annotations
 
 import datetime as _dt
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -75,18 +75,67 @@ def _input(values: dict, loc: Locator, key: str, book: str) -> Any:
         raise DriftsheetError(f"{book}: {loc.describe(e)}") from None
 
 
+def file_hours(profiles: list, time: str | None, hours: int | None, name: str, now=None) -> list:
+    """The profiles of a file source that were asked for: from ``time`` (an ISO 8601 hour;
+    every one the file holds must be there) for ``hours`` hours, or the file's first
+    ``hours``, or all of them. A table without times holds one profile, valid at ``time``
+    when given."""
+    timed = [p for p in profiles if p.valid_time]
+    if not timed:
+        if hours not in (None, 1):
+            raise DriftsheetError(f"--hours is {hours}, but {name} holds one profile without a time; expected "
+                                  f"--hours 1, or a table with a time column (one profile an hour)")
+        if time:
+            t = hour_text(parse_time(time, now))
+            return [replace(p, valid_time=t) for p in profiles]
+        return profiles
+    have = {p.valid_time: p for p in timed}
+    if time:
+        start = parse_time(time, now)
+        asked = [hour_text(start + _dt.timedelta(hours=i)) for i in range(hours or 1)]
+    else:
+        asked = [p.valid_time for p in timed][:hours] if hours else [p.valid_time for p in timed]
+    missing = [t for t in asked if t not in have]
+    if missing:
+        held = f"{timed[0].valid_time} to {timed[-1].valid_time}" if len(timed) > 1 else timed[0].valid_time
+        raise DriftsheetError(f"{name} holds no profile for {', '.join(missing[:4])}"
+                              + (f" (and {len(missing) - 4} more)" if len(missing) > 4 else "")
+                              + f"; it holds {len(timed)} hour(s), {held}. Give a --time and --hours inside them")
+    return [have[t] for t in asked]
+
+
+#: What only the forecast can do: these options are refused with a file source.
+FORECAST_ONLY = (("lat", "--lat"), ("lon", "--lon"), ("model", "--model"), ("ensemble", "--ensemble"),
+                 ("atmosphere", "--atmosphere"))
+
+
 def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float | None = None,
-                lon: float | None = None, time: str | None = None, hours: int = 1, model: str = om.DEFAULT_MODEL,
-                ensemble: str | None = None, sounding: Path | None = None, csv: Path | None = None,
-                atmosphere: bool = False, now: _dt.datetime | None = None, opener=None) -> WindOutcome:
+                lon: float | None = None, time: str | None = None, hours: int | None = None,
+                model: str | None = None, ensemble: str | None = None, sounding: Path | None = None,
+                csv: Path | None = None, atmosphere: bool = False, heights_agl: bool = False,
+                now: _dt.datetime | None = None, opener=None) -> WindOutcome:
     """Fill the F214 Input area of ``book`` (or of a copy ``out``) and keep the source."""
     book = Path(book)
     target, keep_vba = output_target(book, Path(out) if out else None)
-    if not 1 <= hours <= MAX_HOURS:
+    if hours is not None and not 1 <= hours <= MAX_HOURS:
         raise DriftsheetError(f"--hours is {hours}; expected 1 to {MAX_HOURS} hourly profiles")
-    if sum(x is not None for x in (sounding, csv)) > 1 or ((sounding or csv) and ensemble):
+    if sounding is not None and csv is not None:
         raise DriftsheetError("give one source: the forecast (with or without --ensemble), --sounding FILE or "
                               "--csv FILE")
+    if sounding or csv:
+        given = dict(lat=lat is not None, lon=lon is not None, model=model is not None, ensemble=bool(ensemble),
+                     atmosphere=atmosphere)
+        for key, option in FORECAST_ONLY:
+            if given[key]:
+                raise DriftsheetError(f"{option} applies to the forecast, and the winds come from "
+                                      f"{'--sounding' if sounding else '--csv'} {Path(sounding or csv).name}; leave "
+                                      f"{option} out (a file carries its own levels, and no surface pressure)")
+    elif heights_agl:
+        raise DriftsheetError("--heights-agl applies to a --csv table whose heights are above the launch site; the "
+                              "forecast's heights are AMSL already")
+    model = model or om.DEFAULT_MODEL
+    if sounding and hours not in (None, 1):
+        raise DriftsheetError(f"--hours is {hours}, but a sounding holds one time; expected --hours 1")
     if ensemble:
         om.check_ensemble_model(ensemble)  # before any request
     with BookLock(target):
@@ -107,7 +156,11 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
             text = wfiles.read_text(path)
             if sounding:
                 profile, meta = wfiles.parse_wyoming(text, path.name)
-                profiles = [profile]
+                if time and profile.valid_time and hour_text(parse_time(time, now)) != profile.valid_time:
+                    raise DriftsheetError(f"--time is {time}, but {path.name} is the sounding of "
+                                          f"{profile.valid_time}; leave --time out, or give the sounding of that hour")
+                profiles = file_hours([profile], time, 1, path.name, now)
+                profile = profiles[0]
                 kind = "University of Wyoming sounding"
                 if meta.get("skipped"):
                     notes.append(f"{meta['skipped']} level(s) of {path.name} without a height, direction or speed "
@@ -115,9 +168,15 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                 prov = [("Source", kind), ("File", str(path)), ("Station", meta.get("station", "")),
                         ("Valid time (UTC)", profile.valid_time)]
             else:
-                profiles = wfiles.parse_csv(text, path.name)
+                profiles = file_hours(wfiles.parse_csv(text, path.name, site_ft if heights_agl else None), time,
+                                      hours, path.name, now)
                 kind = "CSV table"
                 prov = [("Source", kind), ("File", str(path)), ("Valid time (UTC)", profiles[0].valid_time)]
+                if len(profiles) > 1:
+                    prov.append(("Hours stored", f"{len(profiles)}: {profiles[0].valid_time} to "
+                                                 f"{profiles[-1].valid_time}"))
+                if heights_agl:
+                    prov.append(("Heights", f"AGL in the file, the launch site's {site_ft:,.0f} ft AMSL added"))
             times = [p.valid_time for p in profiles]
             model_name = None
             forecast_rows = [[p] for p in profiles]
@@ -129,6 +188,7 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                                       f"for the launch site: give its latitude and longitude in the book, or "
                                       f"--lat and --lon")
             start = parse_time(time, now)
+            hours = hours or 1
             fc = om.get("forecast", lat, lon, start, hours, model, atmosphere, now, opener)
             notes += [f"{model}: {s}" for s in fc.skipped]
             kind = "Open-Meteo forecast"

@@ -8,7 +8,9 @@ direction or a speed are left out. The page may come wrapped in HTML.
 A CSV table names its units in its header: a height column in ft or m AMSL (``height_ft``,
 ``Height (m AMSL)``, ``alt_m``), a direction column in degrees the wind blows FROM
 (``direction_deg``, ``dir``), a speed column in kt or m/s (``speed_kt``, ``Speed (m/s)``),
-and optionally a time column (ISO 8601 UTC) that makes one profile an hour.
+and optionally a time column (ISO 8601, UTC or with its offset) that makes one profile an
+hour. Only those units are read: a name that says km, mph or AGL is refused, never guessed
+(AGL only with the launch site's altitude given to convert it).
 
 Every problem names the line of the file.
 """
@@ -22,6 +24,7 @@ from pathlib import Path
 from ..errors import ForecastProblem
 from ..model.profiles import Level, Profile, check_levels
 from ..units import FT, KNOT
+from ..utc import hour_text, parse_utc
 
 _MONTHS = {m: i for i, m in enumerate(("Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov",
                                        "Dec"), start=1)}
@@ -59,12 +62,18 @@ def parse_wyoming(text: str, name: str = "the sounding") -> tuple[Profile, dict]
     while first < len(lines) and set(lines[first].strip()) <= {"-"}:
         first += 1
     levels, skipped = [], 0
+    column_ends = set(ends.values())
+    ended = False
     for i in range(first, len(lines)):
         line = lines[i]
         if not line.strip():
             continue
         if not re.match(r"^\s*[-\d.]", line):
-            break  # "Station information ..." ends the table
+            ended = True
+            break  # "Station information ..." (or the end of the <PRE> block) ends the table
+        if len(line.rstrip()) not in column_ends and len(line.rstrip()) < max(column_ends):
+            raise ForecastProblem(f"{name} line {i + 1}: ends in the middle of a column ({line.strip()!r}): the file "
+                                  f"looks cut short; fetch the sounding again")
         pres, hght, drct, sknt = (_field(line, ends, col, f"{name} line {i + 1}") for col in
                                   ("PRES", "HGHT", "DRCT", "SKNT"))
         if hght is None or drct is None or sknt is None:
@@ -75,15 +84,19 @@ def parse_wyoming(text: str, name: str = "the sounding") -> tuple[Profile, dict]
         except ValueError as e:
             raise ForecastProblem(f"{name} line {i + 1}: {e}") from None
         levels.append(Level(hght, drct % 360.0, sknt, pres))
+    if not ended:
+        raise ForecastProblem(f"{name} line {len(lines)}: the table of levels never ends (no 'Station information' "
+                              f"section or end of the page after it): the file looks cut short; fetch the sounding "
+                              f"again")
     if len(levels) < 2:
         raise ForecastProblem(f"{name}: holds {len(levels)} level(s) with a height, direction and speed; expected "
                               f"the sounding's table of levels")
     meta = {"skipped": skipped}
     title = next((line for line in lines[:head] if "Observations at" in line), "")
-    m = re.search(r"^\s*(\S+)\s+(.*?)\s+Observations at\s+(\d{2})Z\s+(\d{1,2})\s+(\w{3})\s+(\d{4})", title)
+    m = re.search(r"^\s*(\S+)(?:\s+(.*?))?\s+Observations at\s+(\d{2})Z\s+(\d{1,2})\s+(\w{3})\s+(\d{4})", title)
     valid = ""
-    if m:
-        meta["station"] = f"{m.group(1)} {m.group(2)}".strip()
+    if m:  # the station's name is optional: "2963 Observations at 12Z 10 Apr 2006"
+        meta["station"] = f"{m.group(1)} {m.group(2) or ''}".strip()
         valid = f"{m.group(6)}-{_MONTHS.get(m.group(5), 1):02d}-{int(m.group(4)):02d}T{m.group(3)}:00Z"
     meta["valid_time"] = valid
     return Profile(valid, tuple(levels), None), meta
@@ -100,56 +113,100 @@ def _field(line: str, ends: dict, col: str, where: str) -> float | None:
         raise ForecastProblem(f"{where}: {col} is {text!r}, not a number") from None
 
 
-def _unit_of(header: str) -> str:
-    h = header.lower()
-    for unit, marks in (("m/s", ("m/s", "_ms", "(ms)", " ms")), ("kt", ("kt", "kn", "knot")),
-                        ("ft", ("ft", "feet")), ("m", ("(m", "_m", " m", "metre", "meter"))):
-        if any(x in h for x in marks) or h.endswith(unit):
-            return unit
-    return ""
+def _tokens(header: str) -> list[str]:
+    """A column name's words, lower case: 'Height (m AMSL)' -> ['height', 'm', 'amsl']."""
+    return [t for t in re.split(r"[\s_()\[\],;:]+", header.lower().replace("m/s", " m/s ")) if t]
 
 
-def parse_csv(text: str, name: str = "the table") -> list[Profile]:
-    """The profiles of a CSV wind table (one, or one a time where a time column is given)."""
+#: The column names a CSV wind table may use (the README lists them): the quantity's word
+#: first, then its unit, and for heights the datum (AMSL when none is given).
+HEIGHT_WORDS, DIRECTION_WORDS, SPEED_WORDS = ("height", "alt", "altitude", "hght"), ("direction", "dir", "drct",
+                                                                                   "wdir"), ("speed", "spd", "sknt")
+HEIGHT_UNITS = {"ft": "ft", "feet": "ft", "m": "m", "metres": "m", "meters": "m"}
+SPEED_UNITS = {"kt": "kt", "kts": "kt", "knot": "kt", "knots": "kt", "kn": "kt", "m/s": "m/s", "ms": "m/s",
+               "mps": "m/s"}
+TIME_NAMES = ("time", "valid_time", "valid time", "time (utc)", "time_utc", "valid time (utc)")
+LISTED = "height_ft or height_m (AMSL, or Height (m AMSL)), direction_deg (FROM), speed_kt or speed_ms"
+
+
+def _unit(header: str, words: tuple, units: dict, what: str, where: str) -> tuple[str, str]:
+    """(unit, datum) of a column: its unit word and, for heights, AMSL or AGL. Any other word
+    for a unit is refused, naming the header."""
+    toks = _tokens(header)
+    rest = toks[1:] if toks and toks[0] in words else toks
+    datum = "agl" if "agl" in rest else "amsl"
+    rest = [t for t in rest if t not in ("amsl", "msl", "agl", "from", "deg", "degrees", "true")]
+    found = [units[t] for t in rest if t in units]
+    other = [t for t in rest if t not in units]
+    if other or len(set(found)) != 1:
+        said = f"is in {' '.join(other)}" if other else ("names no unit" if not found else "names two units")
+        raise ForecastProblem(f"{where}: the {what} column '{header}' {said}; expected one of the units the "
+                              f"README lists ({', '.join(sorted(set(units.values())))}), as in {LISTED}")
+    return found[0], datum
+
+
+def parse_csv(text: str, name: str = "the table", site_ft: float | None = None) -> list[Profile]:
+    """The profiles of a CSV wind table, one a valid time (sorted by time) where a time column
+    is given. Heights are AMSL; a column marked AGL is refused unless ``site_ft`` (the launch
+    site's altitude, ft AMSL) is given to convert it."""
     rows = list(csv.reader(io.StringIO(text)))
-    while rows and not any(c.strip() for c in rows[0]):
-        rows.pop(0)
-    if not rows:
+    first = 0
+    while first < len(rows) and not any(c.strip() for c in rows[first]):
+        first += 1
+    if first == len(rows):
         raise ForecastProblem(f"{name}: is empty; expected a header line naming height, direction and speed")
-    header = [c.strip() for c in rows[0]]
+    header = [c.strip() for c in rows[first]]
     low = [h.lower() for h in header]
 
     def column(words, what):
-        idx = [i for i, h in enumerate(low) if any(w in h for w in words)]
+        idx = [i for i, h in enumerate(header) if _tokens(h) and _tokens(h)[0] in words]
         if len(idx) != 1:
-            raise ForecastProblem(f"{name} line 1: {'no' if not idx else 'more than one'} {what} column in "
-                                  f"{', '.join(header)}; expected a header such as height_ft,direction_deg,speed_kt")
+            raise ForecastProblem(f"{name} line {first + 1}: {'no' if not idx else 'more than one'} {what} column in "
+                                  f"{', '.join(header)}; expected a header such as {LISTED}")
         return idx[0]
-    hi, di, si = column(("height", "alt"), "height"), column(("dir",), "direction"), column(("speed", "spd"), "speed")
-    ti = next((i for i, h in enumerate(low) if h in ("time", "valid_time", "valid time", "time (utc)")), None)
-    h_unit, s_unit = _unit_of(header[hi]), _unit_of(header[si])
-    if h_unit not in ("ft", "m"):
-        raise ForecastProblem(f"{name} line 1: the height column '{header[hi]}' names no unit; expected ft or m "
-                              f"(AMSL), as in height_ft or Height (m AMSL)")
-    if s_unit not in ("kt", "m/s"):
-        raise ForecastProblem(f"{name} line 1: the speed column '{header[si]}' names no unit; expected kt or m/s, "
-                              f"as in speed_kt or Speed (m/s)")
-    by_time: dict[str, list[Level]] = {}
-    for n, row in enumerate(rows[1:], start=2):
+    hi, di, si = column(HEIGHT_WORDS, "height"), column(DIRECTION_WORDS, "direction"), column(SPEED_WORDS, "speed")
+    ti = next((i for i, h in enumerate(low) if h in TIME_NAMES), None)
+    h_unit, datum = _unit(header[hi], HEIGHT_WORDS, HEIGHT_UNITS, "height", f"{name} line {first + 1}")
+    s_unit, _ = _unit(header[si], SPEED_WORDS, SPEED_UNITS, "speed", f"{name} line {first + 1}")
+    if "to" in _tokens(header[di]):
+        raise ForecastProblem(f"{name} line {first + 1}: the direction column '{header[di]}' is where the wind blows "
+                              f"TO; expected the direction it blows FROM (direction_deg), as forecasts give it")
+    if datum == "agl" and site_ft is None:
+        raise ForecastProblem(f"{name} line {first + 1}: the height column '{header[hi]}' is above the ground (AGL); "
+                              f"expected heights AMSL, or give --heights-agl to add the launch site's altitude")
+    offset_m = site_ft * FT if datum == "agl" else 0.0
+    by_time: dict[str, list[tuple[Level, int]]] = {}
+    for n, row in enumerate(rows[first + 1:], start=first + 2):
         if not any(c.strip() for c in row):
             continue
         try:
-            h, d, s = (float(row[i].strip()) for i in (hi, di, si))
+            h, d, sp = (float(row[i].strip()) for i in (hi, di, si))
         except (ValueError, IndexError):
             raise ForecastProblem(f"{name} line {n}: {','.join(row)!r} does not hold a number in each of "
                                   f"{header[hi]}, {header[di]}, {header[si]}") from None
-        lv = Level(h * FT if h_unit == "ft" else h, d % 360.0 if d <= 360 else d, s if s_unit == "kt" else s / KNOT)
+        lv = Level((h * FT if h_unit == "ft" else h) + offset_m, d % 360.0 if d <= 360 else d,
+                   sp if s_unit == "kt" else sp / KNOT)
         try:
             check_levels([lv])
         except ValueError as e:
             raise ForecastProblem(f"{name} line {n}: {e}") from None
-        t = row[ti].strip() if ti is not None and ti < len(row) else ""
-        by_time.setdefault(t, []).append(lv)
+        t = ""
+        if ti is not None:
+            raw = row[ti].strip() if ti < len(row) else ""
+            try:
+                value = parse_utc(raw)
+            except ValueError:
+                raise ForecastProblem(f"{name} line {n}: the time {raw!r} is not a time; expected ISO 8601 in UTC, "
+                                      f"such as 2027-06-12T08:00Z (or with its offset, as 2027-06-12T09:00+01:00)") from None
+            if value.minute or value.second or value.microsecond:
+                raise ForecastProblem(f"{name} line {n}: the time {raw!r} is not on a whole hour; expected one "
+                                      f"profile an hour, such as {hour_text(value)}")
+            t = hour_text(value)
+        for other, at in by_time.get(t, []):
+            if abs(other.height_m - lv.height_m) < 0.05:
+                raise ForecastProblem(f"{name} lines {at} and {n}: the height {h:g} {h_unit} appears twice"
+                                      + (f" for {t}" if t else "") + "; expected each height once")
+        by_time.setdefault(t, []).append((lv, n))
     if not by_time:
         raise ForecastProblem(f"{name}: has a header but no rows of winds")
-    return [Profile(t if not t or t.endswith("Z") else t + "Z", tuple(levels), None) for t, levels in by_time.items()]
+    return [Profile(t, tuple(lv for lv, _ in by_time[t]), None) for t in sorted(by_time)]

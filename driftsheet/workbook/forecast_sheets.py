@@ -114,8 +114,8 @@ def read_stored(path: Path, data: bytes, sheet: str, owned: set[str] | None = No
                 prov.items.append((str(row[0]), row[1] if len(row) > 1 else None))
             elif r >= L.FORECAST_TABLE_ROW + 2 and row and any(v is not None for v in row[:7]):
                 t, m, level, h_m, _kft, from_deg, kt = (list(row) + [None] * 7)[:7]
-                try:
-                    t = hour_text(parse_utc(str(t)))
+                try:  # a table without times (a CSV of one profile) stores none
+                    t = "" if t is None or not str(t).strip() else hour_text(parse_utc(str(t)))
                 except ValueError:
                     raise _stored_cell(path, sheet, r, 1, t, "a valid time in UTC such as 2027-06-12T08:00Z") from None
                 m = int(_number(path, sheet, r, 2, m if m is not None else 0, "a member number, 0 or more", 0, 10_000))

@@ -1,0 +1,167 @@
+"""Winds from files, read as strictly as the forecast: the hours asked for from a CSV table,
+only the units the README lists, times through the one UTC parser, no height twice, and
+soundings that were cut short refused by line."""
+import openpyxl
+import pytest
+
+import synthetic
+from driftsheet.model.inputs import Inputs
+from driftsheet.units import FT
+from driftsheet.workbook import layout as L
+from driftsheet.workbook.forecast_sheets import read_stored
+from driftsheet.workbook.xlsx_reader import read_book_inputs
+
+from helpers import ROOT, cli, digest, named_value, new_book
+
+WINDOW_CSV = ROOT / "samples" / "launch-window-winds.csv"
+
+
+def f214(path):
+    return Inputs.from_dict(read_book_inputs(path, path.read_bytes()).values).f214_input
+
+
+def csv_rows(hour):
+    """(alt_kft, heading, speed) of the sample table's rows for ``hour``, with the site row."""
+    out = []
+    for line in WINDOW_CSV.read_text().splitlines()[1:]:
+        t, h, d, s = line.split(",")
+        if t == hour and float(h) >= 750:  # levels above the paper's site (750 ft AMSL)
+            out.append((float(h) / 1000.0, float(d), float(s)))
+    return sorted(out)
+
+
+def fails(capsys, *args, book=None):
+    before = digest(book) if book else None
+    rc, out, err = cli(*args, capsys=capsys)
+    assert rc == 1 and err.count("\n") == 1, err
+    if book:
+        assert digest(book) == before
+    return err
+
+
+# ---------------------------------------------------------------------- 17.8: the hours asked for
+def test_a_csv_table_gives_the_hour_asked_for(tmp_path, capsys):
+    book = new_book(tmp_path)
+    rc, out, err = cli("wind", book, "--csv", WINDOW_CSV, "--time", "2027-06-12T12:00Z", "--hours", 1, capsys=capsys)
+    assert rc == 0, err
+    rows = sorted((r.alt_kft, r.heading_deg, r.speed_kt) for r in f214(book))
+    assert [r[1:] for r in rows] == [r[1:] for r in csv_rows("2027-06-12T12:00Z")]
+    assert csv_rows("2027-06-12T12:00Z") != csv_rows("2027-06-12T08:00Z")
+    stored = read_stored(book, book.read_bytes(), L.FORECAST_SHEET)
+    assert stored.times == ["2027-06-12T12:00Z"]
+    rc, out, err = cli("wind", book, "--csv", WINDOW_CSV, "--time", "2027-06-12T10:00Z", "--hours", 3, capsys=capsys)
+    assert rc == 0 and read_stored(book, book.read_bytes(), L.FORECAST_SHEET).times == [
+        "2027-06-12T10:00Z", "2027-06-12T11:00Z", "2027-06-12T12:00Z"]
+
+
+@pytest.mark.parametrize("args,words", [
+    (("--time", "2027-06-13T12:00Z"), "holds no profile for 2027-06-13T12:00Z; it holds 12 hour(s), "
+                                      "2027-06-12T08:00Z to 2027-06-12T19:00Z"),
+    (("--time", "2027-06-12T18:00Z", "--hours", 3), "holds no profile for 2027-06-12T20:00Z"),
+    (("--atmosphere",), "--atmosphere applies to the forecast"),
+    (("--model", "gfs_seamless"), "--model applies to the forecast"),
+    (("--lat", "52", "--lon", "-1"), "--lat applies to the forecast"),
+])
+def test_a_csv_table_refuses_a_time_it_does_not_hold_and_forecast_options(tmp_path, capsys, args, words):
+    book = new_book(tmp_path)
+    assert words in fails(capsys, "wind", book, "--csv", WINDOW_CSV, *args, book=book)
+
+
+def test_a_sounding_has_one_time(tmp_path, capsys):
+    src = tmp_path / "s.txt"
+    src.write_text(synthetic.SOUNDING)
+    book = new_book(tmp_path)
+    assert "--hours is 3, but a sounding holds one time" in fails(capsys, "wind", book, "--sounding", src, "--hours",
+                                                                   3, book=book)
+    assert "is the sounding of 2026-12-14T12:00Z" in fails(capsys, "wind", book, "--sounding", src, "--time",
+                                                          "2026-12-15T12:00Z", book=book)
+    assert cli("wind", book, "--sounding", src, "--time", "2026-12-14T12:00Z", capsys=capsys)[0] == 0
+
+
+# ---------------------------------------------------------------------- 18.7: units as listed, never guessed
+@pytest.mark.parametrize("header,words", [
+    ("height_km,direction_deg,speed_kt", "the height column 'height_km' is in km"),
+    ("alt_kft,direction_deg,speed_kt", "the height column 'alt_kft' is in kft"),
+    ("height_ft,direction_deg,speed_mph", "the speed column 'speed_mph' is in mph"),
+    ("height_ft,direction_deg,speed_kmh", "the speed column 'speed_kmh' is in kmh"),
+    ("alt_ft_agl,direction_deg,speed_kt", "the height column 'alt_ft_agl' is above the ground (AGL)"),
+    ("Height (m AGL),Direction,Speed (kt)", "is above the ground (AGL)"),
+    ("height_ft,direction_to_deg,speed_kt", "is where the wind blows TO"),
+])
+def test_a_csv_unit_that_the_readme_does_not_list_is_refused_by_name(tmp_path, capsys, header, words):
+    src = tmp_path / "w.csv"
+    src.write_text(header + "\n0,180,6\n3000,190,9\n10000,200,12\n")
+    book = new_book(tmp_path)
+    assert words in fails(capsys, "wind", book, "--csv", src, book=book)
+
+
+def test_agl_heights_are_converted_with_the_site_altitude_when_asked(tmp_path, capsys):
+    src = tmp_path / "w.csv"
+    src.write_text("alt_ft_agl,direction_deg,speed_kt\n0,180,6\n3000,190,9\n10000,200,12\n")
+    book = new_book(tmp_path)   # the paper's site, 750 ft AMSL
+    rc, out, err = cli("wind", book, "--csv", src, "--heights-agl", capsys=capsys)
+    assert rc == 0, err
+    assert sorted(r.alt_kft for r in f214(book)) == pytest.approx([0.75, 3.75, 10.75], abs=1e-9)
+    stored = read_stored(book, book.read_bytes(), L.FORECAST_SHEET)
+    assert "750 ft AMSL added" in stored.provenance.get("Heights")
+    assert sorted(lv.height_m for lv in stored.profiles[""][0].levels) == pytest.approx(
+        [750 * FT, 3750 * FT, 10750 * FT])
+
+
+# ---------------------------------------------------------------------- 18.8, 18.9: times and repeats
+def test_csv_times_go_through_the_utc_parser_and_sort(tmp_path, capsys):
+    src = tmp_path / "w.csv"
+    src.write_text("time,height_ft,direction_deg,speed_kt\n"
+                   "2026-12-20T11:00+01:00,1000,90,4\n2026-12-20T11:00+01:00,5000,95,9\n2026-12-20T11:00+01:00,20000,100,20\n"
+                   "2026-12-20T09:00Z,1000,270,14\n2026-12-20T09:00Z,5000,275,19\n2026-12-20T09:00Z,20000,280,30\n")
+    book = new_book(tmp_path)
+    rc, out, err = cli("wind", book, "--csv", src, capsys=capsys)
+    assert rc == 0, err
+    stored = read_stored(book, book.read_bytes(), L.FORECAST_SHEET)
+    assert stored.times == ["2026-12-20T09:00Z", "2026-12-20T10:00Z"]
+    # the F214 takes the earliest hour, not the first in the file
+    assert sorted(r.heading_deg for r in f214(book)) == [270, 275, 280]
+    rc, out, err = cli("window", book, "--points", 300, "-q", capsys=capsys)
+    assert rc == 0 and "unexpected" not in err, err
+    ws = openpyxl.load_workbook(book)[L.WINDOW_SHEET]
+    assert ws.cell(L.WINDOW_TABLE_ROW + 3, 1).value.strftime("%H:%M") == "10:00"
+
+
+@pytest.mark.parametrize("rows,words", [
+    ("tomorrow,0,90,4\n", "line 2: the time 'tomorrow' is not a time"),
+    ("2026-12-20T09:30Z,0,90,4\n", "line 2: the time '2026-12-20T09:30Z' is not on a whole hour"),
+    ("2026-12-20T09:00Z,0,90,4\n2026-12-20T09:00Z,5000,95,9\n2026-12-20T09:00Z,5000,99,11\n",
+     "lines 3 and 4: the height 5000 ft appears twice for 2026-12-20T09:00Z"),
+])
+def test_bad_csv_times_and_repeated_heights_are_named(tmp_path, capsys, rows, words):
+    src = tmp_path / "w.csv"
+    src.write_text("time,height_ft,direction_deg,speed_kt\n" + rows)
+    book = new_book(tmp_path)
+    assert words in fails(capsys, "wind", book, "--csv", src, book=book)
+
+
+# ---------------------------------------------------------------------- 18.4, 18.19: soundings
+def test_a_sounding_cut_short_is_refused_by_line(tmp_path, capsys):
+    book = new_book(tmp_path)
+    lines = synthetic.SOUNDING.splitlines()
+    top = next(i for i, line in enumerate(lines) if line.startswith("  300.0"))
+    cut_mid_line = "\n".join(lines[:top] + [lines[top][:-2]]) + "\n"
+    never_ends = "\n".join(lines[:top + 1]) + "\n"
+    for text, words in ((cut_mid_line, f"line {top + 1}: ends in the middle of a column"),
+                        (never_ends, "the table of levels never ends")):
+        src = tmp_path / "s.txt"
+        src.write_text(text)
+        assert words in fails(capsys, "wind", book, "--sounding", src, book=book)
+
+
+def test_a_sounding_without_a_station_name_keeps_its_time_and_source(tmp_path, capsys):
+    src = tmp_path / "s.txt"
+    src.write_text(synthetic.SOUNDING.replace("03354 Nottingham Watnall Observations at 12Z 14 Dec 2026",
+                                              "2963 Observations at 12Z 10 Apr 2006"))
+    book = new_book(tmp_path)
+    assert cli("wind", book, "--sounding", src, capsys=capsys)[0] == 0
+    stored = read_stored(book, book.read_bytes(), L.FORECAST_SHEET)
+    assert stored.times == ["2006-04-10T12:00Z"] and stored.provenance.get("Station") == "2963"
+    assert cli(book, "--points", 300, "-q", capsys=capsys)[0] == 0
+    source = named_value(openpyxl.load_workbook(book), "result_wind_source")
+    assert source.startswith("University of Wyoming sounding") and "valid 2006-04-10T12:00Z" in source
