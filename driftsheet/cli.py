@@ -19,7 +19,7 @@ from typing import Callable
 from . import __version__
 from .errors import DriftsheetError
 from .progress import Throttle
-from .workbook.safe_io import Terminated
+from .workbook.safe_io import Signals, Terminated
 
 USAGE_EXIT, ERROR_EXIT = 2, 1
 #: Runs shorter than this (s) show no progress bar.
@@ -290,7 +290,6 @@ def _wind(argv: list[str]) -> int:
     o = fetch_winds(a.book, a.output, lat=a.lat, lon=a.lon, time=a.time, hours=a.hours, model=a.model,
                     ensemble=a.ensemble, sounding=a.sounding, csv=a.csv, atmosphere=a.atmosphere,
                     heights_agl=a.heights_agl)
-    SAVED.paths.append(o.output)
     for n in o.notes:
         print(f"driftsheet: warning: {n}", file=sys.stderr)
     print(f"Winds from {o.source} for {o.times[0]}" + (f" ({len(o.times)} hours stored)" if len(o.times) > 1 else "")
@@ -324,14 +323,12 @@ def _window(argv: list[str]) -> int:
     check_targets(book_targets(a.book, a.output) + outputs(report=a.report))
     progress = Progress(enabled=not a.quiet, unit="hours")
     o = run_window(a.book, a.output, start=a.start, end=a.end, points=a.points, seed=a.seed, progress=progress)
-    SAVED.paths.append(o.output)
     progress.finish()
     for n in o.notes:
         print(f"driftsheet: warning: {n}", file=sys.stderr)
     if a.report:
         from .outputs.window_page import save_window_pdf
         save_atomic(lambda f: save_window_pdf(o.window, o.about, f, a.book.name), a.report)
-        SAVED.paths.append(a.report)
     if a.json:
         print(json.dumps(_jsonable(o.to_dict()), indent=1, allow_nan=False))
     elif not a.quiet:
@@ -363,10 +360,13 @@ def window_summary(o) -> str:
 
 
 class Saved:
-    """What this run has saved so far, so that every message after a save says so."""
+    """What this run has saved so far, so that every message after a save says so (each
+    save is journalled by ``save_atomic`` the moment its file is in place)."""
 
-    def __init__(self):
-        self.paths: list[Path] = []
+    @property
+    def paths(self) -> list[Path]:
+        from .workbook import safe_io
+        return safe_io.SAVED
 
     def sentence(self) -> str:
         if not self.paths:
@@ -382,21 +382,8 @@ def main(argv: list[str] | None = None) -> int:
     _safe_console()
     SAVED.paths.clear()
     try:
-        if argv and argv[0] == "new":
-            return _new(argv[1:])
-        if argv and argv[0] == "calibrate":
-            return _calibrate(argv[1:])
-        if argv and argv[0] == "macros":
-            return _macros(argv[1:])
-        if argv and argv[0] == "wind":
-            return _wind(argv[1:])
-        if argv and argv[0] == "window":
-            return _window(argv[1:])
-        try:
-            a = _parser().parse_args(argv)
-        except SystemExit as e:
-            return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
-        return _run(a)
+        with Signals():
+            return _dispatch(argv)
     except DriftsheetError as e:
         tail = f" ({SAVED.sentence()})" if SAVED.paths else ""
         print(f"driftsheet: error: {_one_line(e)}{tail}", file=sys.stderr)
@@ -411,6 +398,18 @@ def main(argv: list[str] | None = None) -> int:
         print(f"driftsheet: error: unexpected {type(e).__name__}: {_one_line(e)}; {SAVED.sentence()}. "
               f"Please report this with the workbook attached.", file=sys.stderr)
         return ERROR_EXIT
+
+
+def _dispatch(argv: list[str]) -> int:
+    """The command ``argv`` names (heavy modules are imported here, inside main's guard)."""
+    commands = {"new": _new, "calibrate": _calibrate, "macros": _macros, "wind": _wind, "window": _window}
+    if argv and argv[0] in commands:
+        return commands[argv[0]](argv[1:])
+    try:
+        a = _parser().parse_args(argv)
+    except SystemExit as e:
+        return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
+    return _run(a)
 
 
 def _safe_console() -> None:
@@ -449,8 +448,6 @@ def _run(a) -> int:
         outcome = run_json(a.book, a.output, **kw)
     else:
         outcome = run_book(a.book, a.output, **kw)
-    if outcome.output:
-        SAVED.paths.append(outcome.output)
     progress.finish()
     result = outcome.result
     for w in result.warnings + outcome.notes:
@@ -462,17 +459,14 @@ def _run(a) -> int:
             save_atomic(lambda f: fig.savefig(f, format="png", dpi=110), a.plot)
         finally:
             plt.close(fig)
-        SAVED.paths.append(a.plot)
     if a.report:
         from .outputs.rso_page import save_report_pdf
         save_atomic(lambda f: save_report_pdf(result, outcome.plan.run.at, f, a.book.name), a.report)
-        SAVED.paths.append(a.report)
     for path, kind in ((a.kml, "kml"), (a.geojson, "geojson")):
         if path:
             from .outputs import maps
             text = maps.kml(result, a.book.stem) if kind == "kml" else maps.geojson(result)
             save_atomic(text.encode("utf-8"), path)
-            SAVED.paths.append(path)
     if a.json:
         d = outcome.plan.data(result)
         d["output"] = str(outcome.output) if outcome.output else None

@@ -123,3 +123,132 @@ def test_progress_bar_shows_on_a_run(tmp_path, capsys, monkeypatch):
     book = new_book(tmp_path)
     rc, out, err = cli(book, "--points", 20_000, "--seed", 1, capsys=capsys)
     assert rc == 0 and "passes [" in err and "100%" in err and "20,000/20,000" in err
+
+
+def test_calibrate_checks_its_options_as_a_run_does(tmp_path, capsys):
+    """Junk options are refused by name before any fit, and nothing is written."""
+    import shutil
+    from helpers import ROOT
+    flights = tmp_path / "flights.xlsx"
+    shutil.copy(ROOT / "samples" / "flights-synthetic.xlsx", flights)
+    before = digest(flights)
+    for args, words in ((("--points", "0"), "option --points is 0; expected a whole number of passes"),
+                        (("--points", "lots"), "option --points is the text 'lots', not a number"),
+                        (("--correlation-ft", "nan"), "option --correlation-ft is 'nan', not a finite number"),
+                        (("--correlation-ft", "-5"), "option --correlation-ft is -5; expected 0 (the paper)"),
+                        (("-o", tmp_path / "fit.csv"), "-o writes a workbook: give a name ending .xlsx"),
+                        (("-o", tmp_path / "fit.xlsm"), "-o writes a workbook: give a name ending .xlsx")):
+        rc, out, err = cli("calibrate", flights, *args, capsys=capsys)
+        assert rc == 1 and words in err and err.count("\n") == 1, (args, err)
+        assert "RuntimeWarning" not in err and digest(flights) == before
+    assert not (tmp_path / "fit.csv").exists()
+
+
+# ---------------------------------------------------------------------- issue 17, the smaller things
+def test_new_over_a_book_open_elsewhere_does_not_suggest_an_option_it_lacks(tmp_path, capsys):
+    book = tmp_path / "locked.xlsx"
+    assert cli("new", book, capsys=capsys)[0] == 0
+    (tmp_path / ".~lock.locked.xlsx#").write_text("someone,host,2026")
+    rc, out, err = cli("new", book, "--force", capsys=capsys)
+    assert rc == 1 and "is open in another program" in err and " -o " not in err
+
+
+def test_starting_the_command_line_loads_nothing_heavy():
+    import subprocess
+    import sys
+    code = ("import sys, driftsheet, driftsheet.cli; "
+            "print(sorted(m for m in ('numpy', 'openpyxl', 'matplotlib', 'scipy', 'pyproj', 'xlwings') "
+            "if m in sys.modules))")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0 and p.stdout.strip() == "[]", p.stdout + p.stderr
+
+
+def test_ctrl_c_while_the_heavy_modules_load_is_a_message_not_a_traceback(tmp_path, capsys, monkeypatch):
+    import builtins
+    book = new_book(tmp_path)
+    before = digest(book)
+    real = builtins.__import__
+
+    def interrupted(name, globals=None, locals=None, fromlist=(), level=0):
+        if level == 1 and name == "runner":
+            raise KeyboardInterrupt
+        return real(name, globals, locals, fromlist, level)
+    monkeypatch.setattr(builtins, "__import__", interrupted)
+    rc, out, err = cli(book, "--points", 200, capsys=capsys)
+    assert rc == 130 and err == "driftsheet: interrupted; the workbook is unchanged\n" and digest(book) == before
+
+
+def test_a_signal_just_after_the_save_still_says_what_was_saved(tmp_path, capsys, monkeypatch):
+    import os
+    import signal
+    from driftsheet import runner
+    book = new_book(tmp_path)
+    real = runner.save_atomic
+
+    def then_killed(*a, **k):
+        real(*a, **k)
+        os.kill(os.getpid(), signal.SIGTERM)
+    monkeypatch.setattr(runner, "save_atomic", then_killed)
+    rc, out, err = cli(book, "--points", 200, "--report", tmp_path / "r.pdf", capsys=capsys)
+    assert rc == 130 and f"interrupted; already saved: {book}; nothing else was written" in err
+    assert not (tmp_path / "r.pdf").exists()
+
+
+def test_a_sigterm_during_the_run_leaves_no_lock_file(tmp_path, capsys, monkeypatch):
+    """Issue 18, item 20: the lock beside the book goes, as the temporary files do."""
+    import os
+    import signal
+    from driftsheet import runner
+    book = new_book(tmp_path)
+    before = digest(book)
+    real = runner.simulate
+
+    def killed(*a, **k):
+        assert (tmp_path / f".{book.name}.driftsheet-lock").exists()   # held during the run
+        os.kill(os.getpid(), signal.SIGTERM)
+        return real(*a, **k)
+    monkeypatch.setattr(runner, "simulate", killed)
+    rc, out, err = cli(book, "--points", 200, capsys=capsys)
+    assert rc == 130 and "interrupted; the workbook is unchanged" in err and digest(book) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == [book.name]
+
+
+def test_wind_writes_f214_cells_as_a_user_would_type_them(tmp_path, capsys):
+    import openpyxl
+    from driftsheet.workbook import layout as L
+    src = tmp_path / "w.csv"
+    # 7.2022... m/s is 14 kt to the last digit of a float: 13.999999999999998 before rounding
+    src.write_text("height_m,direction_deg,speed_ms\n300,90,7.202222222222222\n1524.0001,100,10.288888888888888\n"
+                   "6096,110,20.5\n")
+    book = new_book(tmp_path)
+    assert cli("wind", book, "--csv", src, capsys=capsys)[0] == 0
+    ws = openpyxl.load_workbook(book)[L.MAIN_SHEET]
+    r0, c0, r1, c1 = L.span(L.F214_AREA.data_range())
+    cells = [[ws.cell(r, c).value for c in range(c0, c1 + 1)] for r in range(r0, r1 + 1) if ws.cell(r, c0).value]
+    assert cells == [[20.0, 110.0, 0, 39.8], [5.0, 100.0, 0, 20.0], [0.984, 90.0, 0, 14.0]]
+
+
+def test_a_huge_value_is_quoted_short(tmp_path, capsys):
+    from helpers import set_cell
+    book = new_book(tmp_path)
+    set_cell(book, "mass_kg", "x" * 100_000)
+    rc, out, err = cli(book, capsys=capsys)
+    # openpyxl keeps Excel's 32,767 characters a cell
+    assert rc == 1 and len(err) < 500 and "... (32,767 characters)" in err and "Rocket dry mass" in err
+
+
+def test_a_landing_far_too_fast_for_the_model_is_warned_of(tmp_path, capsys):
+    from helpers import set_cell
+    book = new_book(tmp_path)
+    for key, value in (("mass_kg", 10_000), ("main_diameter_in", 0), ("body_diameter_in", 0.1),
+                       ("body_length_in", 1), ("fin_area_sqin", 0)):
+        set_cell(book, key, value)
+    rc, out, err = cli(book, "--points", 200, "-q", capsys=capsys)
+    # the body alone: 0.7071 l d with Cd 1, at the site's density (750 ft, the paper's law)
+    import math
+    from driftsheet.units import FT, INCH
+    rho = 1.225 * ((288.15 - 0.008 * 750 * FT) / 288.15) ** (9.80665 / (0.008 * 287.04) - 1)
+    v = math.sqrt(2 * 10_000 * 9.80665 / (rho * 0.7071 * 1 * INCH * 0.1 * INCH))
+    assert rc == 0 and f"the mean pass lands at {v:,.0f} m/s, far above the 100 m/s" in err
+    rc, out, err = cli(new_book(tmp_path, "ok.xlsx"), "--points", 200, "-q", capsys=capsys)
+    assert "far above the 100 m/s" not in err   # the paper's rocket lands at 6 m/s

@@ -24,6 +24,21 @@ def fmt(x: float) -> str:
     return f"{x:g}"
 
 
+#: A value longer than this is quoted shortened in a message (a message is one line).
+QUOTE_LIMIT = 60
+
+
+def quote(v) -> str:
+    """What was typed, as a message quotes it: repr, shortened to its start when it is long
+    ('xxxx...' (100,000 characters))."""
+    text = repr(v)
+    if len(text) <= QUOTE_LIMIT + 2:
+        return text
+    if isinstance(v, str):
+        return f"{v[:QUOTE_LIMIT]!r}... ({len(v):,} characters)"
+    return text[:QUOTE_LIMIT] + "..."
+
+
 #: Thousands separators: "24,000" and "1,000,000.5" (groups of three), nothing else.
 _THOUSANDS = re.compile(r"^[+-]?\d{1,3}(,\d{3})+(\.\d*)?$")
 
@@ -45,7 +60,7 @@ def number_text(text: str) -> float:
 def to_number(key: str, v: Any, expected: str, row: int | None = None, col: int | None = None) -> float:
     """A finite float from a number or numeric text, else :class:`InputError`."""
     if isinstance(v, bool):
-        raise InputError(key, f"is {v!r}, not a number", expected, row, col)
+        raise InputError(key, f"is {quote(v)}, not a number", expected, row, col)
     if isinstance(v, str):
         try:
             x = number_text(v)
@@ -53,16 +68,16 @@ def to_number(key: str, v: Any, expected: str, row: int | None = None, col: int 
             hint = ""
             if re.search(r"\d[,_]\d", v):
                 hint = " (the decimal point is '.', as in 8.5; a comma only separates thousands, as in 24,000)"
-            raise InputError(key, f"is the text {v!r}, not a number{hint}", expected, row, col) from None
+            raise InputError(key, f"is the text {quote(v)}, not a number{hint}", expected, row, col) from None
     elif isinstance(v, (int, float)) or hasattr(v, "__float__"):
         try:
             x = float(v)
         except (TypeError, ValueError, OverflowError):
-            raise InputError(key, f"is {v!r}, not a number", expected, row, col) from None
+            raise InputError(key, f"is {quote(v)}, not a number", expected, row, col) from None
     else:
-        raise InputError(key, f"is {v!r}, not a number", expected, row, col)
+        raise InputError(key, f"is {quote(v)}, not a number", expected, row, col)
     if not math.isfinite(x):
-        raise InputError(key, f"is {v!r}, not a finite number", expected, row, col)
+        raise InputError(key, f"is {quote(v)}, not a finite number", expected, row, col)
     return x
 
 
@@ -102,7 +117,7 @@ F214_COLUMNS = ("altitude", "heading", "variable", "speed")
 def _cells(key: str, row: Any, i: int, width: int, what: str) -> list | None:
     """The ``width`` cells of one table row (None for a blank row)."""
     if not isinstance(row, Sequence) or isinstance(row, str):
-        raise InputError(key, f"row {i + 1} is {row!r}", what, i)
+        raise InputError(key, f"row {i + 1} is {quote(row)}", what, i)
     cells = list(row)
     if len(cells) > width and not all(blank(c) for c in cells[width:]):
         raise InputError(key, f"row {i + 1} has {len(cells)} values", what, i)
@@ -119,7 +134,7 @@ def parse_f214(rows: Any, columns: Sequence[CellRule], expected: str, key: str =
     altitudes are an error.
     """
     if isinstance(rows, (str, bytes)) or not isinstance(rows, Iterable):
-        raise InputError(key, f"is {rows!r}", expected)
+        raise InputError(key, f"is {quote(rows)}", expected)
     alt_r, hdg_r, var_r, spd_r = columns
     parsed: list[tuple[int, float, float | None, bool, float]] = []
     for i, row in enumerate(rows):
@@ -129,7 +144,7 @@ def parse_f214(rows: Any, columns: Sequence[CellRule], expected: str, key: str =
         alt, hdg, var, spd = cells
         if blank(alt):  # point at what was typed, not at the empty altitude
             j = next(j for j, c in enumerate(cells) if not blank(c))
-            raise InputError(key, f"has {cells[j]!r} under {F214_COLUMNS[j]} in a row without an altitude",
+            raise InputError(key, f"has {quote(cells[j])} under {F214_COLUMNS[j]} in a row without an altitude",
                              "an altitude in thousands of ft AMSL in this row, or clear the row", i, j)
         for j, (c, rule) in enumerate(((alt, alt_r), (hdg, hdg_r), (spd, spd_r))):
             if blank(c):
@@ -166,7 +181,7 @@ def parse_polygon(rows: Any, columns: Sequence[CellRule], expected: str, key: st
     if rows is None:
         return ()
     if isinstance(rows, (str, bytes)) or not isinstance(rows, Iterable):
-        raise InputError(key, f"is {rows!r}", expected)
+        raise InputError(key, f"is {quote(rows)}", expected)
     out = []
     for i, row in enumerate(rows):
         cells = _cells(key, row, i, 4, "east, north, latitude, longitude")

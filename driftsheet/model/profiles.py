@@ -114,8 +114,20 @@ def f214_rows(profile: Profile, site_alt_ft: float, max_rows: int = 40) -> Rows:
         out.thinned = len(kept) - max_rows
         idx = sorted({round(i * (len(kept) - 1) / (max_rows - 1)) for i in range(max_rows)})
         kept = [kept[i] for i in idx]
-    out.rows = [[a, h, 0, s] for a, h, s in kept]
+    out.rows = [typed_row(a, h, s) for a, h, s in kept]
     return out
+
+
+#: How the F214 rows of a forecast are written: as a user would type them, altitudes to the
+#: foot (thousandths of kft), headings and speeds to a tenth. The levels as received, to
+#: every digit, stay on the Forecast sheet.
+ROW_DIGITS = (3, 1, 1)
+
+
+def typed_row(alt_kft: float, heading_deg: float, speed_kt: float) -> list:
+    """One F214 row [alt kft, heading, variable 0, speed kt], rounded as a user types it."""
+    a, h, s = (round(float(x), d) for x, d in zip((alt_kft, heading_deg, speed_kt), ROW_DIGITS))
+    return [a + 0.0, h % 360.0 + 0.0, 0, s + 0.0]
 
 
 def check_levels(levels: list[Level]) -> None:

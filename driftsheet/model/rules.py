@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from typing import Any, Sequence
 
 from ..errors import InputError
-from .parsing import fmt, parse_f214, parse_polygon, to_number, to_whole
+from .parsing import fmt, parse_f214, parse_polygon, quote, to_number, to_whole
 
 @dataclass(frozen=True)
 class Validation:
@@ -215,7 +215,7 @@ class YesNo(Rule):
             return True
         if text in self.NO:
             return False
-        raise InputError(key, f"is {v!r}", self.expected())
+        raise InputError(key, f"is {quote(v)}", self.expected())
 
     def convert(self, key: str, v: Any, unit: str = "") -> Any:
         return self.check(key, v)

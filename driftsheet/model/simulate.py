@@ -27,6 +27,9 @@ from ..units import KNOT
 __all__ = ["Result", "ModeOutcome", "Touchdown", "deployment", "simulate", "check_warnings"]
 
 TROPOPAUSE_FT = 36_000
+#: Landings faster than this (m/s, about Mach 0.3) lie outside what an equilibrium descent
+#: describes (docs/MODEL.md "Mid-height sampling"): say so.
+MODEL_SPEED_LIMIT_MS = 100.0
 #: Fewer passes than this and the 99.7 % figures rest on a handful of points: say so.
 FEW_POINTS = 1000
 
@@ -370,6 +373,13 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
     run_seed = inp.seed if inp.seed is not None else new_seed()
     setup = Setup(inp, wind, ensemble, run_seed, workers)
     nominal = setup.modes[0]
+    for m in setup.modes:
+        v = setup.profiles[m.key].landing_speed_ms
+        if v > MODEL_SPEED_LIMIT_MS:
+            warnings.append(f"{m.describe()}: the mean pass lands at {v:,.0f} m/s, far above the "
+                            f"{MODEL_SPEED_LIMIT_MS:.0f} m/s that an equilibrium descent under a parachute or a "
+                            f"tumbling body can describe (air is no longer incompressible and the fall never reaches "
+                            f"its equilibrium speed); check the mass, the diameters and the Cd")
     prof = setup.profiles[nominal.key]
     if cap * prof.n > MAX_WORK and not allow_many_points:
         key = "auto_max_points" if inp.points == "auto" else "points"

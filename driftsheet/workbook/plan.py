@@ -19,7 +19,6 @@ from ..model.decision import VERDICT_WORDS
 from ..model.failures import SPEC_OF, mode_probabilities
 from ..model.simulate import Result
 from ..model.stats import range_bearing
-from ..outputs.rso_page import report_png
 from ..outputs.style import COLOURS, DIRECTION_LIMITS, scatter_limits
 from ..units import KNOT
 from . import layout as L
@@ -436,6 +435,7 @@ def _points_sheet(result: Result, run: L.RunInfo, lay: L.ResultsLayout):
 
 
 def _report_sheet(result: Result, run: L.RunInfo) -> Sheet:
+    from ..outputs.rso_page import report_png  # matplotlib, only for this picture
     return Sheet(L.REPORT_SHEET, [Cell(*L.REPORT_NOTE, "One-page RSO report (also `driftsheet BOOK --report report.pdf`). "
                                        "Advice from an experimental model, not a guarantee.", style="note")],
                  images=[(L.REPORT_PICTURE, report_png(result, run.at))], freeze_rows=0,

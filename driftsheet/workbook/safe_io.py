@@ -341,8 +341,10 @@ class Terminated(BaseException):
     """SIGTERM or SIGHUP arrived during a save: unwind, removing the temporary file."""
 
 
-class _Signals:
-    """While saving, SIGTERM and SIGHUP (where the platform has them) unwind like Ctrl-C."""
+class Signals:
+    """While a command runs (and while it saves), SIGTERM, SIGHUP and on Windows SIGBREAK
+    unwind like Ctrl-C: the temporary file and the lock are removed on the way out, and the
+    command says what it had saved."""
 
     def __enter__(self):
         self.old = {}
@@ -364,6 +366,10 @@ class _Signals:
             signal.signal(sig, handler)
 
 
+#: What this process has saved, in order (the command line says so if it is stopped later).
+SAVED: list[Path] = []
+
+
 def save_atomic(write: Callable[[io.BufferedWriter], None] | bytes, target: Path, expect: str | None = None) -> None:
     """Save ``write`` (bytes, or a function writing to a binary file) in place of ``target``.
 
@@ -382,7 +388,7 @@ def save_atomic(write: Callable[[io.BufferedWriter], None] | bytes, target: Path
     folder = target.parent if str(target.parent) else Path(".")
     tmp = None
     try:
-        with _Signals():
+        with Signals():
             fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=TEMP_SUFFIX, dir=folder)
             with os.fdopen(fd, "wb") as f:
                 f.write(data)
@@ -403,6 +409,7 @@ def save_atomic(write: Callable[[io.BufferedWriter], None] | bytes, target: Path
                                   f"program?), so nothing was saved, to keep those changes. Run driftsheet again")
             os.replace(tmp, target)
             tmp = None
+            SAVED.append(target)
     except BaseException as e:
         if tmp is not None:
             try:

@@ -41,7 +41,8 @@ def f214_of(path):
 
 def expected_rows(hour=0, member=0, site_ft=750.0):
     """The F214 rows the synthetic forecast should give: every served level above the site,
-    and the 10 m wind at the site's altitude."""
+    and the 10 m wind at the site's altitude, rounded as a user types them (to the foot and
+    a tenth of a degree and knot: model.profiles.ROW_DIGITS)."""
     ground = site_ft * FT
     rows = [(site_ft / 1000.0,) + synthetic.wind(synthetic.ELEVATION + 10.0, hour, member)[::-1]]
     for p in om.LEVELS_HPA:
@@ -52,7 +53,7 @@ def expected_rows(hour=0, member=0, site_ft=750.0):
             continue
         speed, direction = synthetic.wind(synthetic.height_m(p), hour, member)
         rows.append((z / FT / 1000.0, direction, speed))
-    return sorted(rows)
+    return sorted((round(a, 3), round(d, 1) % 360.0, round(sp, 1)) for a, d, sp in rows)
 
 
 # ---------------------------------------------------------------------- the forecast
@@ -253,8 +254,8 @@ def test_a_wyoming_sounding_gives_the_rows_it_holds(tmp_path, capsys):
     path = book(tmp_path, launch_alt_ft=0.0)
     rc, out, err = cli("wind", path, "--sounding", src, capsys=capsys)
     assert rc == 0, err
-    got = [(round(r.alt_kft * 1000 * FT, 3), r.heading_deg, r.speed_kt) for r in f214_of(path)]
-    assert got == [(float(h), float(d), float(s)) for h, d, s in synthetic.SOUNDING_LEVELS]
+    got = [(r.alt_kft, r.heading_deg, r.speed_kt) for r in f214_of(path)]
+    assert got == [(round(h / FT / 1000, 3), float(d), float(s)) for h, d, s in synthetic.SOUNDING_LEVELS]
     assert "without a height, direction or speed" in err   # the 1000 hPa and 900 hPa lines
     prov = read_stored(path, path.read_bytes(), L.FORECAST_SHEET).provenance
     assert prov.get("Source") == "University of Wyoming sounding" and prov.get("Station") == "03354 Nottingham Watnall"
@@ -278,7 +279,8 @@ def test_a_csv_in_metres_and_metres_per_second_is_converted(tmp_path, capsys):
     assert cli("wind", path, "--csv", src, capsys=capsys)[0] == 0
     got = [(r.alt_kft, r.heading_deg, r.speed_kt) for r in f214_of(path)]
     np.testing.assert_allclose(got, [(0, 90, 5 / 0.514444), (10, 100, 10 / 0.514444), (20, 110, 20 / 0.514444)],
-                               rtol=1e-5)
+                               atol=0.05)   # speeds to a tenth of a knot, as typed
+    assert [s for _, _, s in got] == [9.7, 19.4, 38.9]
 
 
 # ---------------------------------------------------------------------- failures that explain themselves
