@@ -23,7 +23,8 @@ from .utc import UTC, hour_text, parse_utc
 from .winds import files as wfiles
 from .winds import openmeteo as om
 from .workbook import layout as L
-from .workbook.forecast_sheets import Provenance, forecast_sheet
+from .workbook.forecast_sheets import Provenance, forecast_sheet, marked_stale, read_stored, stale_note
+from .workbook.ownership import owned_sheet_names
 from .workbook.package import Package
 from .workbook.reader import Locator
 from .workbook.targets import output_target
@@ -34,6 +35,7 @@ from .workbook.writer import write_owned_sheets
 from .workbook.xlsx_reader import read_book_inputs
 
 MAX_HOURS = 72
+ENSEMBLE_TITLE = "The ensemble's members: the forecast error of use_ensemble"
 
 
 @dataclass
@@ -216,8 +218,7 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                                     ("Hours stored", f"{len(ens.times)}: {ens.times[0]} to {ens.times[-1]}"),
                                     ("Grid point (lat, lon)", f"{ens.latitude:.4f}, {ens.longitude:.4f}"),
                                     ("Forecast elevation (m)", ens.elevation_m)])
-                sheets.append(forecast_sheet(L.ENSEMBLE_SHEET, "The ensemble's members: the forecast error of "
-                                             "use_ensemble", eprov, ens.profiles))
+                sheets.append(forecast_sheet(L.ENSEMBLE_SHEET, ENSEMBLE_TITLE, eprov, ens.profiles))
                 prov.append(("Ensemble", f"{ensemble}, {members} members (sheet '{L.ENSEMBLE_SHEET}')"))
         made = f214_rows(profiles[0], site_ft, L.F214_AREA.rows)
         if made.below_ground:
@@ -239,6 +240,16 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
         sheets.insert(0, forecast_sheet(L.FORECAST_SHEET, "Where the winds came from (driftsheet wind)",
                                         Provenance(prov), forecast_rows))
         pkg = Package.from_bytes(data)
+        if not ensemble:  # an ensemble left from an earlier fetch no longer goes with these rows
+            old = read_stored(book, data, L.ENSEMBLE_SHEET, owned_sheet_names(pkg))
+            if old is not None and old.times and not stale_note(old):
+                fetched = dict(prov).get("Fetched (UTC)") or "now"
+                sheets.append(marked_stale(old, f"yes: the F214 rows were fetched again ({kind}, {times[0]}, "
+                                                f"fetched {fetched}) without --ensemble; these members are of "
+                                                f"{old.times[0]}" + (f" to {old.times[-1]}" if len(old.times) > 1
+                                                                     else ""), ENSEMBLE_TITLE))
+                notes.append(f"the '{L.ENSEMBLE_SHEET}' sheet from an earlier fetch is marked stale: fetch the "
+                             f"ensemble again with these winds to fly its members")
         new_values = {L.F214_AREA.key: made.rows[::-1]}  # highest first, as the F214 prints it
         if atmos:
             new_values.update(atmos)

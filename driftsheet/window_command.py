@@ -24,7 +24,7 @@ from .runner import open_run
 from .utc import hour_text, parse_utc
 from .wind_command import parse_time
 from .workbook import layout as L
-from .workbook.forecast_sheets import Stored, foreign_sheet_notes, read_stored
+from .workbook.forecast_sheets import Stored, foreign_sheet_notes, read_stored, stale_note
 from .workbook.window_sheet import window_sheet
 from .workbook.writer import write_owned_sheets
 
@@ -134,6 +134,10 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
             raise DriftsheetError(f"{name}: has no '{L.FORECAST_SHEET}' sheet of driftsheet's with hourly profiles; store the "
                                   f"window's hours first with `driftsheet wind {name} --time START --hours N`")
         ensemble = read_stored(run.path, run.data, L.ENSEMBLE_SHEET, run.owned_sheets)
+        stale = stale_note(ensemble)
+        if stale:
+            run.notes.append(f"the '{L.ENSEMBLE_SHEET}' sheet is stale ({stale}); its members are not flown")
+            ensemble = None
         run_seed = run.inp.seed if run.inp.seed is not None else new_seed()
         inp = run.inp.replace(seed=run_seed)
         planned = plan_hours(inp, forecast, ensemble, hours_asked(forecast, start, end, now))

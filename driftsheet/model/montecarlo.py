@@ -51,19 +51,20 @@ class SliceNoise:
     dir_rad: np.ndarray
 
 
-def slice_sigmas(inp: Inputs, prof: DescentProfile) -> SliceNoise:
+def slice_sigmas(inp: Inputs, prof: DescentProfile, variability: bool = True) -> SliceNoise:
     """Randomness for ordinary slices, variability for VRB slices (which replaces it).
 
     Randomness: sigma_s = k_r x 1.33 m/s at or below the boundary (FL180), k_r x 2.0 m/s
     above; sigma_d = k_r x 15 deg. Variability: sigma_s = k_v x f x speed, sigma_d = k_v x
-    60 deg. Every number is an input (Model tuning).
+    60 deg. Every number is an input (Model tuning). Without ``variability`` (under an
+    ensemble, whose members replace it: a model has no VRB) every slice has randomness.
     """
     low = prof.mid_amsl_ft <= inp.sigma_boundary_ft
     rand_s = inp.k_random * np.where(low, inp.sigma_speed_low_ms, inp.sigma_speed_high_ms)
     rand_d = np.full(prof.n, inp.k_random * inp.sigma_dir_deg)
     var_s = inp.k_variability * inp.var_speed_factor * prof.wind_speed_ms
     var_d = np.full(prof.n, inp.k_variability * inp.var_dir_deg)
-    v = prof.variable
+    v = prof.variable if variability else np.zeros(prof.n, dtype=bool)
     return SliceNoise(np.where(v, var_s, rand_s), np.radians(np.where(v, var_d, rand_d)))
 
 
@@ -144,9 +145,12 @@ class _Kernel:
             z[i] += self.phi_c[i] * z[i - 1]
         return z
 
-    def run(self, rng: np.random.Generator, m: int, out_e: np.ndarray, out_n: np.ndarray) -> None:
+    def run(self, rng: np.random.Generator, m: int, out_e: np.ndarray, out_n: np.ndarray,
+            out_pick: np.ndarray | None = None) -> None:
         n = self.n
         pick = rng.integers(0, self.members.count, size=m) if self.members is not None else None
+        if out_pick is not None and pick is not None:
+            out_pick[:] = pick
         if self.profile:  # one direction error per pass, scaled by each slice's sigma
             zd = rng.standard_normal((1, m))
         else:
@@ -200,7 +204,7 @@ def landing_points(prof: DescentProfile, noise: SliceNoise, points: int, seed: i
                    correlation_ft: float | str = 0.0, workers: int | None = None,
                    progress: Callable[[int, int], None] | None = None,
                    first_block: int = 0, members: Members | None = None,
-                   stream: int = 0) -> tuple[np.ndarray, np.ndarray]:
+                   stream: int = 0, picks: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """East and north (m) of ``points`` randomised landings, relative to the sub-apogee point.
 
     ``progress(done, total)`` is called as blocks finish. ``workers`` threads share the
@@ -209,7 +213,8 @@ def landing_points(prof: DescentProfile, noise: SliceNoise, points: int, seed: i
     With ``members``, each pass first draws one ensemble member, uniformly, from its
     block's stream, and flies that member's winds with the configured randomness on top
     (docs/MODEL.md "Ensembles as the forecast error"). ``stream`` picks an independent set of
-    blocks for the same seed (:func:`block_generator`).
+    blocks for the same seed (:func:`block_generator`). ``picks``, an int array of
+    ``points``, receives the member each pass flew (with ``members``).
     """
     kernel = _Kernel(prof, noise, correlation_phi(prof.mid_amsl_ft, correlation_ft), members)
     east = np.empty(points)
@@ -220,7 +225,8 @@ def landing_points(prof: DescentProfile, noise: SliceNoise, points: int, seed: i
     def one(k: int) -> int:
         lo = starts[k]
         hi = min(lo + size, points)
-        kernel.run(block_generator(seed, first_block + k, stream), hi - lo, east[lo:hi], north[lo:hi])
+        kernel.run(block_generator(seed, first_block + k, stream), hi - lo, east[lo:hi], north[lo:hi],
+                   None if picks is None else picks[lo:hi])
         return hi - lo
 
     workers = workers or min(2, os.cpu_count() or 1)

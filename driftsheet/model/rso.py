@@ -37,6 +37,46 @@ def wilson_interval(k: int, n: int, z: float = Z95) -> tuple[float, float]:
     return (0.0 if k == 0 else max(0.0, centre - half)), (1.0 if k == n else min(1.0, centre + half))
 
 
+def proportion_interval(p: float, n: float, z: float = Z95) -> tuple[float, float]:
+    """The Wilson score interval of a proportion ``p`` seen in ``n`` draws (n need not be
+    whole: an effective number of independent draws)."""
+    if n <= 0:
+        return 0.0, 1.0
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(max(p * (1 - p), 0.0) / n + z * z / (4 * n * n)) / denom
+    return (0.0 if p <= 0 else max(0.0, centre - half)), (1.0 if p >= 1 else min(1.0, centre + half))
+
+
+#: Resamples of the members for the ensemble's interval of P(outside).
+MEMBER_RESAMPLES = 2000
+
+
+def member_interval(outside: np.ndarray, picks: np.ndarray, members: int, seed: int,
+                    z: float = Z95) -> tuple[float, float, float]:
+    """P(outside) and its 95 % interval when each pass flies one of a few ensemble members
+    (docs/MODEL.md "The ensemble's interval"). Passes of one member share its winds, so they
+    are not independent landings: the interval is the widest of the passes' own Wilson
+    interval, a cluster bootstrap over the members (resampled with replacement, seeded by
+    the run's seed), and the Wilson interval of as many draws as there are members, which
+    no number of passes can narrow."""
+    outside = np.asarray(outside, dtype=bool)
+    k_m = np.bincount(picks, weights=outside, minlength=members)
+    n_m = np.bincount(picks, minlength=members).astype(float)
+    flown = n_m > 0
+    k_m, n_m = k_m[flown], n_m[flown]
+    k, n = float(k_m.sum()), float(n_m.sum())
+    p = k / n
+    lo, hi = wilson_interval(int(k), int(n), z)
+    m_lo, m_hi = proportion_interval(p, len(n_m), z)
+    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(0xE45,))))
+    idx = rng.integers(0, len(n_m), size=(MEMBER_RESAMPLES, len(n_m)))
+    ps = k_m[idx].sum(axis=1) / n_m[idx].sum(axis=1)
+    tail = (1.0 - math.erf(z / math.sqrt(2.0))) / 2.0
+    b_lo, b_hi = np.quantile(ps, [tail, 1.0 - tail])
+    return p, min(lo, m_lo, float(b_lo)), max(hi, m_hi, float(b_hi))
+
+
 def inside_polygon(x: np.ndarray, y: np.ndarray, poly: np.ndarray) -> np.ndarray:
     """Even-odd test of points (x, y) against a polygon (vertices as rows of x, y)."""
     x = np.asarray(x, dtype=float)
@@ -127,10 +167,11 @@ def verdict_of(lo: float, hi: float, threshold: float) -> str:
     return "go" if hi < threshold else "no-go" if lo > threshold else "undecided"
 
 
-def advise(k: int, n: int, threshold: float) -> Outside:
-    """P(outside) with its Wilson interval, and the go/no-go line worded as advice."""
+def advise(k: int, n: int, threshold: float, interval: tuple[float, float] | None = None) -> Outside:
+    """P(outside) with its Wilson interval (or ``interval``, where the passes are not
+    independent draws), and the go/no-go line worded as advice."""
     p = k / n
-    lo, hi = wilson_interval(k, n)
+    lo, hi = interval if interval is not None else wilson_interval(k, n)
     tail = ("This is advice from an experimental, uncalibrated model about its own scatter, not a guarantee "
             "about the flight: the RSO decides.")
     band = f"{p:.2%} of landings fall outside the range (95 % interval {lo:.2%} to {hi:.2%})"

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable
 
 import numpy as np
@@ -17,8 +17,8 @@ from .failures import Mode, any_failure, failure_modes, mixture_interval
 from .inputs import MAX_POINTS, Inputs
 from .montecarlo import BLOCK, Members, SliceNoise, block_size, landing_points, model_name, new_seed, slice_sigmas
 from .profiles import TYPED, Ensemble, WindSource
-from .rso import (Boundary, LandingEnergy, Outside, RsoResult, apogee_offset_en, boundary_from_inputs, rso_result,
-                  wilson_interval)
+from .rso import (Boundary, LandingEnergy, Outside, RsoResult, advise, apogee_offset_en, boundary_from_inputs,
+                  member_interval, rso_result, wilson_interval)
 from .stats import ScatterStats, range_bearing, summarize
 from .touchdown import Touchdown, deployment
 from .wind import WindProfile
@@ -282,6 +282,9 @@ class Setup:
         self.modes = failure_modes(inp)
         self.profiles = {m.key: mean_pass(m.inputs, wind) for m in self.modes}
         self.noise: dict[str, SliceNoise] = {m.key: slice_sigmas(m.inputs, self.profiles[m.key]) for m in self.modes}
+        #: under the ensemble the members replace the VRB variability (docs/MODEL.md "Ensembles as the forecast error")
+        self.ensemble_noise = {m.key: slice_sigmas(m.inputs, self.profiles[m.key], variability=False)
+                               for m in self.modes}
         self._members: dict[str, Members] = {}
         self.offset = apogee_offset_en(inp)
         self.boundary: Boundary = boundary_from_inputs(inp, to_east_north)
@@ -296,31 +299,68 @@ class Setup:
             self._members[key] = ensemble_members(self.ensemble, self.profiles[key])
         return self._members[key]
 
-    def fly(self, mode: Mode, model: ErrorModel, n: int, progress=None, first_block: int = 0):
-        """East and north (m, from the sub-apogee point) of ``n`` passes of ``mode`` under ``model``."""
-        return landing_points(self.profiles[mode.key], self.noise[mode.key], n, self.seed, model.correlation_ft,
-                              workers=self.workers, progress=progress, first_block=first_block,
-                              members=self.members(mode.key) if model.ensemble else None, stream=mode.stream)
+    def fly(self, mode: Mode, model: ErrorModel, n: int, progress=None, first_block: int = 0) -> Flight:
+        """``n`` passes of ``mode`` under ``model``: east and north (m, from the sub-apogee
+        point), and the member each flew under the ensemble."""
+        members = self.members(mode.key) if model.ensemble else None
+        picks = np.empty(n, dtype=np.int32) if members is not None else None
+        noise = (self.ensemble_noise if model.ensemble else self.noise)[mode.key]
+        e, nn = landing_points(self.profiles[mode.key], noise, n, self.seed, model.correlation_ft,
+                               workers=self.workers, progress=progress, first_block=first_block, members=members,
+                               stream=mode.stream, picks=picks)
+        return Flight(e, nn, picks, members.count if members is not None else 0)
 
-    def outside(self, east: np.ndarray, north: np.ndarray) -> int:
-        """How many landings (sub-apogee frame) fall outside the boundary."""
-        return int(np.count_nonzero(~self.boundary.inside(east + self.offset[0], north + self.offset[1])))
+    def outside(self, east: np.ndarray, north: np.ndarray) -> np.ndarray:
+        """Which landings (sub-apogee frame) fall outside the boundary."""
+        return ~self.boundary.inside(east + self.offset[0], north + self.offset[1])
 
-    def analyse(self, mode: Mode, east: np.ndarray, north: np.ndarray) -> RsoResult:
+    def share_outside(self, flight: Flight) -> tuple[int, int, float, float, float]:
+        """(outside, passes, P, low, high) of a flight: the Wilson interval, or under the
+        ensemble the interval its few members support (:func:`member_interval`)."""
+        out = self.outside(flight.east, flight.north)
+        k, n = int(np.count_nonzero(out)), int(out.size)
+        if flight.picks is None:
+            return (k, n, k / n, *wilson_interval(k, n))
+        return (k, n, *member_interval(out, flight.picks, flight.members, self.seed))
+
+    def analyse(self, mode: Mode, flight: Flight) -> RsoResult:
         prof = self.profiles[mode.key]
-        return rso_result(mode.inputs, east, north, prof.landing_east_m, prof.landing_north_m, prof.landing_energy_j,
-                          self.to_east_north)
+        rso = rso_result(mode.inputs, flight.east, flight.north, prof.landing_east_m, prof.landing_north_m,
+                         prof.landing_energy_j, self.to_east_north)
+        if rso.outside is not None and flight.picks is not None:  # the interval the members support
+            k, n, _p, lo, hi = self.share_outside(flight)
+            rso = replace(rso, outside=advise(k, n, self.inp.outside_threshold_pct / 100.0, (lo, hi)))
+        return rso
 
-    def outcome(self, mode: Mode, east=None, north=None, rso: RsoResult | None = None) -> ModeOutcome:
+    def outcome(self, mode: Mode, flight: Flight | None = None, rso: RsoResult | None = None) -> ModeOutcome:
         prof = self.profiles[mode.key]
         oe, on = self.offset
         out = ModeOutcome(mode, prof, Touchdown.of(mode.inputs, prof), prof.landing_east_m + oe,
                           prof.landing_north_m + on, LandingEnergy(prof.landing_energy_j, self.inp.energy_threshold_j))
-        if east is not None:
-            out.east_m, out.north_m = east, north
-            out.scatter = summarize(east, north)
-            out.rso = rso or self.analyse(mode, east, north)
+        if flight is not None:
+            out.east_m, out.north_m = flight.east, flight.north
+            out.scatter = summarize(flight.east, flight.north)
+            out.rso = rso or self.analyse(mode, flight)
         return out
+
+
+@dataclass(frozen=True)
+class Flight:
+    """The randomised passes of one mode under one error model: east and north (m, from the
+    sub-apogee point); under the ensemble, the member each pass flew and how many there are."""
+
+    east: np.ndarray
+    north: np.ndarray
+    picks: np.ndarray | None = None
+    members: int = 0
+
+    def __iter__(self):  # e, n = flight
+        return iter((self.east, self.north))
+
+    def joined(self, more: "Flight") -> "Flight":
+        picks = None if self.picks is None else np.concatenate([self.picks, more.picks])
+        return Flight(np.concatenate([self.east, more.east]), np.concatenate([self.north, more.north]), picks,
+                      self.members)
 
 
 class _Extra:
@@ -396,19 +436,20 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
         wind_source = WindSource(wind_source.kind, wind_source.model, wind_source.valid_time, wind_source.fetched,
                                  members.count, wind_source.detail, ensemble.model)
 
-    def passes(n: int, first_block: int = 0):
+    def passes(n: int, first_block: int = 0) -> Flight:
         return setup.fly(nominal, configured, n, progress, first_block)
 
-    def analyse(e, n):
-        rso = setup.analyse(nominal, e, n)
-        ses = standard_errors(e, n, np.hypot(e, n), np.hypot(rso.pad_east_m, rso.pad_north_m),
+    def analyse(f: Flight):
+        rso = setup.analyse(nominal, f)
+        ses = standard_errors(f.east, f.north, np.hypot(f.east, f.north), np.hypot(rso.pad_east_m, rso.pad_north_m),
                               rso.outside.outside if rso.outside else None)
         return rso, ses
 
     if inp.points == "auto":
-        east, north = passes(min(max(AUTO_START // block, 1) * block, cap))
+        flight = passes(min(max(AUTO_START // block, 1) * block, cap))
         while True:
-            rso, ses = analyse(east, north)
+            east = flight.east
+            rso, ses = analyse(flight)
             tol_r = inp.auto_radius_tol_pct / 100.0 * rso.radii[0.997]
             tol_p = inp.auto_p_tol_pp / 100.0
             need = points_needed(east.size, ses.radius_997_m, tol_r)
@@ -418,8 +459,7 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
             if converged or east.size >= cap:
                 break
             target = min(cap, max(east.size + block, int(math.ceil(need * 1.1 / block)) * block))
-            more_e, more_n = passes(target - east.size, first_block=east.size // block)
-            east, north = np.concatenate([east, more_e]), np.concatenate([north, more_n])
+            flight = flight.joined(passes(target - east.size, first_block=east.size // block))
         if not converged:
             warnings.append(f"points = auto stopped at the cap of {cap:,} points before the standard errors met "
                             f"their tolerances; raise auto_max_points or loosen the tolerances")
@@ -427,9 +467,10 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
         convergence = Convergence(True, mode, converged, int(east.size), ses, radius_tol_m=tol_r,
                                   p_tol=tol_p if ses.p_outside is not None else None)
     else:
-        east, north = passes(inp.points)
-        rso, ses = analyse(east, north)
-        convergence = Convergence(False, "fixed", None, int(east.size), ses)
+        flight = passes(inp.points)
+        rso, ses = analyse(flight)
+        convergence = Convergence(False, "fixed", None, int(flight.east.size), ses)
+    east = flight.east
     if east.size < FEW_POINTS:
         warnings.append(f"Only {east.size:,} points: the 99.7 % figures rest on a few landings; "
                         f"use {FEW_POINTS * 10:,} or more (or points = auto) for a go/no-go decision")
@@ -440,12 +481,12 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
     failing = [m for m in weighted if m is not nominal]
     others = error_models(inp, setup.has_ensemble)[1:] if compare_models and rso.outside else []
     extra = _Extra(progress, n * (len(failing) + len(others) * len(weighted)))
-    outcomes = [setup.outcome(nominal, east, north, rso)]
+    outcomes = [setup.outcome(nominal, flight, rso)]
     for m in setup.modes[1:]:
         if m in failing:
-            e, nn = setup.fly(m, configured, n, extra.part())
+            f = setup.fly(m, configured, n, extra.part())
             extra.add(n)
-            outcomes.append(setup.outcome(m, e, nn))
+            outcomes.append(setup.outcome(m, f))
         else:
             outcomes.append(setup.outcome(m))
     failures = any_failure(inp)
@@ -463,10 +504,9 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
         for model in others:
             terms = []
             for m in weighted:
-                e, nn = setup.fly(m, model, n, extra.part())
+                f = setup.fly(m, model, n, extra.part())
                 extra.add(n)
-                k = setup.outside(e, nn)
-                terms.append((m.key, m.probability, k / n, *wilson_interval(k, n)))
+                terms.append((m.key, m.probability, *setup.share_outside(f)[2:]))
             p, lo, hi = mixture_interval([t[1:] for t in terms])
             risks.append(model_risk(model, p, lo, hi, threshold, n, False, failures, terms))
     wind_mph = site_wind_mph(inp, wind)

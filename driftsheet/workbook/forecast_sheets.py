@@ -185,16 +185,33 @@ def winds_of_book(path: Path, data: bytes, inp: Inputs, loc: Locator,
                              f"(edited by hand?): the wind source is stated as typed")
     ensemble = None
     ens = read_stored(path, data, L.ENSEMBLE_SHEET, names)
+    valid = source.valid_time  # the F214's own valid time: None for rows typed or edited by hand
+    stale = stale_note(ens)
+    t = None
     if inp.use_ensemble:
+        fix = (f"fetch the members for that time with `driftsheet wind {path.name} --time "
+               f"{valid or 'TIME'} --ensemble ecmwf_ifs025`, or set {loc.place('use_ensemble')} to no")
         if ens is None or not ens.times:
             raise DriftsheetError(f"{path.name}: {loc.place('use_ensemble')} is yes, but the book has no "
                                   f"'{L.ENSEMBLE_SHEET}' sheet; fetch the members with `driftsheet wind {path.name} "
                                   f"--ensemble ecmwf_ifs025`, or set it to no")
-        t = first_time if first_time in ens.profiles else ens.times[0]
-        if first_time and t != first_time:
-            notes.append(f"the ensemble holds no members for {first_time}; those of {t} were used")
-    else:  # only to compare the advice under it: the members of the F214's own hour
-        t = first_time if ens is not None and first_time in ens.profiles else None
+        if stale:
+            raise DriftsheetError(f"{path.name}: the '{L.ENSEMBLE_SHEET}' sheet is stale ({stale}); {fix}")
+        if valid is None:
+            raise DriftsheetError(f"{path.name}: use_ensemble is yes, but the F214 rows are typed (or edited), so "
+                                  f"they have no valid time to match the ensemble's members ({_held(ens)}) to; "
+                                  f"{fix}")
+        if valid not in ens.profiles:
+            raise DriftsheetError(f"{path.name}: the F214 rows are valid at {valid}, but the '{L.ENSEMBLE_SHEET}' "
+                                  f"sheet holds members for {_held(ens)}, not that hour; {fix}")
+        t = valid
+    elif ens is not None and valid in ens.profiles and not stale:
+        t = valid  # only to compare the advice under it: the members of the F214's own hour
+    elif ens is not None and ens.times:
+        notes.append(f"the '{L.ENSEMBLE_SHEET}' sheet's members ({_held(ens)}"
+                     + (f"; {stale}" if stale else "") + ") are not of the F214's hour"
+                     + (f" ({valid})" if valid else " (the rows are typed)") + ", so the advice is compared "
+                     "without the ensemble")
     if t is not None:
         try:
             ensemble = Ensemble.from_profiles(str(ens.provenance.get("Model") or "ensemble"), t, ens.profiles[t],
@@ -206,6 +223,30 @@ def winds_of_book(path: Path, data: bytes, inp: Inputs, loc: Locator,
             notes.append(f"the '{L.ENSEMBLE_SHEET}' sheet's members for {t} cannot be flown ({e}); the advice is "
                          f"compared without the ensemble")
     return source, ensemble, notes
+
+
+def _held(stored: Stored) -> str:
+    """The hours a stored sheet holds, in words."""
+    times = [t for t in stored.times if t] or ["no stated time"]
+    return times[0] if len(times) == 1 else f"{times[0]} to {times[-1]}"
+
+
+#: The provenance row that marks an Ensemble Winds sheet as stale.
+STALE = "Stale"
+
+
+def stale_note(stored: Stored | None) -> str | None:
+    """Why a stored ensemble is stale (the F214 rows were fetched again without it), or None."""
+    if stored is None:
+        return None
+    why = stored.provenance.get(STALE)
+    return str(why) if why else None
+
+
+def marked_stale(stored: Stored, why: str, title: str) -> Sheet:
+    """The stored ensemble's sheet again, with a provenance row that says why it is stale."""
+    prov = Provenance([item for item in stored.provenance.items if item[0] != STALE] + [(STALE, why)])
+    return forecast_sheet(L.ENSEMBLE_SHEET, title, prov, [stored.profiles[t] for t in stored.times])
 
 
 def _same_rows(a: list[list], b: list[list]) -> bool:

@@ -1,0 +1,113 @@
+"""The ensemble as the forecast error, taken at its word (issue 18, items 1, 2 and 15): its
+members replace the VRB variability; members of another hour, or left stale by a later
+fetch, are never flown; and P(outside) has the interval a few members support."""
+import json
+
+import numpy as np
+import pytest
+
+from driftsheet import simulate
+from driftsheet.model.inputs import paper_example
+from driftsheet.model.profiles import Ensemble, Level, Profile
+from driftsheet.model.rso import proportion_interval, wilson_interval
+from driftsheet.model.stats import Z95
+from driftsheet.workbook import layout as L
+from driftsheet.workbook.forecast_sheets import read_stored
+
+from helpers import cli, digest, set_cell
+from test_forecast import TIME, book
+
+LATER = "2026-12-14T15:00Z"
+
+
+def members(count: int, spread: float = 4.0):
+    """``count`` member profiles over a 750 ft site, each a little stronger and veered."""
+    out = []
+    for m in range(count):
+        levels = tuple(Level(z, 200 + spread * m + z / 500, 10 + spread * m / 4 + z / 300, None)
+                       for z in (500.0, 2000.0, 6000.0, 9000.0))
+        out.append(Profile(TIME, levels, Level(239.0, 190.0, 5.0)))
+    return Ensemble.from_profiles("test", TIME, out, 750.0)
+
+
+def test_members_replace_the_vrb_variability(paper):
+    """One member, no randomness, a VRB row: every pass flies the same winds and lands in
+    one place (the VRB row's 60 degree variability does not apply under the ensemble)."""
+    assert any(r[2] for r in paper["f214_input"])        # the paper's 2,000 ft row is VRB
+    paper.update(use_ensemble=True, k_random=0.0, points=2048, seed=1)
+    r = simulate(paper, ensemble=members(1))
+    assert len(set(zip(r.east_m.round(6), r.north_m.round(6)))) == 1
+    # the randomness that stays on top is the ordinary one, on every slice
+    paper.update(k_random=1.0)
+    spread = simulate(paper, ensemble=members(1)).scatter.sd_east_m
+    plain = simulate(dict(paper, use_ensemble=False, f214_input=[[a, h, 0, s] for a, h, _v, s in
+                                                                  paper["f214_input"]])).scatter.sd_east_m
+    assert 0 < spread < 3 * plain
+
+
+@pytest.mark.parametrize("count", [1, 3, 51])
+def test_the_interval_accounts_for_few_members(paper, count):
+    """No randomness: the passes are as many draws as there are members. The interval is
+    never narrower than the Wilson interval of that many, however many passes there are."""
+    paper.update(use_ensemble=True, k_random=0.0, points=20_000, seed=5, range_radius_m=1600.0)
+    r = simulate(paper, ensemble=members(count, spread=6.0))
+    po = r.rso.outside
+    lo, hi = proportion_interval(po.p, count)
+    assert po.ci_low <= lo + 1e-12 and po.ci_high >= hi - 1e-12
+    passes_only = wilson_interval(po.outside, po.points)
+    assert po.ci_high - po.ci_low > passes_only[1] - passes_only[0]
+    if count < 51:
+        assert po.verdict != "go"     # 20,000 passes of a few members can never support a GO at 1 %
+    model = next(m for m in r.decision.risks if m.model.key == "ensemble")
+    assert (model.ci_low, model.ci_high) == (po.ci_low, po.ci_high)
+
+
+def test_the_interval_of_one_member_is_the_widest():
+    p, lo, hi = 0.0, *proportion_interval(0.0, 1)
+    assert (lo, hi) == (0.0, pytest.approx(0.7935, abs=1e-3))   # z²/(1+z²) for no successes in one draw
+    assert proportion_interval(0.0, 51)[1] == pytest.approx(Z95 ** 2 / (51 + Z95 ** 2), rel=1e-12)
+
+
+def ensemble_book(tmp_path, capsys, **changes):
+    path = book(tmp_path, **changes)
+    assert cli("wind", path, "--time", TIME, "--ensemble", "ecmwf_ifs025", capsys=capsys)[0] == 0
+    set_cell(path, "use_ensemble", "yes")
+    return path
+
+
+def test_members_of_another_hour_are_never_flown(tmp_path, capsys, open_meteo):
+    path = ensemble_book(tmp_path, capsys)
+    assert cli(path, "--points", 300, "-q", capsys=capsys)[0] == 0
+    # the winds fetched again for a later hour, without the ensemble
+    rc, out, err = cli("wind", path, "--time", LATER, capsys=capsys)
+    assert rc == 0 and "marked stale" in err
+    assert "F214 rows were fetched again" in read_stored(path, path.read_bytes(), L.ENSEMBLE_SHEET).provenance.get(
+        "Stale")
+    before = digest(path)
+    rc, out, err = cli(path, "--points", 300, "-q", capsys=capsys)
+    assert rc == 1 and "is stale" in err and f"--time {LATER} --ensemble" in err and digest(path) == before
+    # the same hour fetched again: stale too (an older run of the model)
+    (tmp_path / "b").mkdir()
+    path2 = ensemble_book(tmp_path / "b", capsys)
+    assert cli("wind", path2, "--time", TIME, capsys=capsys)[0] == 0
+    assert "is stale" in cli(path2, "--points", 300, "-q", capsys=capsys)[2]
+    # with use_ensemble no, the stale members are not compared either
+    set_cell(path2, "use_ensemble", "no")
+    rc, out, err = cli(path2, "--points", 300, "--json", capsys=capsys)
+    assert rc == 0 and [m["model"] for m in json.loads(out)["advice_by_error_model"]] == ["paper", "profile"]
+
+
+def test_a_forecast_hour_without_members_is_an_error_not_another_hours_members(tmp_path, capsys, open_meteo):
+    path = book(tmp_path)
+    assert cli("wind", path, "--time", TIME, "--hours", 2, "--ensemble", "ecmwf_ifs025", capsys=capsys)[0] == 0
+    # the F214 typed by hand: no valid time to match members to
+    set_cell(path, "use_ensemble", "yes")
+    set_cell(path, "apogee_ft", 20000)
+    assert cli(path, "--points", 300, "-q", capsys=capsys)[0] == 0
+    import openpyxl
+    wb = openpyxl.load_workbook(path)
+    r0, c0 = L.span(L.F214_AREA.data_range())[:2]
+    wb[L.MAIN_SHEET].cell(r0, c0 + 3, 33.0)
+    wb.save(path)
+    rc, out, err = cli(path, "--points", 300, "-q", capsys=capsys)
+    assert rc == 1 and "the F214 rows are typed (or edited), so they have no valid time" in err
