@@ -191,8 +191,9 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                                       f"--lat and --lon")
             start = parse_time(time, now)
             hours = hours or 1
-            fc = om.get("forecast", lat, lon, start, hours, model, atmosphere, now, opener)
-            notes += [f"{model}: {s}" for s in fc.skipped]
+            site_m = site_ft * FT
+            fc = om.get("forecast", lat, lon, start, hours, model, atmosphere, now, opener, elevation_m=site_m)
+            notes += [f"{model}: {s}" for s in fc.skipped] + ground_notes(fc, site_m)
             kind = "Open-Meteo forecast"
             model_name = model
             times = fc.times
@@ -202,34 +203,41 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                     ("Fetched (UTC)", fc.fetched), ("Valid time (UTC)", times[0]),
                     ("Hours stored", f"{len(times)}: {times[0]} to {times[-1]}"),
                     ("Grid point (lat, lon)", f"{fc.latitude:.4f}, {fc.longitude:.4f}"),
-                    ("Forecast elevation (m)", fc.elevation_m),
+                    ("Surface values for (m AMSL)", fc.elevation_m),
+                    ("Model grid cell's ground (m AMSL)", fc.grid_elevation_m),
                     ("Launch site (lat, lon, ft AMSL)", f"{lat:.5f}, {lon:.5f}, {site_ft:g}")]
             if atmosphere:
                 atmos = _atmosphere(fc.surface[0], values, loc, book.name, site_ft)
                 prov.append(("Atmosphere set from the forecast", f"pressure {atmos['pressure_mb']:.1f} mb, "
                              f"T0 {atmos['temp0_k']:.2f} K, rho0 {atmos['density0']:.4f} kg/m³"))
             if ensemble:
-                ens = om.get("ensemble", lat, lon, start, hours, ensemble, False, now, opener)
-                notes += [f"{ensemble}: {s}" for s in ens.skipped]
+                ens = om.get("ensemble", lat, lon, start, hours, ensemble, False, now, opener, elevation_m=site_m)
+                notes += [f"{ensemble}: {s}" for s in ens.skipped] + [f"{ensemble}: {n}" for n in
+                                                                       ground_notes(ens, site_m)]
                 members = ens.members
                 eprov = Provenance([("Source", "Open-Meteo ensemble"), ("Model", ensemble),
                                     ("Request", ens.request.public_url()), ("Fetched (UTC)", ens.fetched),
                                     ("Valid time (UTC)", ens.times[0]), ("Members", members),
                                     ("Hours stored", f"{len(ens.times)}: {ens.times[0]} to {ens.times[-1]}"),
                                     ("Grid point (lat, lon)", f"{ens.latitude:.4f}, {ens.longitude:.4f}"),
-                                    ("Forecast elevation (m)", ens.elevation_m)])
+                                    ("Surface values for (m AMSL)", ens.elevation_m),
+                                    ("Model grid cell's ground (m AMSL)", ens.grid_elevation_m)])
                 sheets.append(forecast_sheet(L.ENSEMBLE_SHEET, ENSEMBLE_TITLE, eprov, ens.profiles))
                 prov.append(("Ensemble", f"{ensemble}, {members} members (sheet '{L.ENSEMBLE_SHEET}')"))
         made = f214_rows(profiles[0], site_ft, L.F214_AREA.rows)
         if made.below_ground:
             notes.append(f"{len(made.below_ground)} level(s) below the launch site ({site_ft:,.0f} ft AMSL) were "
-                         f"left out: " + ", ".join(f"{lv.pressure_hpa:g} hPa" if lv.pressure_hpa else
-                                                    f"{lv.height_m:,.0f} m" for lv in made.below_ground))
+                         f"left out: {level_names(made.below_ground)}")
+        if made.site_level is not None:
+            lv = made.site_level
+            notes.append(f"the lowest level ({lv.height_m:,.0f} m AMSL, {lv.height_m / FT:,.0f} ft) is taken as the "
+                         f"wind at the launch site ({site_ft:,.0f} ft AMSL)")
         if made.above_top:
             notes.append(f"{len(made.above_top)} level(s) above 60,000 ft were left out")
         if made.thinned:
-            notes.append(f"{made.thinned} level(s) were thinned out to fit the F214 Input area's "
-                         f"{L.F214_AREA.rows} rows")
+            notes.append(f"{len(made.thinned)} level(s) were thinned out to fit the F214 Input area's "
+                         f"{L.F214_AREA.rows} rows, the most closely spaced first (never a standard pressure level "
+                         f"or the surface): {level_names(made.thinned)}")
         if len(made.rows) < MIN_ROWS:
             raise ForecastProblem(f"only {len(made.rows)} usable level(s) remain above the launch site for "
                                   f"{profiles[0].valid_time}; expected at least {MIN_ROWS}. Nothing was changed")
@@ -260,6 +268,35 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
         save_atomic(pkg.write, target, expect=None if out else digest(data))
     return WindOutcome(made.rows, kind + (f" {model_name}" if model_name else ""), times, members, notes, atmos,
                        target)
+
+
+#: A model grid cell whose ground differs from the site's by more than this (m) is said so.
+GRID_MISMATCH_M = 50.0
+
+
+def ground_notes(fc: om.Forecast, site_m: float) -> list[str]:
+    """What the user should know about the heights a forecast answered for: levels under the
+    model's own ground, a grid cell far above or below the site, surface values for another
+    height than the site's."""
+    out = []
+    grid = fc.grid_elevation_m
+    if fc.under_model_ground:
+        out.append(f"{len(fc.under_model_ground)} level(s) under the model's own ground (its grid cell averages "
+                   f"{grid:,.0f} m AMSL) were left out, being its extrapolation below the terrain: "
+                   f"{level_names(fc.under_model_ground)}")
+    if grid is not None and abs(grid - site_m) > GRID_MISMATCH_M:
+        out.append(f"the model's grid cell averages {grid:,.0f} m AMSL, the launch site is at {site_m:,.0f} m "
+                   f"({abs(grid - site_m):,.0f} m {'lower' if site_m < grid else 'higher'}): its winds near the ground "
+                   f"are for a smoothed terrain; its 10 m wind and 2 m temperature are downscaled to the site")
+    if abs(fc.elevation_m - site_m) > 1.0:
+        out.append(f"Open-Meteo answered for an elevation of {fc.elevation_m:,.0f} m, not the launch site's "
+                   f"{site_m:,.0f} m: its 10 m wind and 2 m temperature are for that height")
+    return out
+
+
+def level_names(levels) -> str:
+    """Levels in words: their pressure, or their height where they have none."""
+    return ", ".join(f"{lv.pressure_hpa:g} hPa" if lv.pressure_hpa else f"{lv.height_m:,.0f} m" for lv in levels)
 
 
 def _atmosphere(surface: dict, values: dict, loc: Locator, book: str, site_ft: float) -> dict:

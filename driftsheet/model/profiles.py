@@ -74,6 +74,13 @@ class WindSource:
 TYPED = WindSource("F214, typed")
 
 
+#: The standard pressure levels (hPa) of radiosonde reports: thinning never drops them.
+STANDARD_LEVELS_HPA = (1000, 925, 850, 700, 500, 400, 300, 250, 200, 150, 100)
+#: A level within this (m) of the launch site's ground counts as the surface there: a
+#: sounding's lowest level a metre below a site altitude typed in feet is its surface wind.
+SURFACE_TOLERANCE_M = 30.0
+
+
 @dataclass
 class Rows:
     """F214 rows [alt_kft, heading, variable, speed_kt] made from a profile, and what was
@@ -82,39 +89,73 @@ class Rows:
     rows: list[list] = field(default_factory=list)
     below_ground: list[Level] = field(default_factory=list)
     above_top: list[Level] = field(default_factory=list)
-    thinned: int = 0
+    thinned: list[Level] = field(default_factory=list)
+    site_level: Level | None = None   # a level taken as the wind at the site (no 10 m wind given)
+
+
+def _standard(lv: Level | None) -> bool:
+    return lv is not None and lv.pressure_hpa is not None and round(lv.pressure_hpa) in STANDARD_LEVELS_HPA
+
+
+def thin(levels: list[tuple[float, Level | None]], room: int) -> tuple[list[tuple[float, Level | None]], list]:
+    """At most ``room`` of ``levels`` (height, level; sorted, the first the surface): the
+    most closely spaced go first, each time the one whose neighbours are nearest to each
+    other, never the surface, the top or a standard pressure level. Returns the kept
+    levels and the dropped ones."""
+    kept = list(levels)
+    dropped = []
+    while len(kept) > room:
+        best, gap = None, math.inf
+        for i in range(1, len(kept) - 1):
+            if _standard(kept[i][1]):
+                continue
+            g = kept[i + 1][0] - kept[i - 1][0]
+            if g < gap:
+                best, gap = i, g
+        if best is None:
+            break   # only the surface, the top and standard levels are left
+        dropped.append(kept.pop(best)[1])
+    return kept, dropped
 
 
 def f214_rows(profile: Profile, site_alt_ft: float, max_rows: int = 40) -> Rows:
     """The F214 rows of ``profile`` for a launch site ``site_alt_ft`` ft AMSL.
 
-    Levels at or below the ground are left out (a pressure level can lie under high
-    ground); the 10 m wind is the row at the site's altitude. Rows closer than a foot to
-    one below them are dropped. Beyond ``max_rows`` (the F214 area's room), levels are
-    thinned evenly in height, keeping the lowest and the highest."""
+    The 10 m wind is the row at the site's altitude, and the levels at or below the ground
+    are left out (a pressure level can lie under high ground). Without a 10 m wind (a
+    sounding, a table) the lowest level within :data:`SURFACE_TOLERANCE_M` of the ground is
+    the row at the site's altitude. Rows closer than a foot to one below them are dropped.
+    Beyond ``max_rows`` (the F214 area's room) the most closely spaced levels are thinned
+    out, never the surface, the top or a standard pressure level (:func:`thin`)."""
     out = Rows()
     ground_m = site_alt_ft * FT
-    rows: list[tuple[float, float, float]] = []
-    if profile.surface is not None:
-        rows.append((site_alt_ft / 1000.0, profile.surface.from_deg % 360.0, profile.surface.speed_kt))
+    site_kft = site_alt_ft / 1000.0
+    rows: list[tuple[float, float, float, Level | None]] = []
+    surface = profile.surface
     for lv in sorted(profile.levels, key=lambda x: x.height_m):
-        if lv.height_m < ground_m - 0.5:  # under the ground (half a metre for rounding)
-            out.below_ground.append(lv)
-        elif lv.alt_kft > TOP_KFT:
+        if lv.alt_kft > TOP_KFT:
             out.above_top.append(lv)
+        elif surface is not None and lv.height_m < ground_m + 0.5:   # the 10 m wind speaks for the ground
+            out.below_ground.append(lv)
+        elif surface is None and lv.height_m < ground_m - SURFACE_TOLERANCE_M:
+            out.below_ground.append(lv)
+        elif surface is None and not rows and lv.height_m <= ground_m + SURFACE_TOLERANCE_M:
+            out.site_level = lv     # the lowest level with a wind: the wind at the site
+            rows.append((site_kft, lv.from_deg % 360.0, lv.speed_kt, lv))
         else:
-            rows.append((lv.alt_kft, lv.from_deg % 360.0, lv.speed_kt))
-    rows.sort(key=lambda r: r[0])
-    kept: list[tuple[float, float, float]] = []
+            rows.append((max(lv.alt_kft, site_kft), lv.from_deg % 360.0, lv.speed_kt, lv))
+    if surface is not None:
+        rows.insert(0, (site_kft, surface.from_deg % 360.0, surface.speed_kt, None))
+    kept: list[tuple[float, float, float, Level | None]] = []
     for r in rows:
         if kept and (r[0] - kept[-1][0]) * 1000.0 < 1.0:
             continue
         kept.append(r)
     if len(kept) > max_rows:
-        out.thinned = len(kept) - max_rows
-        idx = sorted({round(i * (len(kept) - 1) / (max_rows - 1)) for i in range(max_rows)})
-        kept = [kept[i] for i in idx]
-    out.rows = [typed_row(a, h, s) for a, h, s in kept]
+        chosen, out.thinned = thin([(r[0], r[3]) for r in kept], max_rows)
+        ids = {id(lv) for _, lv in chosen}
+        kept = [r for i, r in enumerate(kept) if i == 0 or id(r[3]) in ids]
+    out.rows = [typed_row(a, h, s) for a, h, s, _ in kept]
     return out
 
 

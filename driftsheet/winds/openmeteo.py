@@ -105,19 +105,25 @@ ATMOSPHERE_VARIABLES = ["pressure_msl", "surface_pressure", "temperature_2m"]
 
 
 def build_request(kind: str, lat: float, lon: float, start: _dt.datetime, hours: int, model: str,
-                  atmosphere: bool = False) -> Request:
+                  atmosphere: bool = False, elevation_m: float | None = None,
+                  hourly: list[str] | None = None) -> Request:
     """The one place a request is made: the levels, the 10 m wind (and the surface
     pressure and temperature with ``atmosphere``), in knots and UTC, for ``hours`` hours
-    from ``start``."""
+    from ``start``. ``elevation_m`` (the launch site's, m AMSL) is where Open-Meteo
+    downscales the surface values to; ``nan`` asks for none (the answer then gives the model
+    grid cell's own height). ``hourly`` replaces the variables asked for."""
     if not -90 <= lat <= 90:
         raise ForecastProblem(f"latitude {lat:g} is out of range; expected -90 to 90 degrees (north positive)")
     if not -180 <= lon <= 180:
         raise ForecastProblem(f"longitude {lon:g} is out of range; expected -180 to 180 degrees (east positive)")
-    hourly = level_variables() + SURFACE_VARIABLES + (ATMOSPHERE_VARIABLES if atmosphere else [])
+    if hourly is None:
+        hourly = level_variables() + SURFACE_VARIABLES + (ATMOSPHERE_VARIABLES if atmosphere else [])
     end = start + _dt.timedelta(hours=hours - 1)
     params = (("latitude", f"{lat:.5f}"), ("longitude", f"{lon:.5f}"), ("hourly", ",".join(hourly)),
               ("models", model), ("wind_speed_unit", "kn"), ("timezone", "GMT"),
               ("start_hour", hour_text(start)), ("end_hour", hour_text(end)))
+    if elevation_m is not None:
+        params += (("elevation", "nan" if elevation_m != elevation_m else f"{elevation_m:.1f}"),)
     return Request(kind, base_url(kind), params)
 
 
@@ -176,12 +182,14 @@ class Forecast:
     fetched: str
     latitude: float
     longitude: float
-    elevation_m: float
+    elevation_m: float                   # the height its surface values are for (the site's, when sent)
     times: list[str]
     profiles: list[list[Profile]]       # [time][member]; a deterministic forecast has one member
     table: list[list]                    # rows as received: time, member, level hPa, height m, FROM, kt
     skipped: list[str] = field(default_factory=list)
     surface: list[dict] = field(default_factory=list)   # [time] {pressure_msl, surface_pressure, temperature_2m}
+    grid_elevation_m: float | None = None    # the model grid cell's own ground (m AMSL)
+    under_model_ground: list[Level] = field(default_factory=list)   # levels left out: under the grid's ground
 
     @property
     def members(self) -> int:
@@ -262,12 +270,44 @@ def check_ensemble_model(model: str) -> None:
                               f"does: {with_levels}")
 
 
+def grid_elevation(kind: str, lat: float, lon: float, start: _dt.datetime, model: str, opener: Opener | None = None,
+                   timeout_s: float = 30.0) -> float | None:
+    """The model grid cell's own mean height (m AMSL): Open-Meteo answers with it when asked
+    for no downscaling (``elevation=nan``). One variable of one hour is asked for."""
+    req = build_request(kind, lat, lon, start, 1, model, elevation_m=float("nan"),
+                        hourly=[f"geopotential_height_{LEVELS_HPA[0]}hPa"])
+    value = fetch(req, timeout_s, opener).get("elevation")
+    return float(value) if isinstance(value, (int, float)) else None
+
+
 def get(kind: str, lat: float, lon: float, start: _dt.datetime, hours: int, model: str, atmosphere: bool = False,
-        now: _dt.datetime | None = None, opener: Opener | None = None, timeout_s: float = 30.0) -> Forecast:
-    """Build the request, fetch it and read the answer."""
+        now: _dt.datetime | None = None, opener: Opener | None = None, timeout_s: float = 30.0,
+        elevation_m: float | None = None) -> Forecast:
+    """Build the request, fetch it and read the answer. With ``elevation_m`` (the launch
+    site's) the surface values are downscaled to it, and the levels under the model grid
+    cell's own ground (extrapolated, not winds) are left out."""
     if kind == "ensemble":
         check_ensemble_model(model)
-    req = build_request(kind, lat, lon, start, hours, model, atmosphere)
+    req = build_request(kind, lat, lon, start, hours, model, atmosphere, elevation_m)
     data = fetch(req, timeout_s, opener)
     fetched = (now or _dt.datetime.now(UTC)).astimezone(UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
-    return parse(data, req, model, fetched, ensemble=kind == "ensemble")
+    fc = parse(data, req, model, fetched, ensemble=kind == "ensemble")
+    if elevation_m is not None:
+        fc.grid_elevation_m = grid_elevation(kind, lat, lon, start, model, opener, timeout_s)
+        if fc.grid_elevation_m is not None:
+            under_ground(fc, fc.grid_elevation_m, elevation_m)
+    return fc
+
+
+def under_ground(fc: Forecast, ground_m: float, site_m: float) -> None:
+    """Leave out the levels above the launch site but under the model's own ground (a low
+    site under a higher grid cell): a pressure level there is the model's extrapolation below
+    its terrain, not a wind anyone will fly through. Levels under the site itself are left
+    for the F214 rows to leave out, as under the site."""
+    for row in fc.profiles:
+        for m, p in enumerate(row):
+            below = [lv for lv in p.levels if site_m <= lv.height_m < ground_m]
+            if below:
+                row[m] = Profile(p.valid_time, tuple(lv for lv in p.levels if lv not in below), p.surface)
+                if m == 0 and row is fc.profiles[0]:
+                    fc.under_model_ground = below

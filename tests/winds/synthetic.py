@@ -18,7 +18,17 @@ G, R, T0, LAPSE, P0 = 9.80665, 287.04, 288.15, 0.0065, 1013.25
 #: Levels this synthetic model does not serve (they come back as nulls), as some real ones.
 NOT_SERVED = {375, 325, 275}
 GRID = (53.0123, -0.9877)     # the grid point the "model" answers for
-ELEVATION = 120.0             # m, the grid point's own elevation
+ELEVATION = 120.0             # m, the model grid cell's own mean height (the answer to elevation=nan)
+DEM_ELEVATION = 95.0          # m, the 90 m elevation model's height at the point (no elevation asked for)
+
+
+def elevation_of(query: dict) -> float:
+    """The elevation Open-Meteo answers with (and downscales the surface values to): the one
+    asked for, the grid cell's own with ``elevation=nan``, else its digital elevation model's."""
+    asked = query.get("elevation")
+    if asked is None:
+        return DEM_ELEVATION
+    return ELEVATION if asked.lower() == "nan" else float(asked)
 
 
 def height_m(p_hpa: float) -> float:
@@ -72,15 +82,15 @@ def answer(kind: str, query: dict, members: int = 0, calm_hours=(), same_members
             values = []
             for t in times:
                 h = int((t - base).total_seconds() // 3600)
-                values.append(value(name, h, 0 if same_members else m, calm_hours))
+                values.append(value(name, h, 0 if same_members else m, calm_hours, elevation_of(query)))
             hourly[name + sfx] = values
         units[name] = unit(name)
     return {"latitude": GRID[0], "longitude": GRID[1], "generationtime_ms": 1.234, "utc_offset_seconds": 0,
-            "timezone": "GMT", "timezone_abbreviation": "GMT", "elevation": ELEVATION, "hourly_units": units,
+            "timezone": "GMT", "timezone_abbreviation": "GMT", "elevation": elevation_of(query), "hourly_units": units,
             "hourly": hourly}
 
 
-def value(name: str, hour: int, member: int, calm_hours=()):
+def value(name: str, hour: int, member: int, calm_hours=(), elevation: float = ELEVATION):
     if name.endswith("hPa"):
         kind, p = name.rsplit("_", 1)
         p = int(p[:-3])
@@ -89,10 +99,12 @@ def value(name: str, hour: int, member: int, calm_hours=()):
         z = height_m(p)
         speed, direction = wind(z, hour, member, calm_hours)
         return {"wind_speed": speed, "wind_direction": direction, "geopotential_height": round(z, 1)}[kind]
-    if name in ("wind_speed_10m", "wind_direction_10m"):
-        speed, direction = wind(ELEVATION + 10.0, hour, member, calm_hours)
+    if name in ("wind_speed_10m", "wind_direction_10m"):   # downscaled to the elevation answered for
+        speed, direction = wind(elevation + 10.0, hour, member, calm_hours)
         return speed if name == "wind_speed_10m" else direction
-    return {"pressure_msl": 1021.3, "surface_pressure": 1007.1, "temperature_2m": 9.5}.get(name)
+    if name == "temperature_2m":    # downscaled with the lapse rate from the grid cell's ground
+        return round(9.5 - 1000 * LAPSE * (elevation - ELEVATION) / 1000, 2)
+    return {"pressure_msl": 1021.3, "surface_pressure": 1007.1}.get(name)
 
 
 def unit(name: str) -> str:

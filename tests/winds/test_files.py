@@ -165,3 +165,56 @@ def test_a_sounding_without_a_station_name_keeps_its_time_and_source(tmp_path, c
     assert cli(book, "--points", 300, "-q", capsys=capsys)[0] == 0
     source = named_value(openpyxl.load_workbook(book), "result_wind_source")
     assert source.startswith("University of Wyoming sounding") and "valid 2006-04-10T12:00Z" in source
+
+
+# ---------------------------------------------------------------------- 18.3, 18.6: which levels become rows
+def sounding_text(levels):
+    """A Wyoming TEXT:LIST page with ``levels`` (hPa, m, deg, kt), fixed-width as Wyoming's."""
+    head = synthetic.SOUNDING.split("-----------------------------------------------------------------------------\n")
+    rows = "".join(f"{p:7.1f}{h:7.0f}{5.0:7.1f}{1.0:7.1f}{80:7d}{4.0:7.2f}{d:7.0f}{s:7.0f}{280.0:7.1f}"
+                   f"{290.0:7.1f}{281.0:7.1f}\n" for p, h, d, s in levels)
+    return head[0] + "-" * 77 + "\n" + head[1] + "-" * 77 + "\n" + rows + "</PRE><H3>Station information</H3>\n"
+
+
+def test_thinning_keeps_the_standard_levels_and_drops_the_closest_pairs(tmp_path, capsys):
+    """A real sounding's many significant levels: pairs 12 m apart, and the standard levels
+    850 and 700 hPa (the profile's wind minimum at 700) between them."""
+    levels, h, p = [], 60.0, 1010.0
+    for i in range(56):
+        p -= 12.0
+        h += 130.0 if i % 2 else 12.0          # pairs of levels 12 m apart
+        levels.append((p, h, 200 + i, 30 + (i % 7)))
+    levels += [(850.0, 1450.0, 240, 9), (700.0, 3010.0, 250, 4)]  # 700 hPa: the lightest wind
+    levels.sort(key=lambda x: x[1])
+    src = tmp_path / "s.txt"
+    src.write_text(sounding_text(levels))
+    book = new_book(tmp_path)
+    rc, out, err = cli("wind", book, "--sounding", src, capsys=capsys)
+    assert rc == 0, err
+    rows = sorted((round(r.alt_kft * 1000 * FT), r.speed_kt) for r in f214(book))
+    assert len(rows) == L.F214_AREA.rows and "thinned out" in err and "most closely spaced first" in err
+    heights = [h for h, _ in rows]
+    assert any(abs(x - 1450) < 1 for x in heights)                      # 850 hPa kept
+    assert [s for x, s in rows if abs(x - 3010) < 1] == [4.0]           # 700 hPa kept, with its wind minimum
+    assert heights[-1] == pytest.approx(max(h for _, h, _, _ in levels), abs=1)   # the top stays
+    # only members of the 12 m pairs were thinned out, and only as many as the room needs
+    from driftsheet.model.profiles import SURFACE_TOLERANCE_M
+    above = [h for _, h, _, _ in levels if h >= 750 * FT - SURFACE_TOLERANCE_M]
+    site = min(above)   # the lowest level near the ground is the site's row, at the site's altitude
+    gone = [h for h in above if h != site and min(abs(h - x) for x in heights) > 0.5]   # rows are to the foot
+    close = {h for i, h in enumerate(above) if min(abs(h - o) for o in above[:i] + above[i + 1:]) < 13}
+    assert gone and set(gone) <= close and len(gone) == len(above) - L.F214_AREA.rows
+
+
+def test_a_sounding_surface_a_metre_below_the_site_is_its_surface_wind(tmp_path, capsys):
+    site_m = 750 * FT   # the paper's site, typed in feet: 228.6 m
+    levels = [(990.0, site_m - 1.0, 175, 7), (950.0, 560, 200, 15), (925.0, 780, 210, 18), (850.0, 1450, 230, 25),
+              (700.0, 3010, 250, 30)]
+    src = tmp_path / "s.txt"
+    src.write_text(sounding_text(levels))
+    book = new_book(tmp_path)
+    rc, out, err = cli("wind", book, "--sounding", src, capsys=capsys)
+    assert rc == 0, err
+    rows = sorted((r.alt_kft, r.heading_deg, r.speed_kt) for r in f214(book))
+    assert rows[0] == (0.75, 175.0, 7.0)
+    assert "is taken as the wind at the launch site" in err and "below the launch site" not in err

@@ -44,12 +44,13 @@ def expected_rows(hour=0, member=0, site_ft=750.0):
     and the 10 m wind at the site's altitude, rounded as a user types them (to the foot and
     a tenth of a degree and knot: model.profiles.ROW_DIGITS)."""
     ground = site_ft * FT
-    rows = [(site_ft / 1000.0,) + synthetic.wind(synthetic.ELEVATION + 10.0, hour, member)[::-1]]
+    # the 10 m wind downscaled to the site's elevation, which the request sends
+    rows = [(site_ft / 1000.0,) + synthetic.wind(round(ground, 1) + 10.0, hour, member)[::-1]]
     for p in om.LEVELS_HPA:
         if p in synthetic.NOT_SERVED:
             continue
         z = round(synthetic.height_m(p), 1)
-        if z <= ground + 10.0:
+        if z <= ground + 10.0 or z < synthetic.ELEVATION:   # under the site, or under the model's ground
             continue
         speed, direction = synthetic.wind(synthetic.height_m(p), hour, member)
         rows.append((z / FT / 1000.0, direction, speed))
@@ -72,8 +73,10 @@ def test_the_f214_rows_are_the_served_levels(tmp_path, capsys, open_meteo):
 def test_the_request_asks_for_every_level_in_knots_and_utc(tmp_path, capsys, open_meteo):
     path = book(tmp_path)
     assert cli("wind", path, "--time", TIME, "--hours", 3, capsys=capsys)[0] == 0
-    (where, q), = open_meteo.requests
-    assert where == "/v1/forecast"
+    (where, q), (where2, q2) = open_meteo.requests
+    assert where == where2 == "/v1/forecast"
+    # the site's elevation for the surface values; then the grid cell's own ground (elevation=nan)
+    assert q["elevation"] == f"{750 * FT:.1f}" and q2["elevation"] == "nan" and q2["start_hour"] == q2["end_hour"]
     assert q["latitude"] == "53.00000" and q["longitude"] == "-1.00000" and q["models"] == "ukmo_seamless"
     assert q["wind_speed_unit"] == "kn" and q["timezone"] == "GMT"
     assert q["start_hour"] == "2026-12-14T10:00" and q["end_hour"] == "2026-12-14T12:00"
@@ -105,7 +108,8 @@ def test_the_forecast_sheet_keeps_where_the_winds_came_from(tmp_path, capsys, op
     assert prov.get("Source") == "Open-Meteo forecast" and prov.get("Model") == "ukmo_seamless"
     assert prov.get("Valid time (UTC)") == TIME and prov.get("Fetched (UTC)").endswith("Z")
     assert prov.get("Request").startswith(open_meteo.url + "/v1/forecast?latitude=53.00000")
-    assert prov.get("Grid point (lat, lon)") == "53.0123, -0.9877" and prov.get("Forecast elevation (m)") == 120.0
+    assert prov.get("Grid point (lat, lon)") == "53.0123, -0.9877" and prov.get("Surface values for (m AMSL)") == 228.6
+    assert prov.get("Model grid cell's ground (m AMSL)") == synthetic.ELEVATION
     assert stored.times == ["2026-12-14T10:00Z", "2026-12-14T11:00Z", "2026-12-14T12:00Z", "2026-12-14T13:00Z"]
     # the table of levels as received, hour by hour
     p = stored.profiles["2026-12-14T12:00Z"][0]
@@ -140,10 +144,13 @@ def test_atmosphere_sets_the_density_model_and_says_so(tmp_path, capsys, open_me
     path = book(tmp_path)
     rc, out, err = cli("wind", path, "--time", TIME, "--atmosphere", capsys=capsys)
     assert rc == 0 and "Atmosphere set from the forecast" in out
-    (where, q), = open_meteo.requests
+    (where, q), _grid = open_meteo.requests
     assert {"pressure_msl", "temperature_2m"} <= set(q["hourly"].split(","))
     inp = Inputs.from_dict(read_book_inputs(path, path.read_bytes()).values)
-    t0 = 9.5 + 273.15 + 8.0 / 1000 * 750 * FT
+    # the 2 m temperature at the site (the served one, downscaled to the elevation sent),
+    # carried down to sea level by the book's lapse rate
+    t_site = round(9.5 - 0.0065 * (round(750 * FT, 1) - synthetic.ELEVATION), 2)
+    t0 = t_site + 273.15 + 8.0 / 1000 * 750 * FT
     assert inp.pressure_mb == 1021.3 and inp.temp0_k == pytest.approx(t0, abs=0.006)
     assert inp.density0 == pytest.approx(1021.3 * 100 / (287.04 * t0), abs=6e-5)
 
@@ -240,8 +247,8 @@ def test_use_ensemble_without_members_names_the_cell(tmp_path, capsys):
 def test_the_ensemble_request_and_its_members_sheet(tmp_path, capsys, open_meteo):
     path = ensemble_book(tmp_path, capsys, open_meteo)
     where = [w for w, _ in open_meteo.requests]
-    assert where == ["/v1/forecast", "/v1/ensemble"]
-    q = open_meteo.requests[1][1]
+    assert where == ["/v1/forecast", "/v1/forecast", "/v1/ensemble", "/v1/ensemble"]
+    q = open_meteo.requests[2][1]
     assert q["models"] == "ecmwf_ifs025" and q["wind_speed_unit"] == "kn"
     stored = read_stored(path, path.read_bytes(), L.ENSEMBLE_SHEET)
     assert stored.provenance.get("Members") == 51 and len(stored.profiles[TIME]) == 51
