@@ -197,7 +197,7 @@ def summary(result, output) -> str:
         risk = ""
         if o.outside:
             risk = f"; P(outside) {o.outside.p:.2%} ({o.outside.ci_low:.2%} to {o.outside.ci_high:.2%})"
-        lines.append(f"If {o.mode.describe().lower()} ({o.mode.probability:.1%}): {o.pad_range_m:,.0f} m at "
+        lines.append(f"If {o.mode.describe().lower()}, {o.mode.chance}: {o.pad_range_m:,.0f} m at "
                      f"{o.pad_bearing_deg:.0f}° true from the pad, {o.touchdown.descent_time_s:.0f} s, "
                      f"{o.touchdown.landing_speed_ms:.1f} m/s, {o.energy.mean_pass_j:,.0f} J{risk}")
     if result.combined:

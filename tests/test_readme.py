@@ -44,7 +44,7 @@ def test_the_readmes_failure_mode_run_is_what_the_sample_gives(tmp_path, capsys)
     rc, out, err = cli(ROOT / "samples/launch-window.xlsx", "-o", tmp_path / "day.xlsx", capsys=capsys)
     assert rc == 0, err
     got = out.splitlines()
-    for prefix in ("If main fails", "If drogue fails", "If nothing opens"):
+    for prefix in ("If main only fails", "If drogue only fails", "If both fail"):
         want = next(line for line in shown if line.startswith(prefix))
         have = next(line for line in got if line.startswith(prefix))
         # the mean pass (touchdown, time, speed, energy) is exact; P(outside) is a sample

@@ -35,12 +35,17 @@ class ModeSpec:
     main_opens: bool
 
 
+#: The modes exclude each other: "main only fails" is the flights on which the main fails
+#: and the drogue works, "both fail" those on which neither opens (README: how to turn
+#: overall failure rates into these).
 MODE_SPECS = (
     ModeSpec("nominal", "Nominal", True, True),
-    ModeSpec("main_fails", "Main fails", True, False),
-    ModeSpec("drogue_fails", "Drogue fails", False, True),
-    ModeSpec("nothing_opens", "Nothing opens", False, False),
+    ModeSpec("main_fails", "Main only fails (drogue works)", True, False),
+    ModeSpec("drogue_fails", "Drogue only fails (main works)", False, True),
+    ModeSpec("nothing_opens", "Both fail (nothing opens)", False, False),
 )
+#: A mode's label where the rocket has no drogue to fall back on or to fail.
+NO_DROGUE_LABELS = {"main_fails": "Main fails (no drogue: nothing opens)"}
 #: Each mode's random stream: the nominal descent keeps the stream of a run without modes.
 STREAM = {s.key: i for i, s in enumerate(MODE_SPECS)}
 SPEC_OF = {s.key: s for s in MODE_SPECS}
@@ -75,11 +80,18 @@ class Mode:
     def stream(self) -> int:
         return STREAM[self.key]
 
+    @property
+    def chance(self) -> str:
+        """The chance of this descent as typed, in words: "a chance of 0.04 %"."""
+        return f"a chance of {self.probability * 100:.6g} %"
+
     def describe(self) -> str:
-        if not self.same_as:
+        """The mode in words: its label, and the modes that are the same descent for this
+        rocket."""
+        if not self.same_as or self.key in NO_DROGUE_LABELS and self.label == NO_DROGUE_LABELS[self.key]:
             return self.label
-        others = ", ".join(SPEC_OF[k].label.lower() for k in self.same_as)
-        return f"{self.label} (= {others} for this rocket)"
+        others = " and ".join(SPEC_OF[k].label.split(" (")[0].lower() for k in self.same_as)
+        return f"{self.label}; for this rocket the same descent as {others}"
 
 
 def mode_probabilities(inp: Inputs) -> dict[str, float]:
@@ -92,13 +104,15 @@ def failure_modes(inp: Inputs) -> list[Mode]:
     """The distinct descents of ``inp``, nominal first, each with its probability."""
     probs = mode_probabilities(inp)
     found: dict[tuple[bool, bool], Mode] = {}
+    drogue = inp.drogue_diameter_in > 0
     for spec in MODE_SPECS:
-        chutes = (spec.drogue_opens and inp.drogue_diameter_in > 0, spec.main_opens and inp.main_diameter_in > 0)
+        chutes = (spec.drogue_opens and drogue, spec.main_opens and inp.main_diameter_in > 0)
         if chutes in found:
             m = found[chutes]
             found[chutes] = Mode(m.key, m.label, m.probability + probs[spec.key], m.inputs, m.same_as + (spec.key,))
         else:
-            found[chutes] = Mode(spec.key, spec.label, probs[spec.key], mode_inputs(inp, spec.key))
+            label = spec.label if drogue else NO_DROGUE_LABELS.get(spec.key, spec.label)
+            found[chutes] = Mode(spec.key, label, probs[spec.key], mode_inputs(inp, spec.key))
     return list(found.values())
 
 

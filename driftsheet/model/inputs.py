@@ -139,12 +139,13 @@ class Inputs:
     surface_wind_limit_mph: float = _spec("surface_wind_limit_mph", "Surface wind limit", "mph", 20.0,
                                           R.positive(200), "the safety code's: no launch in a stronger wind")
     # Failure modes (docs/MODEL.md "Failure modes"): the chance of each, in % of flights
-    p_main_fails_pct: float = _spec("p_main_fails_pct", "Main fails to open", "% of flights", 0.0, R.between(0, 100),
-                                    "drogue (or body alone) to the ground")
-    p_drogue_fails_pct: float = _spec("p_drogue_fails_pct", "Drogue fails to open", "% of flights", 0.0,
-                                      R.between(0, 100), "body alone to the main's height")
-    p_nothing_opens_pct: float = _spec("p_nothing_opens_pct", "Nothing opens", "% of flights", 0.0, R.between(0, 100),
-                                       "body alone from apogee to the ground")
+    p_main_fails_pct: float = _spec("p_main_fails_pct", "Main only fails (drogue works)", "% of flights", 0.0,
+                                    R.between(0, 100), "drogue (or body alone) to the ground; the modes exclude each "
+                                                       "other (README: from overall rates)")
+    p_drogue_fails_pct: float = _spec("p_drogue_fails_pct", "Drogue only fails (main works)", "% of flights", 0.0,
+                                      R.between(0, 100), "body alone to the main's height, then the main")
+    p_nothing_opens_pct: float = _spec("p_nothing_opens_pct", "Both fail (nothing opens)", "% of flights", 0.0,
+                                       R.between(0, 100), "body alone from apogee to the ground")
 
     # ------------------------------------------------------------------ construction
     @classmethod

@@ -30,7 +30,7 @@ def _scatter_pad(ax, result) -> None:
     for o in failed:  # each failure mode's landings in its own colour
         fe, fn = o.rso.pad_east_m[:n], o.rso.pad_north_m[:n]
         ax.scatter(fe, fn, s=1.5, color=_c(o.key), alpha=0.35, lw=0,
-                   label=f"{o.mode.label.lower()} ({o.mode.probability:.1%})")
+                   label=f"{o.mode.label.lower()}, {o.mode.chance}")
         extent_pts += [fe, fn]
     st = rso.pad_stats
     for i, el in enumerate(st.ellipses):

@@ -250,6 +250,8 @@ def marked_stale(stored: Stored, why: str, title: str) -> Sheet:
 
 
 def _same_rows(a: list[list], b: list[list]) -> bool:
+    """Are two sets of F214 rows the same in every column (altitude, heading, the VRB flag,
+    speed), to a thousandth?"""
     if len(a) != len(b):
         return False
-    return all(abs(x[0] - y[0]) < 1e-3 and abs(x[1] - y[1]) < 1e-3 and abs(x[3] - y[3]) < 1e-3 for x, y in zip(a, b))
+    return all(len(x) == len(y) and all(abs(float(u) - float(v)) < 1e-3 for u, v in zip(x, y)) for x, y in zip(a, b))

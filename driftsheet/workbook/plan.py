@@ -416,7 +416,7 @@ def _points_sheet(result: Result, run: L.RunInfo, lay: L.ResultsLayout):
         series.append(series_of("Range boundary", s, chart_tab, 8, 9, be.size, "line", COLOURS["boundary"]))
     for o in failed:
         at = mode_at[o.key]
-        series.append(series_of(f"{o.mode.label} ({o.mode.probability:.1%})", s, chart_tab, at, at + 1, shown,
+        series.append(series_of(f"{o.mode.label}, {o.mode.chance}", s, chart_tab, at, at + 1, shown,
                               "markers", COLOURS[o.key]))
     for i, key in enumerate(("origin", "mean_pass", "mean", "pad")):
         r = marks.first_data_row + i

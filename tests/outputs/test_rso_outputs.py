@@ -143,7 +143,7 @@ def test_the_failure_mode_table_holds_each_modes_numbers(tmp_path, capsys):
     path = rso_book(tmp_path, **FAILING)
     rc, out, err = cli(path, capsys=capsys)
     assert rc == 0, err
-    assert "If main fails (3.0%)" in out and "Combined    P(outside)" in out
+    assert "If main only fails (drogue works), a chance of 3 %:" in out and "Combined    P(outside)" in out
     wb = openpyxl.load_workbook(path)
     r = simulate(rso_inputs(**FAILING))
     for key in L.MODE_KEYS:
@@ -162,8 +162,9 @@ def test_the_failure_mode_table_holds_each_modes_numbers(tmp_path, capsys):
         chart = next(z.read(n).decode() for n in z.namelist() if n.startswith("xl/charts/")
                      and "Landing scatter" in z.read(n).decode())
     from driftsheet.outputs.style import COLOURS
-    for label, key in (("Main fails (3.0%)", "main_fails"), ("Drogue fails (2.0%)", "drogue_fails"),
-                       ("Nothing opens (1.0%)", "nothing_opens")):
+    for label, key in (("Main only fails (drogue works), a chance of 3 %", "main_fails"),
+                       ("Drogue only fails (main works), a chance of 2 %", "drogue_fails"),
+                       ("Both fail (nothing opens), a chance of 1 %", "nothing_opens")):
         i = chart.index(f"<c:v>{label}</c:v>")
         assert f'srgbClr val="{COLOURS[key]}"' in chart[i:chart.index("</c:ser>", i)]
     assert "Nominal landings" in chart
@@ -197,4 +198,5 @@ def test_each_modes_ellipses_are_on_the_maps(tmp_path, capsys):
                                                                                                 rel=1e-2)
     names = [pm.find("{http://www.opengis.net/kml/2.2}name").text
              for pm in ET.parse(kml).getroot().iter("{http://www.opengis.net/kml/2.2}Placemark")]
-    assert "Nothing opens: 99.7% ellipse" in names and "Main fails: mean-pass touchdown" in names
+    assert "Both fail (nothing opens): 99.7% ellipse" in names
+    assert "Main only fails (drogue works): mean-pass touchdown" in names
