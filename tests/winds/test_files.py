@@ -218,3 +218,18 @@ def test_a_sounding_surface_a_metre_below_the_site_is_its_surface_wind(tmp_path,
     rows = sorted((r.alt_kft, r.heading_deg, r.speed_kt) for r in f214(book))
     assert rows[0] == (0.75, 175.0, 7.0)
     assert "is taken as the wind at the launch site" in err and "below the launch site" not in err
+
+
+def test_an_edited_vrb_flag_is_an_edit(tmp_path, capsys):
+    """Issue 18, item 10: every column is compared, the variable flag too."""
+    book = new_book(tmp_path)
+    assert cli("wind", book, "--csv", WINDOW_CSV, "--time", "2027-06-12T12:00Z", capsys=capsys)[0] == 0
+    assert cli(book, "--points", 300, "-q", capsys=capsys)[0] == 0
+    assert named_value(openpyxl.load_workbook(book), "result_wind_source").startswith("CSV table")
+    wb = openpyxl.load_workbook(book)
+    r0, c0 = L.span(L.F214_AREA.data_range())[:2]
+    wb[L.MAIN_SHEET].cell(r0 + 2, c0 + 2, 1)     # a row marked variable, nothing else changed
+    wb.save(book)
+    rc, out, err = cli(book, "--points", 300, "-q", capsys=capsys)
+    assert rc == 0 and "edited by hand" in err
+    assert named_value(openpyxl.load_workbook(book), "result_wind_source") == "F214, typed"
