@@ -191,8 +191,10 @@ def summary(result, output) -> str:
                      f"{po.ci_high:.2%}) under the configured model, nominal descent")
     else:
         lines.append(f"For the RSO no range boundary; 99.7 % of landings within {rso.radii[0.997]:,.0f} m of the pad")
-    lines.append(f"            landing energy {rso.energy.verdict}; surface wind {result.surface_wind_mph:.0f} mph "
-                 f"(limit {result.inputs.surface_wind_limit_mph:g} mph)")
+    sw, limit = result.surface, result.inputs.surface_wind_limit_mph
+    wind = (f"surface wind {sw.describe()}, limit {limit:g} mph" if sw.known else
+            f"surface wind not known ({sw.source}): the {limit:g} mph limit was not checked")
+    lines.append(f"            landing energy {rso.energy.verdict}; {wind}")
     for o in result.modes[1:]:
         risk = ""
         if o.outside:
@@ -350,7 +352,8 @@ def window_summary(o) -> str:
         r = h.risk
         p = f"{r.p:.2%} ({r.ci_low:.2%}-{r.ci_high:.2%})" if r else "no boundary"
         mark = "  <- best" if h is o.window.best else ""
-        lines.append(f"{h.valid_time:<18} {h.surface_wind_mph:>8.0f} {h.touchdown_range_m:>11,.0f} "
+        wind = f"{h.surface_wind_mph:>8.1f}" if h.surface_wind_mph is not None else f"{'?':>8}"
+        lines.append(f"{h.valid_time:<18} {wind} {h.touchdown_range_m:>11,.0f} "
                      f"{h.radius_997_m:>8,.0f} {p:>26}  {VERDICT_WORDS[h.verdict]}{mark}")
     lines.append(f"Best hour   {o.window.best.valid_time if o.window.best else 'none'}: {o.window.why}")
     if o.output:

@@ -111,8 +111,8 @@ def plan_hours(inp: Inputs, forecast: Stored, ensemble: Stored | None, asked: li
             out.append(PlannedHour(h, missing=f"use_ensemble is yes, but the '{L.ENSEMBLE_SHEET}' sheet has no "
                                               f"members for this hour"))
             continue
-        try:
-            hour_inp = inp.replace(f214_input=made.rows[::-1])
+        try:  # a wind typed at the pad is of the book's own hour, not of this one's
+            hour_inp = inp.replace(f214_input=made.rows[::-1], surface_wind_kt=None, surface_wind_from_deg=None)
         except InputError as e:
             out.append(PlannedHour(h, missing=f"its profile does not make valid F214 rows ({e})"))
             continue
@@ -141,6 +141,9 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
         run_seed = run.inp.seed if run.inp.seed is not None else new_seed()
         inp = run.inp.replace(seed=run_seed)
         planned = plan_hours(inp, forecast, ensemble, hours_asked(forecast, start, end, now))
+        if inp.surface_wind_kt is not None:
+            run.notes.append(f"the surface wind typed at the pad ({inp.surface_wind_kt:g} kt) is of the book's own "
+                             f"hour: each hour of the window takes its own forecast's surface wind instead")
         hours = []
         for i, p in enumerate(planned):
             if p.inputs is None:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from .inputs import Inputs
 from .montecarlo import model_name
 from .rso import verdict_of
-from ..units import KNOT, MPH
+from .surface import SurfaceWind
 
 #: Most cautious first: NO-GO outranks undecided outranks GO.
 RANK = {"go": 0, "undecided": 1, "no-go": 2}
@@ -107,12 +107,16 @@ class Decision:
     driver: ModelRisk
     risks: tuple[ModelRisk, ...]
     threshold: float
-    surface_wind_mph: float
+    surface: SurfaceWind
     surface_wind_limit_mph: float
 
     @property
+    def surface_wind_mph(self) -> float | None:
+        return self.surface.mph
+
+    @property
     def wind_over_limit(self) -> bool:
-        return self.surface_wind_mph > self.surface_wind_limit_mph
+        return over_limit(self.surface, self.surface_wind_limit_mph)
 
     def to_dict(self) -> list[dict]:
         return [r.to_dict(r is self.driver) for r in self.risks]
@@ -123,11 +127,17 @@ def most_cautious(risks: list[ModelRisk]) -> ModelRisk:
     return max(risks, key=lambda r: (RANK[r.verdict], r.ci_high))
 
 
-def decide(risks: list[ModelRisk], threshold: float, surface_wind_mph: float, limit_mph: float) -> Decision:
+def over_limit(surface: SurfaceWind, limit_mph: float) -> bool:
+    """Is a known surface wind above the safety code's limit? (An unknown one is not
+    checked: a warning says so.)"""
+    return surface.known and surface.mph > limit_mph
+
+
+def decide(risks: list[ModelRisk], threshold: float, surface: SurfaceWind, limit_mph: float) -> Decision:
     """The advice: the most cautious model's verdict, worded with every model's figure;
     NO-GO whatever they say when the surface wind is over the limit."""
     driver = most_cautious(risks)
-    over = surface_wind_mph > limit_mph
+    over = over_limit(surface, limit_mph)
     verdict = "no-go" if over else driver.verdict
     share = (f"{driver.band()} of landings fall outside the range"
              + (", combined over the failure modes" if driver.combined else ""))
@@ -138,7 +148,7 @@ def decide(risks: list[ModelRisk], threshold: float, surface_wind_mph: float, li
     head = VERDICT_HEADS[verdict]
     parts = [f"Advice: {head}."]
     if over:
-        parts.append(wind_sentence(surface_wind_mph, limit_mph))
+        parts.append(wind_sentence(surface, limit_mph))
     if len(risks) > 1:
         parts.append(f"Under the {driver.model.short} error model, the most cautious of {len(risks)}, {share}, "
                      f"{against}.")
@@ -147,15 +157,10 @@ def decide(risks: list[ModelRisk], threshold: float, surface_wind_mph: float, li
     else:
         parts.append(f"{share[0].upper()}{share[1:]}, {against}.")
     parts.append(TAIL)
-    return Decision(verdict, " ".join(parts), driver, tuple(risks), threshold, surface_wind_mph, limit_mph)
+    return Decision(verdict, " ".join(parts), driver, tuple(risks), threshold, surface, limit_mph)
 
 
-def wind_sentence(surface_wind_mph: float, limit_mph: float) -> str:
+def wind_sentence(surface: SurfaceWind, limit_mph: float) -> str:
     """Why a surface wind over the safety code's limit is NO-GO, in words."""
-    return (f"The surface wind at the launch site, {surface_wind_mph:.0f} mph, is above the safety code's "
-            f"{limit_mph:g} mph limit.")
-
-
-def surface_wind_mph(speed_kt: float) -> float:
-    """A wind speed in knots, in the safety code's miles per hour."""
-    return float(speed_kt) * KNOT / MPH
+    return (f"The surface wind at the launch site, {surface.mph:.1f} mph ({surface.source}), is above the safety "
+            f"code's {limit_mph:g} mph limit.")

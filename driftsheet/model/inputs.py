@@ -138,6 +138,10 @@ class Inputs:
                                       "about 20 J fractures a skull")
     surface_wind_limit_mph: float = _spec("surface_wind_limit_mph", "Surface wind limit", "mph", 20.0,
                                           R.positive(200), "the safety code's: no launch in a stronger wind")
+    surface_wind_kt: float | None = _spec("surface_wind_kt", "Surface wind at the pad", "kt (blank = the wind rows)",
+                                          None, R.OPTIONAL_SPEED, "measured or forecast at the pad, for the limit")
+    surface_wind_from_deg: float | None = _spec("surface_wind_from_deg", "Surface wind at the pad from", "° true (blank = none)",
+                                                None, R.OPTIONAL_BEARING)
     # Failure modes (docs/MODEL.md "Failure modes"): the chance of each, in % of flights
     p_main_fails_pct: float = _spec("p_main_fails_pct", "Main only fails (drogue works)", "% of flights", 0.0,
                                     R.between(0, 100), "drogue (or body alone) to the ground; the modes exclude each "

@@ -293,6 +293,9 @@ OPTIONAL_POSITIVE = Number(lo=0, hi=10_000_000, lo_open=True, optional=True)
 HALF_WIDTH = Number(lo=1, hi=10_000_000, optional=True,
                     wording="a number of metres from 1 to 10,000,000, or blank to fit the data")
 BEARING = Number(lo=0, hi=360, wording="a bearing from 0 to 360 degrees true", wrap=360.0)
+OPTIONAL_BEARING = Number(lo=0, hi=360, wording="a direction from 0 to 360 degrees true, or blank", wrap=360.0,
+                          optional=True)
+OPTIONAL_SPEED = Number(lo=0, hi=200, optional=True, wording="a wind speed in knots from 0 to 200, or blank")
 LATITUDE = Number(lo=-90, hi=90, optional=True, wording="a latitude from -90 to 90 degrees (north positive), or blank")
 LONGITUDE = Number(lo=-180, hi=180, optional=True,
                    wording="a longitude from -180 to 180 degrees (east positive), or blank")

@@ -10,7 +10,8 @@ import numpy as np
 from .atmosphere import density_mismatch, ideal_gas_density
 from .convergence import Convergence, points_needed, standard_errors
 from .decision import (Decision, ErrorModel, ModelRisk, configured_model, decide, error_models, model_risk,
-                       surface_wind_mph, wind_sentence)
+                       over_limit, wind_sentence)
+from .surface import SurfaceWind, surface_wind
 from .descent import DescentProfile, mean_pass
 from ..errors import InputError
 from .failures import Mode, any_failure, failure_modes, mixture_interval
@@ -127,7 +128,12 @@ class Result:
     wind_source: WindSource = TYPED
     combined: CombinedOutside | None = None
     decision: Decision | None = None
-    surface_wind_mph: float = 0.0
+    surface: SurfaceWind = SurfaceWind(None, None, "not computed")
+
+    @property
+    def surface_wind_mph(self) -> float | None:
+        """The surface wind at the pad (mph), None where it is not known."""
+        return self.surface.mph
 
     @property
     def nominal(self) -> ModeOutcome:
@@ -168,7 +174,7 @@ class Result:
     @property
     def wind_over_limit(self) -> bool:
         """Is the surface wind above the safety code's limit (surface_wind_limit_mph)?"""
-        return self.surface_wind_mph > self.inputs.surface_wind_limit_mph
+        return over_limit(self.surface, self.inputs.surface_wind_limit_mph)
 
     @property
     def advice(self) -> str:
@@ -177,7 +183,7 @@ class Result:
         if self.decision:
             return self.decision.advice
         if self.wind_over_limit:
-            return (f"Advice: NO-GO. {wind_sentence(self.surface_wind_mph, self.inputs.surface_wind_limit_mph)} "
+            return (f"Advice: NO-GO. {wind_sentence(self.surface, self.inputs.surface_wind_limit_mph)} "
                     f"{self.rso.advice}")
         return self.rso.advice
 
@@ -214,6 +220,7 @@ class Result:
         out["advice"] = self.advice
         out["verdict"] = self.verdict
         out["surface_wind_mph"] = self.surface_wind_mph
+        out["surface_wind"] = self.surface.to_dict()
         out["failure_modes"] = [m.to_dict() for m in self.modes]
         out["combined_probability_outside"] = self.combined.to_dict() if self.combined else None
         out["advice_by_error_model"] = self.decision.to_dict() if self.decision else None
@@ -241,17 +248,15 @@ def check_warnings(inp: Inputs, wind: WindProfile) -> list[str]:
     if inp.main_ft > inp.apogee_ft:
         out.append(f"Main chute altitude {inp.main_ft:,.0f} ft is above apogee {inp.apogee_ft:,.0f} ft: treated "
                    f"as motor ejection (the whole descent under the main chute)")
-    wind_mph = site_wind_mph(inp, wind)
-    if wind_mph > inp.surface_wind_limit_mph:
-        out.append(f"The surface wind at the launch site is {wind_mph:.0f} mph (the wind rows at "
-                   f"{inp.launch_alt_ft:,.0f} ft AMSL), above the safety code's {inp.surface_wind_limit_mph:g} mph "
-                   f"limit: no launch in it")
+    sw = surface_wind(inp, wind)
+    if not sw.known:
+        out.append(f"No surface wind is known ({sw.source}): the safety code's {inp.surface_wind_limit_mph:g} mph "
+                   f"limit was not checked. Type the wind measured or forecast at the pad (surface_wind_kt), or give "
+                   f"the F214's surface row")
+    elif over_limit(sw, inp.surface_wind_limit_mph):
+        out.append(f"The surface wind at the launch site is {sw.mph:.1f} mph ({sw.source}), above the safety code's "
+                   f"{inp.surface_wind_limit_mph:g} mph limit: no launch in it")
     return out
-
-
-def site_wind_mph(inp: Inputs, wind: WindProfile) -> float:
-    """The wind (mph) at the launch site's altitude, from the wind rows."""
-    return surface_wind_mph(float(wind.speed_kt_at(np.array([inp.launch_alt_ft]))[0]))
 
 
 AUTO_START = 20 * BLOCK  # first batch of points = auto
@@ -509,7 +514,7 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
                 terms.append((m.key, m.probability, *setup.share_outside(f)[2:]))
             p, lo, hi = mixture_interval([t[1:] for t in terms])
             risks.append(model_risk(model, p, lo, hi, threshold, n, False, failures, terms))
-    wind_mph = site_wind_mph(inp, wind)
-    decision = decide(risks, threshold, wind_mph, inp.surface_wind_limit_mph) if risks else None
+    surface = surface_wind(inp, wind)
+    decision = decide(risks, threshold, surface, inp.surface_wind_limit_mph) if risks else None
     return Result(inp, wind, run_seed, error_model, convergence, outcomes, warnings, wind_source, combined, decision,
-                  wind_mph)
+                  surface)

@@ -37,7 +37,10 @@ class Hour:
 
     @property
     def wind_within_limit(self) -> bool | None:
-        return None if self.result is None else not self.result.wind_over_limit
+        """Within the limit, over it, or None where no surface wind is known (or no run)."""
+        if self.result is None or not self.result.surface.known:
+            return None
+        return not self.result.wind_over_limit
 
     @property
     def touchdown_range_m(self) -> float | None:
@@ -72,11 +75,12 @@ class Hour:
         return self.result.advice if self.result else f"missing: {self.missing}"
 
     def rank_key(self) -> tuple:
-        """Smaller is safer: within the wind limit, then the verdict, then the upper bound
-        of P(outside), then the 99.7 % radius round the pad."""
+        """Smaller is safer: within the wind limit (a wind not known between within and
+        over), then the verdict, then the upper bound of P(outside), then the 99.7 % radius
+        round the pad."""
         risk = self.risk
-        return (not self.wind_within_limit, RANK.get(self.verdict, 0), risk.ci_high if risk else 0.0,
-                self.radius_997_m)
+        wind = {True: 0, None: 1, False: 2}[self.wind_within_limit]
+        return (wind, RANK.get(self.verdict, 0), risk.ci_high if risk else 0.0, self.radius_997_m)
 
     def to_dict(self, best: bool = False) -> dict:
         if not self.ok:
@@ -122,7 +126,8 @@ def safest(hours: list[Hour]) -> tuple[Hour | None, str]:
     within = [h for h in ran if h.wind_within_limit]
     limit = best.result.inputs.surface_wind_limit_mph
     detail = (f"99.7 % of landings within {best.radius_997_m:,.0f} m of the pad; touchdown "
-              f"{best.touchdown_range_m:,.0f} m from the pad; surface wind {best.surface_wind_mph:.0f} mph")
+              f"{best.touchdown_range_m:,.0f} m from the pad; surface wind "
+              + (f"{best.surface_wind_mph:.1f} mph" if best.surface_wind_mph is not None else "not known"))
     if not within:
         return best, (f"no hour is within the {limit:g} mph surface-wind limit; {best.valid_time} has the least wind "
                       f"risk of the {len(ran)}: {detail}")

@@ -173,7 +173,8 @@ def report_figure(result, run_at: str, book: str = ""):
     pad_range = rso.pad_stats.range_m
     results = [
         ("P(landing outside), as configured", f"{po.p:.2%}  (95 %: {po.ci_low:.2%} – {po.ci_high:.2%})" if po else "—"),
-        ("Surface wind at the site", f"{result.surface_wind_mph:.0f} mph (limit {inp.surface_wind_limit_mph:g} mph)"),
+        ("Surface wind at the site", (f"{result.surface_wind_mph:.1f} mph (limit {inp.surface_wind_limit_mph:g} mph)"
+                                      if result.surface.known else "not known: limit not checked")),
         ("Mean-pass touchdown from pad", f"{rso.touchdown_range_m:,.0f} m at {rso.touchdown_bearing_deg:.0f}°"),
         ("Range from pad: mean ± 3σ", f"{pad_range.mean:,.0f} ± {3 * pad_range.sd:,.0f} m"),
         ("Radius holding 50 / 95 / 99.7 %", f"{radii[0.5]:,.0f} / {radii[0.95]:,.0f} / {radii[0.997]:,.0f} m"),

@@ -3,6 +3,8 @@ touchdown range and 99.7 % radius, and the surface wind against its limit, hour 
 the best hour marked and why, and the table of hours."""
 from __future__ import annotations
 
+import numpy as np
+
 import textwrap
 
 from matplotlib.ticker import PercentFormatter
@@ -49,7 +51,8 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
     a2.plot(times, [h.radius_997_m for h in ran], "s--", color=_c("ellipse3"), ms=3, label="99.7 % radius")
     a2.set_ylabel("from the pad (m)", fontsize=8)
     a2.legend(fontsize=6, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, frameon=False)
-    a3.plot(times, [h.surface_wind_mph for h in ran], "o-", color=_c("profile"), ms=3, label="surface wind")
+    a3.plot(times, [np.nan if h.surface_wind_mph is None else h.surface_wind_mph for h in ran], "o-",
+             color=_c("profile"), ms=3, label="surface wind")
     if ran:
         a3.axhline(ran[0].result.inputs.surface_wind_limit_mph, color=_c("mean_pass"), ls="--", lw=0.8,
                    label="safety-code limit")
@@ -72,7 +75,8 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
             rows.append([h.valid_time, "missing: " + h.missing[:70], "", "", "", "", ""])
             continue
         r = h.risk
-        rows.append([h.valid_time + ("  ◀ best" if h is best else ""), f"{h.surface_wind_mph:.0f}",
+        rows.append([h.valid_time + ("  ◀ best" if h is best else ""),
+                     f"{h.surface_wind_mph:.1f}" if h.surface_wind_mph is not None else "?",
                      f"{h.touchdown_range_m:,.0f}", f"{h.radius_997_m:,.0f}", f"{r.p:.2%}" if r else "—",
                      f"{r.ci_low:.2%}–{r.ci_high:.2%}" if r else "—", VERDICT_WORDS[h.verdict]])
     step = 1.0 / (max(len(rows), 12) + 1.5)

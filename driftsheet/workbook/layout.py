@@ -181,7 +181,8 @@ F214_AREA, *INPUT_AREAS, RANGE_AREA = _stack(
                                             "plot_halfwidth_m")),
     lambda a: InputArea("Launch site and range", a, ("apogee_offset_m", "apogee_offset_bearing_deg", "launch_lat_deg",
                                                      "launch_lon_deg", "range_radius_m", "outside_threshold_pct",
-                                                     "energy_threshold_j", "surface_wind_limit_mph")),
+                                                     "energy_threshold_j", "surface_wind_limit_mph", "surface_wind_kt",
+                                                     "surface_wind_from_deg")),
     lambda a: InputArea("Failure modes", a, ("p_main_fails_pct", "p_drogue_fails_pct", "p_nothing_opens_pct")),
     lambda a: TableArea("Range boundary polygon (or a radius above)", a, "range_polygon", 30,
                         ("East", "North", "Latitude", "Longitude"), ("m from pad", "m from pad", "° N", "° E")),
@@ -296,6 +297,7 @@ RSO_LINES = (
     ResultLine("result_radius_997_m", "  holding 99.7 %", "m", lambda r, run: r.rso.radii[0.997]),
     ResultLine("result_energy_verdict", "Landing energy", "", lambda r, run: r.rso.energy.verdict, "@"),
     ResultLine("result_surface_wind_mph", "Surface wind at the launch site", "mph", lambda r, run: r.surface_wind_mph),
+    ResultLine("result_surface_wind_source", "  taken from", "", lambda r, run: r.surface.source, "@"),
 )
 #: The containment ellipses' table: (Ellipse attribute, header, number format).
 ELLIPSE_COLUMNS = (("probability", "Holds", "0.0%"), ("semi_major_m", "Semi-major m", "0.0"),

@@ -134,7 +134,7 @@ def read_inputs(src: CellSource, book: str = "the workbook") -> tuple[dict[str, 
             values[spec.key] = rows
             continue
         label = src.value(sheet, L.ref(r0, c0 - 1)) if c0 > 1 else None
-        label = label.strip()[:60] if isinstance(label, str) and label.strip() else spec.label
+        label = label[:60] if isinstance(label, str) and label.strip() else spec.label
         loc.cells[spec.key] = Place(sheet, first, label)
         v = get(sheet, first)
         if (sheet, first) not in formulas:

@@ -92,9 +92,16 @@ def test_the_most_cautious_is_no_go_then_undecided_then_go_then_the_highest_uppe
 def test_a_surface_wind_over_the_limit_is_no_go_whatever_the_scatter():
     m = ErrorModel("paper", 0.0, False)
     go = model_risk(m, 0.0, 0.0, 0.001, 0.01, 4000, True, False)
-    d = decide([go], 0.01, 23.0, 20.0)
-    assert d.verdict == "no-go" and "23 mph, is above the safety code's 20 mph limit" in d.advice
-    assert decide([go], 0.01, 19.0, 20.0).verdict == "go"
+    from driftsheet.model.surface import SurfaceWind
+    from driftsheet.units import KNOT, MPH
+    at_pad = lambda mph: SurfaceWind(mph * MPH / KNOT, 90.0, "typed as measured or forecast at the pad")
+    d = decide([go], 0.01, at_pad(23.0), 20.0)
+    assert d.verdict == "no-go" and "23.0 mph (typed as measured or forecast at the pad), is above the safety " \
+                                   "code's 20 mph limit" in d.advice
+    assert decide([go], 0.01, at_pad(19.0), 20.0).verdict == "go"
+    assert decide([go], 0.01, at_pad(20.04), 20.0).verdict == "no-go"   # 20.0 mph shown, and over it
+    # a wind that is not known is not checked: the scatter decides, and a warning says so
+    assert decide([go], 0.01, SurfaceWind(None, None, "no row"), 20.0).verdict == "go"
     # the wind at the launch site is read from the wind rows: 20 kn is 23.0 mph
     r = simulate(steady(radius_m=100_000.0, surface_wind_limit_mph=20.0))
     assert r.surface_wind_mph == pytest.approx(20 * 1852 / 1609.344, rel=1e-6)
@@ -120,6 +127,6 @@ def test_the_extra_runs_cost_the_passes_they_add():
 def test_without_a_boundary_a_wind_over_the_limit_is_still_no_go():
     r = simulate(steady(surface_wind_limit_mph=20.0), points=500)
     assert r.decision is None and r.verdict == "no-go"
-    assert r.advice.startswith("Advice: NO-GO. The surface wind at the launch site, 23 mph")
+    assert r.advice.startswith("Advice: NO-GO. The surface wind at the launch site, 23.0 mph")
     assert "99.7 % within" in r.advice   # the radii still follow
     assert simulate(steady(), points=500).verdict is None

@@ -1,0 +1,65 @@
+"""The surface wind at the pad, which the safety code limits (docs/MODEL.md "The surface wind").
+
+It is never an upper wind. In order: the wind measured or forecast at the pad where it is
+typed (``surface_wind_kt``, with ``surface_wind_from_deg``); else the lowest wind row, if it
+lies at or below the launch site (within a slice): the F214's surface row, or the 10 m wind
+that ``driftsheet wind`` puts at the site's altitude, as it stands, not interpolated toward
+the wind above; else no surface wind is known, and the limit is left unchecked with a
+warning.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..units import FT, KNOT, MPH
+from .inputs import Inputs
+from .profiles import SURFACE_TOLERANCE_M
+from .wind import WindProfile
+
+#: A wind row this far (ft) above the launch site still counts as its surface row.
+SURFACE_ROW_TOLERANCE_FT = SURFACE_TOLERANCE_M / FT
+
+
+def mph(speed_kt: float) -> float:
+    """A wind speed in knots, in the safety code's miles per hour."""
+    return float(speed_kt) * KNOT / MPH
+
+
+@dataclass(frozen=True)
+class SurfaceWind:
+    """The surface wind the limit is checked against: speed (kt, None where not known), the
+    direction it blows from (deg true, where known) and where it came from, in words."""
+
+    speed_kt: float | None
+    from_deg: float | None
+    source: str
+
+    @property
+    def known(self) -> bool:
+        return self.speed_kt is not None
+
+    @property
+    def mph(self) -> float | None:
+        return None if self.speed_kt is None else mph(self.speed_kt)
+
+    def describe(self) -> str:
+        if not self.known:
+            return f"not known: {self.source}"
+        where = f" from {self.from_deg:03.0f}°" if self.from_deg is not None else ""
+        return f"{self.mph:.1f} mph ({self.speed_kt:.1f} kt{where}), {self.source}"
+
+    def to_dict(self) -> dict:
+        return dict(mph=self.mph, kt=self.speed_kt, from_deg=self.from_deg, source=self.source, known=self.known)
+
+
+def surface_wind(inp: Inputs, wind: WindProfile) -> SurfaceWind:
+    """The surface wind at the pad for the limit (see the module's docstring)."""
+    if inp.surface_wind_kt is not None:
+        return SurfaceWind(inp.surface_wind_kt, inp.surface_wind_from_deg, "typed as measured or forecast at the pad")
+    lowest = float(wind.alt_ft[0])
+    if lowest <= inp.launch_alt_ft + SURFACE_ROW_TOLERANCE_FT:
+        what = "the F214's surface row" if lowest < inp.launch_alt_ft - SURFACE_ROW_TOLERANCE_FT else \
+            "the wind row at the launch site"
+        return SurfaceWind(float(wind.speed_kt[0]), float(wind.heading_deg[0]), f"{what} ({lowest:,.0f} ft AMSL)")
+    return SurfaceWind(None, None, f"the lowest wind row is {lowest:,.0f} ft AMSL, {lowest - inp.launch_alt_ft:,.0f} "
+                                   f"ft above the launch site, and no surface wind is typed (surface_wind_kt)")
