@@ -25,7 +25,7 @@ from .workbook.targets import output_target
 from .workbook.safe_io import (BookLock, check_readable, check_writable, digest, hard_link_note,
                                read_workbook_bytes, real_target, remove_stale_temps, save_atomic)
 from .workbook.template import build_template, fill_inputs
-from .workbook.writer import write_plan
+from .workbook.writer import ownership_notes, write_plan
 from .workbook.xlsx_reader import BookInputs, read_book_inputs
 
 #: How long (s) a run waits for another run of the same book to finish before it stops.
@@ -39,7 +39,7 @@ class Outcome:
     result: Result
     plan: WritePlan
     output: Path | None
-    notes: list[str] = field(default_factory=list)   # about the book, not the model: printed as warnings
+    notes: list[str] = field(default_factory=list)   # after the save (a hard link split off): printed as warnings
 
 
 def _option_problem(e: InputError) -> str:
@@ -151,14 +151,17 @@ def run_book(path: Path | str, out: Path | str | None = None, *, points: int | s
         if need_site:
             require_site(run.inp, run.path.name, run.book.locator)
         source, ensemble, wind_notes = winds_of_book(run.path, run.data, run.inp, run.book.locator, run.owned_sheets)
-        run.notes += foreign_sheet_notes(run.sheet_names, run.owned_sheets) + wind_notes
+        notes = (run.notes + foreign_sheet_notes(run.sheet_names, run.owned_sheets) + wind_notes
+                 + ownership_notes(run.pkg, run.book.results_anchor, run.path.name))
         try:
             result = simulate(run.inp, progress=progress, allow_many_points=allow_many_points, ensemble=ensemble,
                               wind_source=source)
         except InputError as e:
             raise run.error(e) from None
+        result.warnings[:0] = notes   # about the book and its winds: in the results too, first
+        run.notes = []
         plan = build_plan(result, run.book.results_anchor)
-        run.notes += write_plan(run.pkg, plan, run.path.name)
+        write_plan(run.pkg, plan, run.path.name)
         run.save()
     return Outcome(result, plan, run.target if write else None, run.notes)
 
@@ -200,6 +203,8 @@ def run_json(path: Path | str, out: Path | str | None = None, *, points: int | s
         result = simulate(inp, progress=progress, allow_many_points=allow_many_points)
     except InputError as e:
         raise DriftsheetError(f"{path.name}: {e}") from None
+    result.warnings[:0] = notes
+    notes = []
     plan = build_plan(result)
     if target is not None:
         pkg = build_template()

@@ -43,7 +43,8 @@ class WindowOutcome:
 
     def to_dict(self) -> dict:
         d = self.window.to_dict()
-        d.update(seed=self.seed, points=self.points, output=str(self.output) if self.output else None)
+        d.update(seed=self.seed, points=self.points, output=str(self.output) if self.output else None,
+                 warnings=list(self.notes))
         return d
 
 
@@ -162,6 +163,8 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
                  ("Passes an hour, seed", f"{inp.points} passes, seed {run_seed} (the same every hour)"),
                  ("Error model", next((h.result.model for h in hours if h.ok), "")),
                  ("Failure modes", "set: P(outside) is combined over them" if any_failure(inp) else "none set")]
+        if run.notes:
+            about.append(("Notes", "; ".join(run.notes)))
         run.notes += write_owned_sheets(run.pkg, [window_sheet(win, about)], name)
         run.save()
     return WindowOutcome(win, run.target if write else None, run_seed, inp.points, run.notes, about)

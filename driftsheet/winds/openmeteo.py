@@ -217,46 +217,65 @@ def parse(data: dict, req: Request, model: str, fetched: str, ensemble: bool = F
         raise ForecastProblem(f"the model {model} has no forecast for the hours asked "
                               f"({dict(req.params).get('start_hour')} on); it may not reach that far ahead")
     suffixes = _member_suffixes(hourly, f"wind_speed_{LEVELS_HPA[0]}hPa") if ensemble else [""]
-    profiles = [[None] * len(suffixes) for _ in times]
+
+    def column(name: str) -> list:
+        values = hourly.get(name) or []
+        return list(values) + [None] * (len(times) - len(values))
+
+    # an hour with no level at all is an hour the model does not reach: one note, not one a level
+    served = [any(v is not None for p in LEVELS_HPA for sfx in suffixes
+                  for v in (column(f"wind_speed_{p}hPa{sfx}")[i],)) for i in range(len(times))]
+    missing = [t for t, ok in zip(times, served) if not ok]
+    keep = [i for i, ok in enumerate(served) if ok]
+    profiles = [[None] * len(suffixes) for _ in keep]
     table: list[list] = []
     empty_levels: dict[int, int] = {}
+    no_surface: list[str] = []
+    elevation = float(data.get("elevation", 0.0) or 0.0)
     for m, sfx in enumerate(suffixes):
-        for i, t in enumerate(times):
+        for j, i in enumerate(keep):
+            t = times[i]
             levels = []
             for p in LEVELS_HPA:
                 names = [f"wind_speed_{p}hPa{sfx}", f"wind_direction_{p}hPa{sfx}", f"geopotential_height_{p}hPa{sfx}"]
-                vals = [(hourly.get(n) or [None] * len(times))[i] for n in names]
+                vals = [column(n)[i] for n in names]
                 if any(v is None for v in vals):
                     empty_levels[p] = empty_levels.get(p, 0) + 1
                     continue
                 kt = float(vals[0]) * _speed_factor(units, names[0])
                 levels.append(Level(float(vals[2]), float(vals[1]) % 360.0, kt, float(p)))
                 table.append([t, m, p, float(vals[2]), float(vals[1]), kt])
-            s_speed = (hourly.get(f"wind_speed_10m{sfx}") or [None] * len(times))[i]
-            s_dir = (hourly.get(f"wind_direction_10m{sfx}") or [None] * len(times))[i]
-            elevation = float(data.get("elevation", 0.0) or 0.0)
+            s_speed = column(f"wind_speed_10m{sfx}")[i]
+            s_dir = column(f"wind_direction_10m{sfx}")[i]
             surface = None
             if s_speed is not None and s_dir is not None:
                 kt = float(s_speed) * _speed_factor(units, "wind_speed_10m")
                 surface = Level(elevation + 10.0, float(s_dir) % 360.0, kt, None)
                 table.append([t, m, "10 m", elevation + 10.0, float(s_dir), kt])
-            profiles[i][m] = Profile(t, tuple(levels), surface)
-    total = len(times) * len(suffixes)
+            elif m == 0:
+                no_surface.append(t)
+            profiles[j][m] = Profile(t, tuple(levels), surface)
+    total = len(keep) * len(suffixes)
     never = [p for p, n in sorted(empty_levels.items(), reverse=True) if n == total]
     sometimes = [(p, n) for p, n in sorted(empty_levels.items(), reverse=True) if n < total]
     skipped = []
+    if missing and keep:
+        skipped.append(f"{len(missing)} of {len(times)} hour(s) asked for are not in the forecast (the model may not "
+                       f"reach that far ahead): {', '.join(missing)}")
     if never:
         skipped.append(f"no data at {', '.join(f'{p}' for p in never)} hPa (levels this model does not serve); "
                        f"left out")
     skipped += [f"{p} hPa came back empty in {n} of {total} profiles and was left out of those" for p, n in sometimes]
-    if all(not p.levels for row in profiles for p in row):
+    if no_surface:
+        skipped.append(f"the 10 m wind is empty for {', '.join(no_surface)}: there the lowest row is the lowest level "
+                       f"aloft, and no surface wind is known for the safety code's limit")
+    if not keep:
         what = "ensemble model" if ensemble else "model"
         raise ForecastProblem(f"the {what} {model} served no winds on pressure levels for "
                               f"{times[0]}{' to ' + times[-1] if len(times) > 1 else ''}: every level is empty "
                               f"(the model may not serve them, or not that far ahead)")
-    surface = []
-    for i in range(len(times)):
-        surface.append({k: (hourly.get(k) or [None] * len(times))[i] for k in ATMOSPHERE_VARIABLES})
+    surface = [{k: column(k)[i] for k in ATMOSPHERE_VARIABLES} for i in keep]
+    times = [times[i] for i in keep]
     return Forecast(req, model, fetched, float(data.get("latitude", 0.0)), float(data.get("longitude", 0.0)),
                     float(data.get("elevation", 0.0) or 0.0), times, profiles, table, skipped, surface)
 

@@ -21,7 +21,7 @@ from .package import CT, REL_CHART, REL_DRAWING, REL_IMAGE, DefinedName, Package
 from .plan import Sheet, WritePlan
 from .ownership import (check_sheets, claim_problem, main_sheet_names, marked, record_written, results_claim,
                         rows_to_read, shifts_of)
-from .record import Record, first_row, read_record, sheet_values
+from .record import Record, first_row, read_record, results_cells, sheet_values
 from .sheetxml import cell_xml, ensure_drawing, patch_cells, worksheet_xml
 from .styles import Styles
 
@@ -200,23 +200,36 @@ def write_owned_sheets(pkg: Package, sheets: list[Sheet], book: str = "the workb
     return list(record.problems)
 
 
+def _claim(pkg: Package, record: Record, anchor: tuple[int, int], writes_at: set, book: str):
+    """What the run may clear on the main sheet, and whether it must stop (see
+    :func:`~driftsheet.workbook.ownership.results_claim`)."""
+    main_part = pkg.sheet_part(L.MAIN_SHEET)
+    if main_part is None:
+        raise DriftsheetError(f"{book}: has no sheet '{L.MAIN_SHEET}'")
+    at, inputs = main_sheet_names((d.name, d.text) for d in pkg.defined_names() if d.local_sheet_id is None)
+    shifts = shifts_of(record, anchor, lambda n: at.get(n.lower()))
+    current = sheet_values(pkg, main_part, rows_to_read(record, writes_at, shifts))
+    claim = results_claim(record, writes_at, current, set(inputs), shifts)
+    problem = claim_problem(claim, current, book, lambda p: f"the input '{inputs[p]}'")
+    if problem:
+        raise DriftsheetError(problem)
+    return main_part, claim
+
+
+def ownership_notes(pkg: Package, anchor: tuple[int, int], book: str = "the workbook") -> list[str]:
+    """Before a run: what the book's record claims that will be ignored, in words (the same
+    notes :func:`write_plan` returns), so that they go into the results too."""
+    record = read_record(pkg, anchor)
+    return list(record.problems) + _claim(pkg, record, anchor, results_cells(anchor), book)[1].notes
+
+
 def write_plan(pkg: Package, plan: WritePlan, book: str = "the workbook", extra_names: dict | None = None) -> list[str]:
     """Apply ``plan`` to ``pkg``. Returns notes for the user: the record's claims that were
     ignored (see :mod:`driftsheet.workbook.ownership`)."""
     record = read_record(pkg, plan.results_anchor)
     owned_names = [s.name for s in plan.sheets]
     check_ownership(pkg, owned_names, record, book)
-    main_part = pkg.sheet_part(L.MAIN_SHEET)
-    if main_part is None:
-        raise DriftsheetError(f"{book}: has no sheet '{L.MAIN_SHEET}'")
-    at, inputs = main_sheet_names((d.name, d.text) for d in pkg.defined_names() if d.local_sheet_id is None)
-    writes_at = {(c.row, c.col) for c in plan.results_cells}
-    shifts = shifts_of(record, plan.results_anchor, lambda n: at.get(n.lower()))
-    current = sheet_values(pkg, main_part, rows_to_read(record, writes_at, shifts))
-    claim = results_claim(record, writes_at, current, set(inputs), shifts)
-    problem = claim_problem(claim, current, book, lambda p: f"the input '{inputs[p]}'")
-    if problem:
-        raise DriftsheetError(problem)
+    main_part, claim = _claim(pkg, record, plan.results_anchor, {(c.row, c.col) for c in plan.results_cells}, book)
     styles = StylesPart(pkg)
     names: dict = legacy_names(pkg)
     for sheet in plan.sheets:

@@ -111,3 +111,47 @@ def test_a_forecast_hour_without_members_is_an_error_not_another_hours_members(t
     wb.save(path)
     rc, out, err = cli(path, "--points", 300, "-q", capsys=capsys)
     assert rc == 1 and "the F214 rows are typed (or edited), so they have no valid time" in err
+
+
+# ---------------------------------------------------------------------- 18.18: every note reaches the results
+def test_wind_notes_go_into_the_json_and_the_results_area(tmp_path, capsys, open_meteo):
+    import openpyxl
+    from helpers import named_value
+    path = book(tmp_path)
+    assert cli("wind", path, "--time", TIME, capsys=capsys)[0] == 0
+    wb = openpyxl.load_workbook(path)
+    r0, c0 = L.span(L.F214_AREA.data_range())[:2]
+    wb[L.MAIN_SHEET].cell(r0, c0 + 3, 44.0)
+    wb.save(path)
+    rc, out, err = cli(path, "--points", 300, "--json", capsys=capsys)
+    d = json.loads(out)
+    note = next(w for w in d["warnings"] if "the F214 rows differ from what the 'Forecast' sheet holds" in w)
+    ws = openpyxl.load_workbook(path)[L.MAIN_SHEET]
+    r, c = L.RESULTS.warning_cell(0)
+    area = [ws.cell(r + i, c).value for i in range(L.WARNING_ROWS)]
+    assert note in area
+    assert named_value(openpyxl.load_workbook(path), "result_warnings") == area[0]
+
+
+def test_hours_the_model_does_not_reach_are_one_note(tmp_path, capsys, open_meteo):
+    import synthetic
+    from driftsheet.winds.openmeteo import SURFACE_VARIABLES, level_variables
+    path = book(tmp_path)
+    hours = 5
+    q = dict(hourly=",".join(level_variables() + SURFACE_VARIABLES), start_hour="2026-12-14T10:00",
+             end_hour="2026-12-14T14:00")
+    body = synthetic.answer("forecast", q)
+    for name, values in body["hourly"].items():
+        if name != "time":
+            values[2:] = [None] * (hours - 2)           # the model stops after two hours
+    body["hourly"]["wind_speed_10m"][1] = None         # and loses its 10 m wind in the second
+    open_meteo.override = (200, body)
+    rc, out, err = cli("wind", path, "--time", TIME, "--hours", hours, capsys=capsys)
+    assert rc == 0, err
+    lines = [line for line in err.splitlines() if "warning" in line]
+    assert sum("are not in the forecast" in line for line in lines) == 1
+    assert "3 of 5 hour(s) asked for are not in the forecast" in err
+    assert "2026-12-14T12:00Z, 2026-12-14T13:00Z, 2026-12-14T14:00Z" in err
+    assert not any("came back empty" in line for line in lines)
+    assert "the 10 m wind is empty for 2026-12-14T11:00Z" in err
+    assert read_stored(path, path.read_bytes(), L.FORECAST_SHEET).times == ["2026-12-14T10:00Z", "2026-12-14T11:00Z"]
