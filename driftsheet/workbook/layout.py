@@ -56,8 +56,10 @@ WIND_F214_COL, WIND_PROFILE_COL = 1, 9                 # Plot 1: F214 rows, the 
 WIND_CHARTS = ("P2", "P24")                            # speed, direction against altitude
 DESCENT_TABLE_COL = 1                                  # Plot 2: the mean pass per slice
 DESCENT_CHARTS = ("Q2", "Q24")                         # descent time, velocity against altitude
-POINTS_TABLE_COL, POINTS_CHART_COL, POINTS_MARKS_COL = 1, 9, 20   # Landing Points: every pass, chart data
-POINTS_NOTE = (1, 24)
+POINTS_TABLE_COL = 1           # Landing Points: every pass from A, then the chart's data, the markers, the note
+POINTS_TABLE_COLUMNS = ("Pass", "East", "North", "Range", "Bearing", "East of pad", "North of pad")
+POINTS_MARKS_COLUMNS = ("Marker", "East", "North")
+POINTS_MARKS = ("Sub-apogee point", "Mean-pass touchdown", "Scatter mean", "Pad")
 REPORT_NOTE, REPORT_PICTURE = (1, 1), "A3"
 F214_ROWS = 40               # room for the F214 table: a forecast's levels (blank rows are ignored)
 CHART_MAX_POINTS = 2000      # the scatter chart plots at most this many landings
@@ -201,11 +203,38 @@ PRINT = {
     MAIN_SHEET: PrintSetup(True, 1, 0, f"A1:Z{INPUTS_LAST_ROW + 2}", "1:2"),
     WIND_SHEET: PrintSetup(True, 1, 1, "P1:Z44"),
     DESCENT_SHEET: PrintSetup(True, 1, 1, "Q1:AA44"),
-    POINTS_SHEET: PrintSetup(True, 1, 1, "T1:AD6"),
+    # Landing Points: its print area follows its tables (points_layout)
     REPORT_SHEET: PrintSetup(False, 1, 1, "A1:L58"),
 }
 
 
+
+
+@dataclass(frozen=True)
+class PointsLayout:
+    """Where the tables of the Landing Points sheet go: every pass from column A, the chart's
+    data (which grows with the failure modes flown) one column after it, the markers one
+    after that, and the note beside the markers; one blank column between each."""
+
+    chart_columns: int
+
+    @property
+    def chart_col(self) -> int:
+        return POINTS_TABLE_COL + len(POINTS_TABLE_COLUMNS) + 1
+
+    @property
+    def marks_col(self) -> int:
+        return self.chart_col + self.chart_columns + 1
+
+    @property
+    def note(self) -> tuple[int, int]:
+        return 1, self.marks_col + len(POINTS_MARKS_COLUMNS) + 1
+
+    @property
+    def print_setup(self) -> PrintSetup:
+        """Only the markers and the note: never the million rows, nor the chart's data."""
+        rows = 2 + len(POINTS_MARKS)
+        return PrintSetup(True, 1, 1, f"{ref(1, self.marks_col)}:{ref(rows, self.note[1] + 8)}")
 
 
 def input_cell(key: str) -> str:

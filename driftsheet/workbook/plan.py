@@ -378,8 +378,7 @@ def _points_sheet(result: Result, run: L.RunInfo, lay: L.ResultsLayout):
     rso = result.rso
     shown, listed = run.chart_points, run.listed_points
     rng_m, brg = range_bearing(result.east_m[:listed], result.north_m[:listed])
-    pts = Table(1, L.POINTS_TABLE_COL, ["Pass", "East", "North", "Range", "Bearing", "East of pad", "North of pad"],
-                ["", "m", "m", "m", "° true", "m", "m"],
+    pts = Table(1, L.POINTS_TABLE_COL, list(L.POINTS_TABLE_COLUMNS), ["", "m", "m", "m", "° true", "m", "m"],
                 [np.arange(1, listed + 1), result.east_m[:listed], result.north_m[:listed], rng_m, brg,
                  rso.pad_east_m[:listed], rso.pad_north_m[:listed]],
                 ["0", "0.0", "0.0", "0.0", "0.0", "0.0", "0.0"])
@@ -400,10 +399,11 @@ def _points_sheet(result: Result, run: L.RunInfo, lay: L.ResultsLayout):
         mode_at[o.key] = len(cols)
         heads += [f"{o.mode.label} east", f"{o.mode.label} north"]
         cols += [o.east_m[:shown], o.north_m[:shown]]
-    chart_tab = Table(1, L.POINTS_CHART_COL, heads, ["m"] * len(heads), cols, ["0.0"] * len(heads))
+    place = L.PointsLayout(len(cols))
+    chart_tab = Table(1, place.chart_col, heads, ["m"] * len(heads), cols, ["0.0"] * len(heads))
     td = result.touchdown
-    marks = Table(1, L.POINTS_MARKS_COL, ["Marker", "East", "North"], ["", "m", "m"],
-                  [np.array(["Sub-apogee point", "Mean-pass touchdown", "Scatter mean", "Pad"], dtype=object),
+    marks = Table(1, place.marks_col, list(L.POINTS_MARKS_COLUMNS), ["", "m", "m"],
+                  [np.array(list(L.POINTS_MARKS), dtype=object),
                    np.array([0.0, td.east_m, me, -rso.offset_e]),
                    np.array([0.0, td.north_m, mn, -rso.offset_n])], ["@", "0.0", "0.0"])
     s = L.POINTS_SHEET
@@ -429,9 +429,9 @@ def _points_sheet(result: Result, run: L.RunInfo, lay: L.ResultsLayout):
     xl, yl = scatter_limits(all_e, all_n, extra, result.inputs.plot_halfwidth_m)
     chart = Chart(L.MAIN_SHEET, lay.chart_anchor(), "Landing scatter around the sub-apogee point",
                   "East (m)", "North (m)", series, xl, yl, L.CHART_SIZE_CM)
-    cells = [Cell(*L.POINTS_NOTE, run.chart_note, style="note")]
-    return Sheet(s, cells, [pts, chart_tab, marks], [], {c: 12.0 for c in range(1, 24)},
-                 print_setup=L.PRINT[L.POINTS_SHEET]), chart
+    cells = [Cell(*place.note, run.chart_note, style="note")]
+    return Sheet(s, cells, [pts, chart_tab, marks], [], {c: 12.0 for c in range(1, place.note[1])},
+                 print_setup=place.print_setup), chart
 
 
 def _report_sheet(result: Result, run: L.RunInfo) -> Sheet:

@@ -87,9 +87,34 @@ def _column(values, fmt: str) -> tuple[list, bool, bool]:
     return clean, False, all(v is not None for v in clean)
 
 
+def check_cells(sheet) -> None:
+    """Refuse a sheet that would write one cell twice: two tables over each other, or a loose
+    cell on a table or on another loose cell. Excel repairs such a file, deleting what it
+    cannot place; a bug in a layout must stop the run instead."""
+    boxes = []
+    for t in sheet.tables:
+        boxes.append((t.row, t.col, t.first_data_row + max(t.nrows, 1) - 1, t.col + len(t.columns) - 1, t.header))
+    for i, (r0, c0, r1, c1, h) in enumerate(boxes):
+        for (s0, d0, s1, d1, g) in boxes[:i]:
+            if r0 <= s1 and s0 <= r1 and c0 <= d1 and d0 <= c1:
+                raise ValueError(f"sheet '{sheet.name}': the tables headed {h[0]!r} and {g[0]!r} overlap "
+                                 f"({col_letter(max(c0, d0))}{max(r0, s0)})")
+    seen: set[tuple[int, int]] = set()
+    for c in sheet.cells:
+        at = (c.row, c.col)
+        if at in seen:
+            raise ValueError(f"sheet '{sheet.name}': cell {col_letter(c.col)}{c.row} is written twice")
+        seen.add(at)
+        for r0, c0, r1, c1, h in boxes:
+            if r0 <= c.row <= r1 and c0 <= c.col <= c1:
+                raise ValueError(f"sheet '{sheet.name}': cell {col_letter(c.col)}{c.row} lies on the table headed "
+                                 f"{h[0]!r}")
+
+
 def rows_xml(sheet, style_of: StyleOf) -> Iterator[str]:
     """The ``<row>`` elements of a driftsheet sheet: its loose cells and its tables' header,
-    units and data rows, in order."""
+    units and data rows, in order (:func:`check_cells` first)."""
+    check_cells(sheet)
     plans = []  # (first data row, rows, rows present in full, first column, columns)
     loose: dict[int, list] = {}
     for c in sheet.cells:

@@ -3,6 +3,7 @@ legal defined names, Zip64 only where a part needs it, parts valid against the I
 schemas (an independent validator, openxml-audit), the same bytes with or without lxml, a
 book that prints as the RSO needs it, and .xlsm macros put back after LibreOffice."""
 import json
+import re
 import shutil
 import struct
 import subprocess
@@ -248,7 +249,13 @@ def test_the_sheets_carry_a_page_setup(written):
         assert b"<pageSetup" in xml and b'fitToPage="1"' in xml, s.name
     names = {(d.name, d.local_sheet_id): d.text for d in pkg.defined_names()}
     idx = [s.name for s in pkg.sheets()].index(L.POINTS_SHEET)
-    assert names[("_xlnm.Print_Area", idx)] == "'Landing Points'!$T$1:$AD$6"
+    # the print area is the markers and the note, wherever the grown chart data puts them:
+    # the paper sample has a boundary, so 2 + 6 + 2 columns of chart data
+    area = L.PointsLayout(10).print_setup.area
+    assert names[("_xlnm.Print_Area", idx)] == L.qualified(L.POINTS_SHEET, area)
+    ws = openpyxl.load_workbook(written["results paper-example.xlsx"])[L.POINTS_SHEET]
+    r0, c0 = L.rc(area.split(":")[0])
+    assert ws.cell(r0, c0).value == "Marker" and ws.cell(r0 + 2, c0).value == "Sub-apogee point"
 
 
 # ---------------------------------------------------------------------- macros that lost their way
@@ -293,3 +300,51 @@ def test_after_a_libreoffice_round_trip_driftsheet_warns_and_puts_the_macros_bac
     before_digest = digest(lo)
     rc, msg, err = cli("macros", lo, capsys=capsys)
     assert rc == 0 and "nothing to do" in msg and digest(lo) == before_digest
+
+
+# ---------------------------------------------------------------------- cells Excel would repair
+_ROW = re.compile(rb"<(?:\w+:)?row\b[^>]*?\br=\"(\d+)\"[^>]*?(?:/>|>(.*?)</(?:\w+:)?row>)", re.S)
+_CELL_REF = re.compile(rb"<(?:\w+:)?c\b[^>]*?\br=\"([A-Z]+)(\d+)\"")
+
+
+def _col(letters: bytes) -> int:
+    n = 0
+    for ch in letters:
+        n = n * 26 + ch - 64
+    return n
+
+
+def test_no_row_repeats_a_cell_or_puts_its_cells_out_of_order(written):
+    """Excel offers to repair a sheet whose row holds one cell twice or out of order (and
+    deletes what it cannot place): none of ours, with failure modes (the launch-window
+    sample's results) or without."""
+    for what, path in written.items():
+        pkg = Package.from_bytes(path.read_bytes())
+        for s in pkg.sheets():
+            last_row = 0
+            for m in _ROW.finditer(pkg.get(s.part)):
+                r = int(m.group(1))
+                assert r > last_row, (what, s.name, r)
+                last_row = r
+                cells = [(_col(c), int(row)) for c, row in _CELL_REF.findall(m.group(2) or b"")]
+                assert all(row == r for _, row in cells), (what, s.name, r)
+                cols = [c for c, _ in cells]
+                assert cols == sorted(set(cols)), (what, s.name, r, cols)
+
+
+def test_no_defined_name_repeats_within_its_scope(written):
+    for what, path in written.items():
+        names = [(d.name.lower(), d.local_sheet_id) for d in Package.from_bytes(path.read_bytes()).defined_names()]
+        assert len(names) == len(set(names)), what
+
+
+def test_a_sheet_that_would_write_a_cell_twice_is_refused():
+    from driftsheet.workbook.plan import Cell, Sheet, Table
+    from driftsheet.workbook.sheetxml import worksheet_xml
+    import numpy as np
+    t = Table(1, 1, ["a", "b"], ["", ""], [np.arange(3.0), np.arange(3.0)], ["0", "0"])
+    for sheet, words in ((Sheet("x", [Cell(1, 2, "note")], [t]), "lies on the table"),
+                         (Sheet("x", [], [t, Table(3, 2, ["c"], [""], [np.arange(2.0)], ["0"])]), "overlap"),
+                         (Sheet("x", [Cell(9, 9, 1), Cell(9, 9, 2)]), "written twice")):
+        with pytest.raises(ValueError, match=words):
+            b"".join(worksheet_xml(sheet, lambda tag, fmt: 0))

@@ -132,7 +132,7 @@ def test_output_sheets_hold_the_model_numbers(tmp_path, capsys):
     # the chart sample holds at most CHART_MAX_POINTS, and says so
     assert pts.cell(3 + L.CHART_MAX_POINTS - 1, 9).value is not None
     assert pts.cell(3 + L.CHART_MAX_POINTS, 9).value is None
-    assert "2,000 of 2,500" in pts.cell(1, 24).value
+    assert "2,000 of 2,500" in pts.cell(*L.PointsLayout(8).note).value   # no boundary: 2 + 6 chart columns
     # the pad frame: east/north of the pad (no apogee offset in the paper's example)
     np.testing.assert_allclose(col(pts, 6, 2500), r.east_m, atol=1e-3)
     d2 = wb[L.DESCENT_SHEET]
