@@ -99,8 +99,8 @@ def add_macros(pkg: Package, vba_bin: bytes, vml: bytes) -> None:
     """Make ``pkg`` macro-enabled: the VBA project, the button's VML on the main sheet, the
     macro-enabled content type and the workbook's code name."""
     wb = pkg.workbook_part
-    pkg.set(VBA_PART, vba_bin)
-    pkg.ensure_default("bin", CT["bin"])
+    # an Override, not a "bin" Default: Excel's books use that Default for printer settings
+    pkg.set(VBA_PART, vba_bin, CT["bin"])
     if not any(r.type == VBA_REL for r in pkg.rels(wb)):
         pkg.add_rel(wb, VBA_REL, VBA_PART)
     pkg.set_override(wb, CT["workbook_macro"])

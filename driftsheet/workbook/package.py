@@ -23,6 +23,7 @@ REL_DRAWING = f"{REL}/drawing"
 REL_CHART = f"{REL}/chart"
 REL_IMAGE = f"{REL}/image"
 REL_OFFICE_DOCUMENT = f"{REL}/officeDocument"
+REL_CALC_CHAIN = f"{REL}/calcChain"
 CT = {
     "worksheet": "application/vnd.openxmlformats-officedocument.spreadsheetml.worksheet+xml",
     "drawing": "application/vnd.openxmlformats-officedocument.drawing+xml",
@@ -292,6 +293,61 @@ class Package:
             el = re.sub(rb'(\bname="[^"]*")', lambda x: x.group(1) + f' state="{state}"'.encode(), el, count=1)
         if el != m.group(0):
             self.set(wb, xml[:m.start()] + el + xml[m.end():])
+
+    # ------------------------------------------------------------------ what Excel recalculates and shows
+    def drop_calc_chain(self) -> None:
+        """Remove the calculation chain, its relationship and its override: Excel rebuilds
+        it, but repairs a book whose chain lists a cell that no longer holds a formula."""
+        wb = self.workbook_part
+        for r in self.rels(wb):
+            if r.type == REL_CALC_CHAIN:
+                self.remove_rel(wb, r.id)
+                self.delete(r.target)
+
+    def recalculate_on_load(self) -> None:
+        """``<calcPr fullCalcOnLoad="1">``: the user's formulas that read driftsheet's results
+        are recalculated when the book opens, instead of showing stale values."""
+        wb = self.workbook_part
+        xml = self.get(wb)
+        m = re.search(rb"<((?:[\w.-]+:)?)calcPr\b([^>]*?)(/?)>", xml)
+        if m:
+            if re.search(rb'\bfullCalcOnLoad="(1|true)"', m.group(2)):
+                return
+            rest = re.sub(rb'\sfullCalcOnLoad="[^"]*"', b"", m.group(2))
+            el = b"<" + m.group(1) + b"calcPr" + rest + b' fullCalcOnLoad="1"' + m.group(3) + b">"
+            self.set(wb, xml[:m.start()] + el + xml[m.end():])
+            return
+        prefix = _main_prefix(xml)
+        at = None
+        for before in ("oleSize", "customWorkbookViews", "pivotCaches", "smartTagPr", "smartTagTypes",
+                       "webPublishing", "fileRecoveryPr", "webPublishObjects", "extLst"):
+            m = re.search(rb"<(?:[\w.-]+:)?" + before.encode() + rb"[\s/>]", xml)
+            if m:
+                at = m.start()
+                break
+        at = xml.rindex(b"</") if at is None else at
+        self.set(wb, xml[:at] + f'<{prefix}calcPr fullCalcOnLoad="1"/>'.encode() + xml[at:])
+
+    def show_visible_sheets(self) -> None:
+        """Every workbook view's ``activeTab`` and ``firstSheet`` on a visible sheet: Excel
+        shows a hidden sheet that is the active tab."""
+        wb = self.workbook_part
+        xml = self.get(wb)
+        states = [s.state for s in self.sheets()]
+        visible = [i for i, st in enumerate(states) if st == "visible"]
+        if not visible:
+            return
+
+        def fix(m: re.Match) -> bytes:
+            el = m.group(0)
+            for attr in (b"activeTab", b"firstSheet"):
+                a = re.search(rb"\b" + attr + rb'="(\d+)"', el)
+                if a and (int(a.group(1)) >= len(states) or states[int(a.group(1))] != "visible"):
+                    el = el[:a.start(1)] + str(visible[0]).encode() + el[a.end(1):]
+            return el
+        new = re.sub(rb"<(?:[\w.-]+:)?workbookView\b[^>]*>", fix, xml)
+        if new != xml:
+            self.set(wb, new)
 
     def defined_names(self) -> list[DefinedName]:
         xml = self.get(self.workbook_part)

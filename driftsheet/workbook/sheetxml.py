@@ -278,6 +278,15 @@ def read_cells(xml: bytes, rows: set[int] | None = None) -> dict[tuple[int, int]
     return out
 
 
+def replaces_formula(xml: bytes, cells: Iterable[tuple[int, int]]) -> bool:
+    """Does any of ``cells`` of the sheet hold a formula now (which a patch would remove)?"""
+    cells = set(cells)
+    if not cells or b"<f" not in xml and b":f" not in xml:
+        return False
+    found = read_cells(xml, {r for r, _ in cells})
+    return any(re.search(rb"<(?:[\w.-]+:)?f[\s/>]", found[c]) for c in cells if c in found)
+
+
 def patch_cells(xml: bytes, writes: dict[tuple[int, int], str], clears: Iterable[tuple[int, int]] = ()) -> bytes:
     """``xml`` with the cells of ``writes`` replaced (or added) and those of ``clears``
     removed; every other row and cell keeps its exact text."""

@@ -21,8 +21,8 @@ from . import layout as L
 from .names import check_defined_names
 from .package import DefinedName, Package, new_package
 from .plan import Cell, CellValidation, Sheet, WritePlan, blank_results
-from .sheetxml import cell_xml, patch_cells
-from .writer import StylesPart, print_names, write_plan, write_sheet
+from .sheetxml import cell_xml
+from .writer import StylesPart, patch_sheet, print_names, write_plan, write_sheet
 
 INSTRUCTIONS = ("Type your values into the yellow cells (F214 rows from the Met Office forecast; blank rows "
                 "are ignored), then run:  driftsheet book.xlsx   — or press 'Press to Run' in the .xlsm. "
@@ -174,5 +174,5 @@ def write_inputs(pkg: Package, values: dict[str, Any]) -> None:
         else:
             writes[(r0, c0)] = cell_xml(L.ref(r0, c0), SPEC_BY_KEY[key].rule.cell_value(value), st)
     for part, writes in by_part.items():
-        pkg.set(part, patch_cells(pkg.get(part), writes))
+        patch_sheet(pkg, part, writes)
     styles.save()

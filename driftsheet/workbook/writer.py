@@ -22,7 +22,7 @@ from .plan import Sheet, WritePlan
 from .ownership import (check_sheets, claim_problem, main_sheet_names, marked, record_written, results_claim,
                         rows_to_read, shifts_of)
 from .record import Record, first_row, read_record, results_cells, sheet_values
-from .sheetxml import cell_xml, ensure_drawing, patch_cells, worksheet_xml
+from .sheetxml import cell_xml, ensure_drawing, patch_cells, replaces_formula, worksheet_xml
 from .styles import Styles
 
 REL_STYLES = "http://schemas.openxmlformats.org/officeDocument/2006/relationships/styles"
@@ -242,7 +242,7 @@ def write_plan(pkg: Package, plan: WritePlan, book: str = "the workbook", extra_
     for c in plan.results_cells:
         writes[(c.row, c.col)] = cell_xml(L.ref(c.row, c.col), c.value, styles.xf(c.style, c.fmt))
     had = bool(record.claimed(L.MAIN_SHEET))
-    pkg.set(main_part, patch_cells(pkg.get(main_part), writes, claim.clear))
+    patch_sheet(pkg, main_part, writes, claim.clear)
     record_written(record, plan.results_anchor, plan.results_cells)
     if plan.main_charts or record.legacy or had:
         write_main_charts(pkg, main_part, plan.main_charts)
@@ -268,7 +268,20 @@ def legacy_names(pkg: Package) -> dict:
     return out
 
 
+def patch_sheet(pkg: Package, part: str, writes: dict, clears=()) -> None:
+    """Replace and remove single cells of a user's sheet (see :func:`sheetxml.patch_cells`);
+    where a formula goes, the calculation chain goes with it (Excel rebuilds it)."""
+    xml = pkg.get(part)
+    if replaces_formula(xml, set(writes) | set(clears)):
+        pkg.drop_calc_chain()
+    pkg.set(part, patch_cells(xml, writes, clears))
+
+
 def write_record(pkg: Package, record: Record, styles: StylesPart) -> None:
+    """The record on its very hidden sheet; and what every write into a book needs: the
+    user's formulas recalculated on opening, no hidden sheet as the active tab."""
     record.legacy = False
     record.sheets.add(L.RECORD_SHEET)
     write_sheet(pkg, record.to_sheet(), styles)
+    pkg.recalculate_on_load()
+    pkg.show_visible_sheets()

@@ -348,3 +348,91 @@ def test_a_sheet_that_would_write_a_cell_twice_is_refused():
                          (Sheet("x", [Cell(9, 9, 1), Cell(9, 9, 2)]), "written twice")):
         with pytest.raises(ValueError, match=words):
             b"".join(worksheet_xml(sheet, lambda tag, fmt: 0))
+
+
+# ---------------------------------------------------------------------- what Excel would repair or change
+def with_calc_chain(path: Path, cells: list[str]) -> None:
+    """A calculation chain over ``cells`` of the main sheet, as Excel writes one."""
+    from driftsheet.workbook.package import CT_PART, REL
+    from driftsheet.workbook.template import package_bytes
+    pkg = Package.from_bytes(path.read_bytes())
+    body = "".join(f'<c r="{c}" i="1"/>' for c in cells)
+    pkg.set("xl/calcChain.xml", ('<?xml version="1.0" encoding="UTF-8" standalone="yes"?>\n<calcChain xmlns="'
+                                 'http://schemas.openxmlformats.org/spreadsheetml/2006/main">' + body +
+                                 "</calcChain>").encode(),
+            "application/vnd.openxmlformats-officedocument.spreadsheetml.calcChain+xml")
+    pkg.add_rel(pkg.workbook_part, f"{REL}/calcChain", "xl/calcChain.xml")
+    assert b"calcChain" in pkg.get(CT_PART)
+    path.write_bytes(package_bytes(pkg))
+
+
+def test_a_formula_replaced_takes_the_calc_chain_with_it(tmp_path, capsys):
+    from helpers import new_book
+    from driftsheet.workbook.sheetxml import patch_cells
+    from helpers import rewrite
+    book = new_book(tmp_path)
+    r0, c0 = L.span(L.F214_AREA.data_range())[:2]
+    cell = f"{L.ref(r0, c0 + 3)}"
+    part = Package.from_bytes(book.read_bytes()).sheet_part(L.MAIN_SHEET)
+    # a speed worked out in the sheet, with the value Excel saved for it
+    book.write_bytes(rewrite(book.read_bytes(), {part: lambda x: patch_cells(
+        x, {(r0, c0 + 3): f'<c r="{cell}"><f>5*5</f><v>25</v></c>'})}))
+    with_calc_chain(book, [cell])
+    assert cli(book, "--points", 300, "-q", capsys=capsys)[0] == 0   # reads 25 kt; replaces no formula
+    assert "xl/calcChain.xml" in Package.from_bytes(book.read_bytes())
+    csv = ROOT / "samples" / "launch-window-winds.csv"
+    assert cli("wind", book, "--csv", csv, "--time", "2027-06-12T12:00Z", capsys=capsys)[0] == 0
+    pkg = Package.from_bytes(book.read_bytes())
+    assert "xl/calcChain.xml" not in pkg and b"calcChain" not in pkg.get("[Content_Types].xml")
+    assert not any(r.type.endswith("/calcChain") for r in pkg.rels(pkg.workbook_part))
+
+
+def test_a_chain_over_other_cells_stays(tmp_path, capsys):
+    from helpers import new_book
+    book = new_book(tmp_path)
+    wb = openpyxl.load_workbook(book)
+    wb[L.MAIN_SHEET]["B200"] = "=1+1"
+    wb.save(book)
+    with_calc_chain(book, ["B200"])
+    assert cli(book, "--points", 300, "-q", capsys=capsys)[0] == 0
+    assert "xl/calcChain.xml" in Package.from_bytes(book.read_bytes())
+
+
+def test_a_run_asks_excel_to_recalculate_the_users_formulas(tmp_path, capsys):
+    from helpers import new_book
+    book = new_book(tmp_path)
+    assert cli(book, "--points", 300, "-q", capsys=capsys)[0] == 0
+    xml = Package.from_bytes(book.read_bytes()).get("xl/workbook.xml")
+    assert re.search(rb'<calcPr\b[^>]*\bfullCalcOnLoad="1"', xml)
+    assert cli(book, "--points", 300, "--seed", 1, "-q", capsys=capsys)[0] == 0   # once is enough
+    assert len(re.findall(rb"fullCalcOnLoad", Package.from_bytes(book.read_bytes()).get("xl/workbook.xml"))) == 1
+
+
+def test_the_vba_project_gets_its_own_override_not_the_bin_default(tmp_path):
+    from driftsheet.excel.xlsm import VBA_PART, xlsm_template_bytes
+    from driftsheet.workbook.package import CT
+    pkg = Package.from_bytes(xlsm_template_bytes())
+    ct = pkg.get("[Content_Types].xml")
+    assert b'PartName="/xl/vbaProject.bin"' in ct and b'Extension="bin"' not in ct
+    assert pkg.content_type(VBA_PART) == CT["bin"]
+
+
+def test_a_hidden_active_tab_moves_to_a_visible_sheet(tmp_path, capsys):
+    from helpers import new_book
+    book = new_book(tmp_path)
+    assert cli(book, "--points", 300, "-q", capsys=capsys)[0] == 0
+    pkg = Package.from_bytes(book.read_bytes())
+    hidden = [i for i, s in enumerate(pkg.sheets()) if s.state != "visible"]
+    assert hidden
+    wb = pkg.workbook_part
+    pkg.set(wb, re.sub(rb'activeTab="\d+"', f'activeTab="{hidden[0]}" firstSheet="{hidden[0]}"'.encode(),
+                       pkg.get(wb)))
+    from driftsheet.workbook.template import package_bytes
+    book.write_bytes(package_bytes(pkg))
+    assert cli(book, "--points", 300, "-q", capsys=capsys)[0] == 0
+    pkg = Package.from_bytes(book.read_bytes())
+    view = re.search(rb"<workbookView\b[^>]*>", pkg.get(pkg.workbook_part)).group(0)
+    states = [s.state for s in pkg.sheets()]
+    for attr in (rb"activeTab", rb"firstSheet"):
+        i = int(re.search(attr + rb'="(\d+)"', view).group(1))
+        assert states[i] == "visible"
