@@ -344,17 +344,18 @@ def window_summary(o) -> str:
     from .workbook.layout import WINDOW_SHEET
     lines = [f"driftsheet {__version__}: launch window of {len(o.window.hours)} hour(s), {o.points} passes an hour, "
              f"seed {o.seed}",
-             f"{'Valid time (UTC)':<18} {'wind mph':>8} {'touchdown m':>11} {'99.7% m':>8} {'P(outside) (95 %)':>26}  advice"]
+             f"{'Valid time (UTC)':<18} {'wind mph':>8} {'touchdown m':>11} {'99.7% m':>8} {'P(outside) (95 %)':>26} "
+             f"{'model':>8}  advice"]
     for h in o.window.hours:
         if not h.ok:
             lines.append(f"{h.valid_time:<18} missing: {h.missing}")
             continue
         r = h.risk
         p = f"{r.p:.2%} ({r.ci_low:.2%}-{r.ci_high:.2%})" if r else "no boundary"
-        mark = "  <- best" if h is o.window.best else ""
+        mark = "  <- best" if h is o.window.best else ("  <- least bad, not GO" if h is o.window.least_bad else "")
         wind = f"{h.surface_wind_mph:>8.1f}" if h.surface_wind_mph is not None else f"{'?':>8}"
         lines.append(f"{h.valid_time:<18} {wind} {h.touchdown_range_m:>11,.0f} "
-                     f"{h.radius_997_m:>8,.0f} {p:>26}  {VERDICT_WORDS[h.verdict]}{mark}")
+                     f"{h.radius_997_m:>8,.0f} {p:>26} {h.model:>8}  {VERDICT_WORDS[h.verdict]}{mark}")
     lines.append(f"Best hour   {o.window.best.valid_time if o.window.best else 'none'}: {o.window.why}")
     if o.output:
         lines.append(f"Written to the '{WINDOW_SHEET}' sheet of {o.output}")

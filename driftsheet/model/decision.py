@@ -80,6 +80,7 @@ class ModelRisk:
     configured: bool
     combined: bool
     by_mode: tuple[tuple[str, float, float, float, float], ...] = ()   # (mode, weight, P, low, high)
+    radius_997_m: float | None = None   # round the pad, holding 99.7 % of the nominal descent's landings
 
     def band(self) -> str:
         return f"{self.p:.2%} (95 % interval {self.ci_low:.2%} to {self.ci_high:.2%})"
@@ -88,13 +89,14 @@ class ModelRisk:
         return dict(model=self.model.key, name=self.model.name, correlation_ft=self.model.correlation_ft,
                     ensemble=self.model.ensemble, p=self.p, ci_low=self.ci_low, ci_high=self.ci_high,
                     verdict=self.verdict, points=self.points, configured=self.configured,
-                    combined_over_failure_modes=self.combined, drives_advice=driver,
+                    combined_over_failure_modes=self.combined, drives_advice=driver, radius_997_m=self.radius_997_m,
                     by_mode=[dict(mode=k, probability=w, p=p, ci_low=lo, ci_high=hi) for k, w, p, lo, hi in self.by_mode])
 
 
 def model_risk(model: ErrorModel, p: float, lo: float, hi: float, threshold: float, points: int, configured: bool,
-               combined: bool, by_mode=()) -> ModelRisk:
-    return ModelRisk(model, p, lo, hi, verdict_of(lo, hi, threshold), points, configured, combined, tuple(by_mode))
+               combined: bool, by_mode=(), radius_997_m: float | None = None) -> ModelRisk:
+    return ModelRisk(model, p, lo, hi, verdict_of(lo, hi, threshold), points, configured, combined, tuple(by_mode),
+                     radius_997_m)
 
 
 @dataclass(frozen=True)

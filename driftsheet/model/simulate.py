@@ -19,7 +19,7 @@ from .inputs import MAX_POINTS, Inputs
 from .montecarlo import BLOCK, Members, SliceNoise, block_size, landing_points, model_name, new_seed, slice_sigmas
 from .profiles import TYPED, Ensemble, WindSource
 from .rso import (Boundary, LandingEnergy, Outside, RsoResult, advise, apogee_offset_en, boundary_from_inputs,
-                  member_interval, rso_result, wilson_interval)
+                  containment_radii, member_interval, rso_result, wilson_interval)
 from .stats import ScatterStats, range_bearing, summarize
 from .touchdown import Touchdown, deployment
 from .wind import WindProfile
@@ -505,15 +505,21 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
         if failures:
             combined = CombinedOutside(p, lo, hi, threshold, model_risk(configured, p, lo, hi, threshold, n, True,
                                                                           True).verdict, tuple(terms))
-        risks.append(model_risk(configured, p, lo, hi, threshold, n, True, failures, terms))
+        risks.append(model_risk(configured, p, lo, hi, threshold, n, True, failures, terms, rso.radii[0.997]))
         for model in others:
             terms = []
+            radius = None
             for m in weighted:
                 f = setup.fly(m, model, n, extra.part())
                 extra.add(n)
                 terms.append((m.key, m.probability, *setup.share_outside(f)[2:]))
+                if m is nominal:
+                    radius = containment_radii(f.east + setup.offset[0], f.north + setup.offset[1])[0.997]
+            if radius is None:   # every flight fails: the nominal descent has no weight, but its radius is the table's
+                f = setup.fly(nominal, model, n)
+                radius = containment_radii(f.east + setup.offset[0], f.north + setup.offset[1])[0.997]
             p, lo, hi = mixture_interval([t[1:] for t in terms])
-            risks.append(model_risk(model, p, lo, hi, threshold, n, False, failures, terms))
+            risks.append(model_risk(model, p, lo, hi, threshold, n, False, failures, terms, radius))
     surface = surface_wind(inp, wind)
     decision = decide(risks, threshold, surface, inp.surface_wind_limit_mph) if risks else None
     return Result(inp, wind, run_seed, error_model, convergence, outcomes, warnings, wind_source, combined, decision,

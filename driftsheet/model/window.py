@@ -52,7 +52,20 @@ class Hour:
 
     @property
     def radius_997_m(self) -> float | None:
-        return self.result.rso.radii[0.997] if self.result else None
+        """Round the pad, holding 99.7 % of the nominal descent's landings, under the model
+        that drives this hour's advice (the configured one without a boundary)."""
+        if not self.result:
+            return None
+        risk = self.risk
+        return risk.radius_997_m if risk is not None and risk.radius_997_m is not None else \
+            self.result.rso.radii[0.997]
+
+    @property
+    def model(self) -> str | None:
+        """The error model every figure of this hour comes from, in a word or two."""
+        if not self.result:
+            return None
+        return self.risk.model.short if self.risk is not None else self.result.model.split(":")[0]
 
     @property
     def risk(self):
@@ -90,6 +103,7 @@ class Hour:
                     surface_wind_limit_mph=r.inputs.surface_wind_limit_mph, surface_wind_ok=self.wind_within_limit,
                     touchdown_range_m=self.touchdown_range_m, touchdown_bearing_deg=self.touchdown_bearing_deg,
                     radius_997_m=self.radius_997_m,
+                    model=self.model,
                     probability_outside=None if risk is None else dict(
                         p=risk.p, ci_low=risk.ci_low, ci_high=risk.ci_high, model=risk.model.key,
                         combined_over_failure_modes=risk.combined),
@@ -100,52 +114,73 @@ class Hour:
 
 @dataclass
 class Window:
-    """Every hour asked for, in time order, and the safest of those that ran."""
+    """Every hour asked for, in time order; the best hour (only ever a GO hour, within the
+    wind limit), or where no hour is GO the least bad, labelled as such; and why."""
 
     hours: list[Hour]
     best: Hour | None
     why: str
+    least_bad: Hour | None = None
 
     @property
     def missing(self) -> list[Hour]:
         return [h for h in self.hours if not h.ok]
 
+    @property
+    def marked(self) -> Hour | None:
+        """The hour a table marks: the best, or else the least bad."""
+        return self.best or self.least_bad
+
     def to_dict(self) -> dict:
         return dict(window=[h.to_dict(h is self.best) for h in self.hours],
-                    best_hour=self.best.valid_time if self.best else None, why=self.why,
+                    best_hour=self.best.valid_time if self.best else None,
+                    least_bad_hour=self.least_bad.valid_time if self.least_bad else None, why=self.why,
                     missing_hours=[dict(valid_time=h.valid_time, reason=h.missing) for h in self.missing],
-                    units=dict(distance="m from the pad", wind="mph", energy="J", time="UTC"))
+                    units=dict(distance="m from the pad", wind="mph", energy="J", time="UTC",
+                               model="every figure of an hour comes from the error model in its 'model'"))
 
 
-def safest(hours: list[Hour]) -> tuple[Hour | None, str]:
-    """The safest hour that ran, and why, in words."""
+def _detail(h: Hour) -> str:
+    return (f"99.7 % of landings within {h.radius_997_m:,.0f} m of the pad ({h.model} model); mean-pass touchdown "
+            f"{h.touchdown_range_m:,.0f} m from the pad; surface wind "
+            + (f"{h.surface_wind_mph:.1f} mph" if h.surface_wind_mph is not None else "not known"))
+
+
+def safest(hours: list[Hour]) -> tuple[Hour | None, Hour | None, str]:
+    """The best hour (GO, within the wind limit: the lowest upper bound of P(outside), then
+    the smallest 99.7 % radius), or None with the least bad hour; and why, in words."""
     ran = [h for h in hours if h.ok]
     if not ran:
-        return None, "no hour of the window could be flown: every hour is missing (see why beside each)"
-    best = min(ran, key=lambda h: h.rank_key())
+        return None, None, "no hour of the window could be flown: every hour is missing (see why beside each)"
+    first = min(ran, key=lambda h: h.rank_key())
+    limit = first.result.inputs.surface_wind_limit_mph
+    go = [h for h in ran if h.verdict == "go" and h.wind_within_limit]
+    if go:
+        best = min(go, key=lambda h: h.rank_key())
+        risk = best.risk
+        bound = f"{risk.ci_high:.2%} ({risk.model.short} model)"
+        ties = [h for h in go if abs(h.risk.ci_high - risk.ci_high) <= 1e-12]
+        lead = f"GO, with the lowest upper bound of P(outside), {bound}, of the {len(go)} GO hour(s)"
+        if len(ties) > 1:
+            lead += f"; {len(ties)} hours share that bound, and this one has the smallest 99.7 % radius"
+        return best, None, f"{lead}. {_detail(best)[0].upper()}{_detail(best)[1:]}"
     within = [h for h in ran if h.wind_within_limit]
-    limit = best.result.inputs.surface_wind_limit_mph
-    detail = (f"99.7 % of landings within {best.radius_997_m:,.0f} m of the pad; touchdown "
-              f"{best.touchdown_range_m:,.0f} m from the pad; surface wind "
-              + (f"{best.surface_wind_mph:.1f} mph" if best.surface_wind_mph is not None else "not known"))
-    if not within:
-        return best, (f"no hour is within the {limit:g} mph surface-wind limit; {best.valid_time} has the least wind "
-                      f"risk of the {len(ran)}: {detail}")
-    risk = best.risk
-    if risk is None:
-        return best, (f"the smallest 99.7 % radius of the {len(within)} hour(s) within the {limit:g} mph surface-wind "
-                      f"limit (no range boundary, so no P(outside)): {detail}")
-    same = [h for h in within if h.verdict == best.verdict]
-    ties = [h for h in same if h.risk and abs(h.risk.ci_high - risk.ci_high) <= 1e-12]
-    bound = f"{risk.ci_high:.2%} ({risk.model.short} model)"
-    lead = {"go": f"GO, with the lowest upper bound of P(outside), {bound}, of the {len(same)} GO hour(s)",
-            "undecided": f"no hour is GO; undecided, with the lowest upper bound of P(outside), {bound}",
-            "no-go": f"no hour is GO; the lowest upper bound of P(outside) is {bound}"}[best.verdict]
-    if len(ties) > 1:
-        lead += f"; {len(ties)} hours share that bound, and this one has the smallest 99.7 % radius"
-    return best, f"{lead}. {detail[0].upper()}{detail[1:]}"
+    if not within and all(h.wind_within_limit is False for h in ran):
+        why = (f"no hour is GO: every hour is over the {limit:g} mph surface-wind limit. The least bad is "
+               f"{first.valid_time}, the lightest wind over the limit at its verdict")
+    elif first.risk is None:
+        why = ("no hour is GO: without a range boundary there is no P(outside) to call an hour GO. The least bad is "
+               f"{first.valid_time}, the smallest 99.7 % radius" + (f" within the {limit:g} mph surface-wind limit"
+                                                                     if first.wind_within_limit else ""))
+    else:
+        risk = first.risk
+        why = (f"no hour is GO. The least bad is {first.valid_time}: {VERDICT_WORDS[first.verdict]}, with the lowest "
+               f"upper bound of P(outside), {risk.ci_high:.2%} ({risk.model.short} model)"
+               + ("" if first.wind_within_limit else (", and no surface wind known" if first.wind_within_limit is None
+                                                      else f", over the {limit:g} mph surface-wind limit")))
+    return None, first, f"{why}. {_detail(first)[0].upper()}{_detail(first)[1:]}"
 
 
 def window(hours: list[Hour]) -> Window:
-    best, why = safest(hours)
-    return Window(hours, best, why)
+    best, least_bad, why = safest(hours)
+    return Window(hours, best, why, least_bad)

@@ -23,11 +23,16 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
     fig = plt.figure(figsize=A4)
     fig.text(0.05, 0.975, "driftsheet — launch window", fontsize=15, fontweight="bold", va="top")
     fig.text(0.95, 0.975, book, fontsize=9, va="top", ha="right")
-    best = win.best
+    best = win.marked
     bg, fg = ("#" + c for c in VERDICT_COLOURS[best.verdict if best else None])
     fig.patches.append(plt.Rectangle((0.04, 0.87), 0.92, 0.08, transform=fig.transFigure, facecolor=bg,
                                      edgecolor=fg, lw=1.5))
-    head = f"Best hour: {best.valid_time} ({VERDICT_WORDS[best.verdict]})" if best else "No hour could be run"
+    if win.best:
+        head = f"Best hour: {best.valid_time} ({VERDICT_WORDS[best.verdict]})"
+    elif best:
+        head = f"No hour is GO (the least bad: {best.valid_time}, {VERDICT_WORDS[best.verdict]})"
+    else:
+        head = "No hour could be run"
     fig.text(0.055, 0.942, head, fontsize=12, fontweight="bold", color=fg, va="top")
     fig.text(0.055, 0.918, "\n".join(textwrap.wrap(win.why, 125)), fontsize=7.2, color=fg, va="top")
 
@@ -48,7 +53,8 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
         a1.text(0.5, 0.5, "no range boundary: no P(outside)", ha="center", va="center", transform=a1.transAxes)
     a1.set_ylabel("P(outside)", fontsize=8)
     a2.plot(times, [h.touchdown_range_m for h in ran], "o-", color=_c("points"), ms=3, label="mean-pass touchdown")
-    a2.plot(times, [h.radius_997_m for h in ran], "s--", color=_c("ellipse3"), ms=3, label="99.7 % radius")
+    a2.plot(times, [h.radius_997_m for h in ran], "s--", color=_c("ellipse3"), ms=3,
+            label="99.7 % radius (each hour's deciding model)")
     a2.set_ylabel("from the pad (m)", fontsize=8)
     a2.legend(fontsize=6, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, frameon=False)
     a3.plot(times, [np.nan if h.surface_wind_mph is None else h.surface_wind_mph for h in ran], "o-",
@@ -67,18 +73,20 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
 
     ax = fig.add_axes((0.05, 0.05, 0.9, 0.235))
     ax.axis("off")
-    header = ["Valid time (UTC)", "Wind mph", "Touchdown m", "99.7 % m", "P(outside)", "95 % interval", "Advice"]
-    xs = [0.0, 0.2, 0.31, 0.44, 0.55, 0.68, 0.86]
+    header = ["Valid time (UTC)", "Wind mph", "Touchdown m", "99.7 % m", "P(outside)", "95 % interval", "Model",
+              "Advice"]
+    xs = [0.0, 0.19, 0.29, 0.4, 0.5, 0.61, 0.77, 0.88]
     rows = []
     for h in win.hours[:TABLE_ROWS]:
         if not h.ok:
-            rows.append([h.valid_time, "missing: " + h.missing[:70], "", "", "", "", ""])
+            rows.append([h.valid_time, "missing: " + h.missing[:70], "", "", "", "", "", ""])
             continue
         r = h.risk
-        rows.append([h.valid_time + ("  ◀ best" if h is best else ""),
+        mark = ("  ◀ best" if win.best else "  ◀ least bad") if h is best else ""
+        rows.append([h.valid_time + mark,
                      f"{h.surface_wind_mph:.1f}" if h.surface_wind_mph is not None else "?",
                      f"{h.touchdown_range_m:,.0f}", f"{h.radius_997_m:,.0f}", f"{r.p:.2%}" if r else "—",
-                     f"{r.ci_low:.2%}–{r.ci_high:.2%}" if r else "—", VERDICT_WORDS[h.verdict]])
+                     f"{r.ci_low:.2%}–{r.ci_high:.2%}" if r else "—", h.model, VERDICT_WORDS[h.verdict]])
     step = 1.0 / (max(len(rows), 12) + 1.5)
     for i, row in enumerate([header] + rows):
         for x, text in zip(xs, row):

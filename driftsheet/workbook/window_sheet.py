@@ -13,9 +13,10 @@ from . import layout as L
 from .plan import Cell, Chart, Sheet, Table, series_of
 
 EXCEL_EPOCH = _dt.datetime(1899, 12, 30, tzinfo=UTC)
-HEADER = ["Valid time", "Surface wind", "Within the limit", "Touchdown from the pad", "  bearing", "99.7 % radius",
-          "P(outside)", "95 % low", "95 % high", "P from model", "Landing energy", "Advice", "Best hour"]
-UNITS = ["UTC", "mph", "", "m", "° true", "m round the pad", "", "", "", "", "J", "", ""]
+HEADER = ["Valid time", "Surface wind", "Within the limit", "Mean-pass touchdown", "  bearing",
+          "99.7 % radius (model)", "P(outside) (model)", "95 % low", "95 % high", "Model", "Landing energy", "Advice",
+          "Best hour"]
+UNITS = ["UTC", "mph", "", "m from the pad", "° true", "m round the pad", "", "", "", "of the advice", "J", "", ""]
 FORMATS = ["yyyy-mm-dd hh:mm", "0.0", "@", "#,##0", "0", "#,##0", "0.00%", "0.00%", "0.00%", "@", "#,##0", "@", "@"]
 
 
@@ -28,7 +29,11 @@ def window_sheet(win: Window, about: list[tuple[str, object]]) -> Sheet:
     """The sheet: ``about`` (label, value) rows under the title, the best hour and why,
     then the table of hours and the charts."""
     cells = [Cell(1, 1, "Launch window: the same flight in each hour's forecast winds", style="title")]
-    rows = [("Best hour (UTC)", win.best.valid_time if win.best else "none"), ("Why", win.why)]
+    rows = [("Best hour (UTC)", win.best.valid_time if win.best else "none: no hour is GO")]
+    if win.least_bad:
+        rows.append(("Least bad (not GO)", win.least_bad.valid_time))
+    rows += [("Why", win.why), ("Model", "each hour's radius and P(outside) come from the error model in its 'Model' "
+                                         "column, the one its advice follows")]
     if win.missing:
         rows.append(("Missing hours", ", ".join(f"{h.valid_time} ({h.missing})" for h in win.missing)))
     rows += list(about)
@@ -40,8 +45,9 @@ def window_sheet(win: Window, about: list[tuple[str, object]]) -> Sheet:
         values = [excel_time(h.valid_time), h.surface_wind_mph,
                   None if not h.ok else ("yes" if h.wind_within_limit else "NO"), h.touchdown_range_m,
                   h.touchdown_bearing_deg, h.radius_997_m, risk.p if risk else None, risk.ci_low if risk else None,
-                  risk.ci_high if risk else None, risk.model.short if risk else None, h.landing_energy_j,
-                  VERDICT_WORDS[h.verdict] if h.ok else f"missing: {h.missing}", "BEST" if h is win.best else None]
+                  risk.ci_high if risk else None, h.model, h.landing_energy_j,
+                  VERDICT_WORDS[h.verdict] if h.ok else f"missing: {h.missing}",
+                  "BEST" if h is win.best else ("least bad" if h is win.least_bad else None)]
         for c, v in zip(cols, values):
             c.append(v)
     arrays = [np.array(c, dtype=object) if f == "@" else np.array([np.nan if v is None else v for v in c], dtype=float)

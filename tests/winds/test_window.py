@@ -71,7 +71,8 @@ def test_each_hour_is_the_flight_in_that_hours_winds_with_the_same_seed(tmp_path
         rows = f214_rows(stored.profiles[h.valid_time][0], inp.launch_alt_ft, L.F214_AREA.rows).rows
         alone = simulate(inp.replace(f214_input=rows[::-1]))
         assert h.result.seed == alone.seed == 4
-        assert h.risk.p == alone.decision.driver.p and h.radius_997_m == alone.rso.radii[0.997]
+        # every figure from the model that drives the hour's advice (issue 18, item 13)
+        assert h.risk.p == alone.decision.driver.p and h.radius_997_m == alone.decision.driver.radius_997_m
         assert h.result.wind_source.valid_time == h.valid_time
 
 
@@ -110,9 +111,9 @@ def test_the_launch_window_sheet_holds_the_table_and_two_native_charts(tmp_path,
     for i, h in enumerate(o.window.hours):
         r = L.WINDOW_TABLE_ROW + 2 + i
         assert ws.cell(r, 1).value.strftime("%Y-%m-%dT%H:00Z") == h.valid_time
-        assert ws.cell(r, col["P(outside)"]).value == pytest.approx(h.risk.p, rel=1e-9, abs=1e-12)
+        assert ws.cell(r, col["P(outside) (model)"]).value == pytest.approx(h.risk.p, rel=1e-9, abs=1e-12)
         assert ws.cell(r, col["95 % high"]).value == pytest.approx(h.risk.ci_high, rel=1e-9)
-        assert ws.cell(r, col["Touchdown from the pad"]).value == pytest.approx(h.touchdown_range_m, rel=1e-9)
+        assert ws.cell(r, col["Mean-pass touchdown"]).value == pytest.approx(h.touchdown_range_m, rel=1e-9)
         assert ws.cell(r, col["Best hour"]).value == ("BEST" if h is o.window.best else None)
     assert ws["B2"].value == o.window.best.valid_time
     with zipfile.ZipFile(path) as z:

@@ -1,0 +1,87 @@
+"""The launch window's figures from one model each hour, and a best hour only when it is GO
+(issue 18, items 13 and 14)."""
+import json
+
+import pytest
+
+from driftsheet import simulate
+from driftsheet.model.window import Hour, window
+from driftsheet.window_command import plan_hours, run_window
+from driftsheet.workbook import layout as L
+from driftsheet.workbook.forecast_sheets import read_stored
+from driftsheet.workbook.xlsx_reader import read_book_inputs
+from driftsheet.model.inputs import Inputs
+
+from helpers import ROOT, cli
+
+SAMPLE = ROOT / "samples" / "launch-window.xlsx"
+
+
+def test_every_figure_of_an_hour_is_a_single_run_under_the_model_it_names(tmp_path):
+    o = run_window(SAMPLE, points=3000, write=False)
+    inp = Inputs.from_dict(read_book_inputs(SAMPLE, SAMPLE.read_bytes()).values).replace(seed=o.seed)
+    stored = read_stored(SAMPLE, SAMPLE.read_bytes(), L.FORECAST_SHEET)
+    planned = {p.hour: p for p in plan_hours(inp.replace(points=3000), stored, None, stored.times)}
+    models = set()
+    for h in o.window.hours:
+        risk = h.risk
+        models.add(risk.model.key)
+        lam = {"paper": 0.0, "profile": "profile"}[risk.model.key]
+        alone = simulate(planned[h.valid_time].inputs.replace(correlation_ft=lam), compare_models=False)
+        # the touchdown is the mean pass; the radius and P(outside) are that model's own run
+        assert h.touchdown_range_m == alone.rso.touchdown_range_m
+        assert h.radius_997_m == alone.rso.radii[0.997], h.valid_time
+        assert (risk.p, risk.ci_low, risk.ci_high) == (alone.combined.p, alone.combined.ci_low, alone.combined.ci_high)
+        assert h.model == risk.model.short
+    assert models == {"paper", "profile"}   # the sample's hours are decided by both
+
+
+def test_the_table_names_the_model_of_each_row(tmp_path, capsys):
+    rc, out, err = cli("window", SAMPLE, "--points", 2000, "-o", tmp_path / "w.xlsx", capsys=capsys)
+    assert rc == 0, err
+    head, *rows = [line for line in out.splitlines() if line.startswith(("Valid", "2027"))]
+    assert "model" in head
+    assert len(rows) == 12 and all(" paper " in line or " profile " in line for line in rows)
+    import openpyxl
+    ws = openpyxl.load_workbook(tmp_path / "w.xlsx")[L.WINDOW_SHEET]
+    header = [c.value for c in ws[L.WINDOW_TABLE_ROW]]
+    assert "99.7 % radius (model)" in header and "P(outside) (model)" in header and "Model" in header
+
+
+def fake_hour(t, verdict, wind_ok=True, p_high=0.5):
+    """An hour with a result whose verdict and wind are as given (for the ranking alone)."""
+    from types import SimpleNamespace as NS
+    from driftsheet.model.decision import ErrorModel
+    from driftsheet.model.surface import SurfaceWind
+    risk = NS(p=p_high / 2, ci_low=0.0, ci_high=p_high, model=ErrorModel("paper", 0.0, False), radius_997_m=900.0,
+              combined=False)
+    surface = SurfaceWind(10.0 if wind_ok else 30.0, 90.0, "test")
+    res = NS(decision=NS(driver=risk), verdict=verdict, surface=surface, wind_over_limit=not wind_ok,
+             surface_wind_mph=surface.mph, inputs=NS(surface_wind_limit_mph=20.0, energy_threshold_j=20.0),
+             rso=NS(touchdown_range_m=700.0, touchdown_bearing_deg=45.0, radii={0.997: 900.0}), model="paper",
+             touchdown=NS(landing_energy_j=70.0), advice=f"Advice: {verdict}", points=1000, seed=1,
+             wind_source=NS(to_dict=lambda: {}))
+    return Hour(t, res)
+
+
+def test_no_best_hour_when_no_hour_is_go():
+    w = window([fake_hour("2027-06-12T08:00Z", "no-go", p_high=0.9),
+                fake_hour("2027-06-12T09:00Z", "undecided", p_high=0.2)])
+    assert w.best is None and w.least_bad.valid_time == "2027-06-12T09:00Z"
+    assert w.why.startswith("no hour is GO. The least bad is 2027-06-12T09:00Z: undecided")
+    d = w.to_dict()
+    assert d["best_hour"] is None and d["least_bad_hour"] == "2027-06-12T09:00Z"
+    assert not any(h["best"] for h in d["window"])
+
+
+def test_every_hour_over_the_wind_limit_is_said_so_not_least_wind_risk():
+    w = window([fake_hour("2027-06-12T08:00Z", "no-go", wind_ok=False),
+                fake_hour("2027-06-12T09:00Z", "go", wind_ok=False, p_high=0.001)])
+    assert w.best is None
+    assert "every hour is over the 20 mph surface-wind limit" in w.why and "least wind risk" not in w.why
+
+
+def test_a_go_hour_is_best():
+    w = window([fake_hour("2027-06-12T08:00Z", "no-go"), fake_hour("2027-06-12T09:00Z", "go", p_high=0.004)])
+    assert w.best.valid_time == "2027-06-12T09:00Z" and w.least_bad is None
+    assert json.loads(json.dumps(w.to_dict()))["best_hour"] == "2027-06-12T09:00Z"
