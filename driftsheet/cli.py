@@ -442,15 +442,16 @@ def _check_outputs(a) -> None:
 
 
 def _run(a) -> int:
-    from .runner import run_book, run_json
     from .workbook.safe_io import save_atomic
     _check_outputs(a)
     progress = Progress(enabled=not a.quiet)
     kw = dict(points=a.points, seed=a.seed, progress=progress, allow_many_points=a.allow_many_points,
               need_site=bool(a.kml or a.geojson))
     if a.book.suffix.lower() == ".json":
+        from .json_command import run_json
         outcome = run_json(a.book, a.output, **kw)
     else:
+        from .runner import run_book
         outcome = run_book(a.book, a.output, **kw)
     progress.finish()
     result = outcome.result
@@ -465,14 +466,14 @@ def _run(a) -> int:
             plt.close(fig)
     if a.report:
         from .outputs.rso_page import save_report_pdf
-        save_atomic(lambda f: save_report_pdf(result, outcome.plan.run.at, f, a.book.name), a.report)
+        save_atomic(lambda f: save_report_pdf(result, outcome.run.at, f, a.book.name), a.report)
     for path, kind in ((a.kml, "kml"), (a.geojson, "geojson")):
         if path:
             from .outputs import maps
             text = maps.kml(result, a.book.stem) if kind == "kml" else maps.geojson(result)
             save_atomic(text.encode("utf-8"), path)
     if a.json:
-        d = outcome.plan.data(result)
+        d = outcome.data()
         d["output"] = str(outcome.output) if outcome.output else None
         print(json.dumps(_jsonable(d), indent=1, allow_nan=False))
     elif not a.quiet:

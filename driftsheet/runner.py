@@ -1,63 +1,34 @@
-"""The runner: one run on a workbook (or a JSON file of inputs): read, simulate, write back, save.
+"""The runner: one run on a workbook: read, simulate, write back, save (a JSON file of inputs
+runs through :mod:`driftsheet.json_command`).
 
 This is the imperative shell the command line and scripts use. The user's file is only
 replaced, atomically, once the run has succeeded; any error leaves it byte-identical.
 """
 from __future__ import annotations
 
-import json
 import time
 from contextlib import contextmanager, nullcontext
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Iterator
 
-from .errors import DriftsheetError, FileProblem, InputError
-from .excel.xlsm import drop_macros, macro_problems
-from .model.inputs import Inputs, upgrade_keys
-from .model.simulate import Result, simulate
+from .errors import DriftsheetError, InputError
+from .model.inputs import Inputs
+from .model.simulate import simulate
 from .workbook.forecast_sheets import foreign_sheet_notes, winds_of_book
 from .workbook.ownership import owned_sheet_names
 from .workbook.package import Package
-from .workbook.plan import WritePlan, build_plan
-from .workbook.reader import Locator, check_inputs
+from .json_command import Outcome, option_problem, require_site, with_overrides
+from .workbook.plan import build_plan
+from .workbook.reader import check_inputs
 from .workbook.targets import output_target
 from .workbook.safe_io import (BookLock, check_readable, check_writable, digest, hard_link_note,
                                read_workbook_bytes, real_target, remove_stale_temps, save_atomic)
-from .workbook.template import build_template, fill_inputs
 from .workbook.writer import ownership_notes, write_plan
 from .workbook.xlsx_reader import BookInputs, read_book_inputs
 
 #: How long (s) a run waits for another run of the same book to finish before it stops.
 LOCK_WAIT_S = 0.0
-#: How the command line names the inputs it can override, for its error messages.
-OPTIONS = {"points": "--points", "seed": "--seed"}
-
-
-@dataclass
-class Outcome:
-    result: Result
-    plan: WritePlan
-    output: Path | None
-    notes: list[str] = field(default_factory=list)   # after the save (a hard link split off): printed as warnings
-
-
-def _option_problem(e: InputError) -> str:
-    return f"option {OPTIONS.get(e.key, e.key)} {e.problem}" + (f"; expected {e.expected}" if e.expected else "")
-
-
-def with_overrides(inp: Inputs, overrides: dict[str, Any], book: str) -> Inputs:
-    """``inp`` with the command line's values; an error names the option, not a cell."""
-    if not overrides:
-        return inp
-    try:
-        return inp.replace(**overrides)
-    except InputError as e:
-        if e.key in overrides:
-            raise DriftsheetError(f"{book}: {_option_problem(e)}") from None
-        raise
-
-
 @dataclass
 class BookRun:
     """One command's hold on a book: checked, locked and read once, with its inputs; saved
@@ -89,12 +60,13 @@ class BookRun:
 
     def error(self, e: InputError) -> DriftsheetError:
         """The model's complaint about an input, naming the option or the cell it came from."""
-        where = _option_problem(e) if e.key in self.overrides else self.book.locator.describe(e)
+        where = option_problem(e) if e.key in self.overrides else self.book.locator.describe(e)
         return DriftsheetError(f"{self.path.name}: {where}")
 
     def save(self) -> None:
         """Save the package over the book (or as -o), atomically, unless only reading."""
         if self.path.suffix.lower() == ".xlsm" and not self.keep_vba:
+            from .excel.xlsm import drop_macros
             drop_macros(self.pkg)
         if not self.write:
             return
@@ -129,6 +101,7 @@ def open_run(path: Path | str, out: Path | str | None = None, *, points: int | s
         notes += book.notes
         pkg = Package.from_bytes(data)
         if path.suffix.lower() == ".xlsm":
+            from .excel.xlsm import macro_problems  # only a macro book needs the VBA project's reader
             problems = macro_problems(pkg)
             if problems and keep_vba:
                 notes.append(f"{path.name}: {'; '.join(problems)} (LibreOffice rebuilds the VBA project when it saves "
@@ -163,52 +136,4 @@ def run_book(path: Path | str, out: Path | str | None = None, *, points: int | s
         plan = build_plan(result, run.book.results_anchor)
         write_plan(run.pkg, plan, run.path.name)
         run.save()
-    return Outcome(result, plan, run.target if write else None, run.notes)
-
-
-def require_site(inp: Inputs, book: str, loc: Locator | None = None) -> None:
-    if not inp.has_site:
-        where = loc.place("launch_lat_deg") if loc else "input 'launch_lat_deg'"
-        raise DriftsheetError(f"{book}: {where} is blank: a map (--kml, --geojson) needs the launch site's latitude "
-                              f"and longitude in decimal degrees. Nothing was written")
-
-
-def run_json(path: Path | str, out: Path | str | None = None, *, points: int | str | None = None,
-             seed: int | str | None = None, progress=None, allow_many_points: bool = False,
-             need_site: bool = False) -> Outcome:
-    """Run the model from a JSON file of input keys; with ``out``, write a results workbook
-    made from the template."""
-    path = Path(path)
-    if not path.exists() or path.is_dir():
-        raise FileProblem(f"{path}: no such file")
-    try:
-        d = json.loads(path.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise FileProblem(f"{path}: is not valid JSON ({e})") from None
-    notes = []
-    if isinstance(d, dict):
-        d, renamed = upgrade_keys(d)
-        notes = [f"{path.name}: the input '{old}' of driftsheet 0.1 was read as '{new}'; rename it in the file"
-                 for old, new in renamed]
-    target = Path(out) if out else None
-    if target is not None:
-        if target.suffix.lower() != ".xlsx":
-            raise FileProblem(f"{target}: a results workbook from JSON must end .xlsx")
-        check_writable(real_target(target))
-    overrides = {k: v for k, v in (("points", points), ("seed", seed)) if v is not None}
-    try:
-        inp = with_overrides(Inputs.from_dict(d), overrides, path.name)
-        if need_site:
-            require_site(inp, path.name)
-        result = simulate(inp, progress=progress, allow_many_points=allow_many_points)
-    except InputError as e:
-        raise DriftsheetError(f"{path.name}: {e}") from None
-    result.warnings[:0] = notes
-    notes = []
-    plan = build_plan(result)
-    if target is not None:
-        pkg = build_template()
-        fill_inputs(pkg, result.inputs)
-        write_plan(pkg, plan, target.name)
-        save_atomic(pkg.write, target)
-    return Outcome(result, plan, target, notes)
+    return Outcome(result, plan, run.target if write else None, run.notes, plan.run)

@@ -252,3 +252,39 @@ def test_a_landing_far_too_fast_for_the_model_is_warned_of(tmp_path, capsys):
     assert rc == 0 and f"the mean pass lands at {v:,.0f} m/s, far above the 100 m/s" in err
     rc, out, err = cli(new_book(tmp_path, "ok.xlsx"), "--points", 200, "-q", capsys=capsys)
     assert "far above the 100 m/s" not in err   # the paper's rocket lands at 6 m/s
+
+
+# ---------------------------------------------------------------------- issue 20: nothing loaded or built that nothing uses
+def test_a_whole_run_loads_no_plotting_library_and_no_excel(tmp_path):
+    """After importing the runner, and after a whole run of a book (its Report sheet
+    included, now cells and a native chart), neither matplotlib nor xlwings is loaded."""
+    import shutil
+    import subprocess
+    import sys
+    from helpers import ROOT
+    book = tmp_path / "book.xlsx"
+    shutil.copy(ROOT / "samples" / "paper-example.xlsx", book)
+    code = ("import sys\nimport driftsheet.runner\nafter_import = sorted(m for m in ('matplotlib', 'xlwings') "
+            "if m in sys.modules)\nfrom driftsheet.cli import main\n"
+            f"rc = main([{str(book)!r}, '--points', '2000', '-q'])\n"
+            "print(rc, after_import, sorted(m for m in ('matplotlib', 'xlwings') if m in sys.modules))")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0 and p.stdout.split() == ["0", "[]", "[]"], p.stdout + p.stderr
+
+
+def test_a_json_run_whose_only_output_is_json_builds_no_sheet(tmp_path, capsys, monkeypatch):
+    from driftsheet.workbook import plan, report_sheet
+    d = paper_example()
+    d.update(points=2000, seed=3)
+    src = tmp_path / "flight.json"
+    src.write_text(json.dumps(d))
+
+    def never(*a, **k):
+        raise AssertionError("a sheet was built for a JSON-only run")
+    monkeypatch.setattr(plan, "build_plan", never)
+    monkeypatch.setattr(report_sheet, "report_sheet", never)
+    rc, out, err = cli(src, "--json", capsys=capsys)
+    assert rc == 0, err
+    res = json.loads(out)
+    assert res["scatter"] == json.loads(json.dumps(simulate(d).to_dict()["scatter"]))
+    assert res["run"]["version"] == __version__ and res["output"] is None

@@ -16,7 +16,8 @@ import olefile
 from ..errors import DriftsheetError
 from ..workbook import layout as L
 from ..workbook.package import CT, Package
-from ..workbook.plan import Cell, Sheet, WritePlan, blank_results
+from ..workbook.cells import Cell, Sheet
+from ..workbook.plan import WritePlan, blank_results
 from ..workbook.sheetxml import ensure_ref
 from ..workbook.template import book_with_sheets, main_sheet, package_bytes
 from ..workbook.writer import write_plan

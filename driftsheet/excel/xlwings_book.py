@@ -25,7 +25,8 @@ from ..outputs.style import LINE_WIDTH_PT, MARKER_SIZE
 from ..progress import Throttle
 from ..workbook import layout as L
 from ..workbook import reader
-from ..workbook.plan import Cell, Chart, WritePlan, build_plan
+from ..workbook.cells import Cell, Chart
+from ..workbook.plan import WritePlan, build_plan
 from ..workbook.forecast_sheets import winds_of_book
 from ..workbook.names import BadReference, reference
 from ..workbook.ownership import (check_sheets, claim_problem, main_sheet_names, marked, record_written, results_claim,

@@ -36,10 +36,29 @@ def se_sd(x: np.ndarray) -> float:
     return math.sqrt(m2) * math.sqrt(max(kurt - 1.0, 0.0) / (4 * n))
 
 
+#: Below this m (n - m) / n, the Beta weights are the incomplete beta function's exactly.
+EXACT_WEIGHTS_BELOW = 10.0
+
+
+def beta_weights(m: int, n: int, i: np.ndarray) -> np.ndarray:
+    """W_i = I_(i/n)(m-1, n-m) - I_((i-1)/n)(m-1, n-m): the chance that a Beta(m-1, n-m)
+    variable falls in ((i-1)/n, i/n]. Where the Beta is wide enough (m (n - m) / n of 10 or
+    more: 3,300 points or more for the 99.7 % quantile) by the midpoint rule on its density,
+    through lgamma, with a relative error of about 1 / (24 m (n - m) / n), under 0.5 %; and
+    no scipy on a run's way. Narrower, exactly (scipy's incomplete beta)."""
+    if m * (n - m) / n < EXACT_WEIGHTS_BELOW:
+        from scipy.special import betainc
+        return betainc(m - 1, n - m, i / n) - betainc(m - 1, n - m, (i - 1) / n)
+    a, b = m - 1.0, float(n - m)
+    x = (i - 0.5) / n
+    log_b = math.lgamma(a) + math.lgamma(b) - math.lgamma(a + b)
+    return np.exp((a - 1) * np.log(x) + (b - 1) * np.log1p(-x) - log_b) / n
+
+
 def se_quantile(x: np.ndarray, p: float = RADIUS_P) -> float:
     """Maritz-Jarrett standard error of the p-quantile: sqrt(C2 - C1²) with
-    C_k = sum_i W_i x_(i)^k, W_i = I_(i/n)(m-1, n-m) - I_((i-1)/n)(m-1, n-m), m = round(n p)."""
-    from scipy.special import betainc
+    C_k = sum_i W_i x_(i)^k, W_i = I_(i/n)(m-1, n-m) - I_((i-1)/n)(m-1, n-m), m = round(n p)
+    (:func:`beta_weights`)."""
     n = x.size
     m = int(math.floor(n * p + 0.5))
     if m < 2 or m > n - 1:
@@ -48,7 +67,7 @@ def se_quantile(x: np.ndarray, p: float = RADIUS_P) -> float:
     lo, hi = max(1, m - half), min(n, m + half)
     window = np.sort(np.partition(x, (lo - 1, hi - 1))[lo - 1:hi])
     i = np.arange(lo, hi + 1)
-    w = betainc(m - 1, n - m, i / n) - betainc(m - 1, n - m, (i - 1) / n)
+    w = beta_weights(m, n, i)
     c1 = float(np.sum(w * window))
     c2 = float(np.sum(w * window * window))
     return math.sqrt(max(c2 - c1 * c1, 0.0))

@@ -6,10 +6,17 @@ East/north are taken as an azimuthal equidistant frame about the pad: a point is
 """
 from __future__ import annotations
 
-import numpy as np
-from pyproj import Geod
+from functools import lru_cache
 
-WGS84 = Geod(ellps="WGS84")
+import numpy as np
+
+
+@lru_cache(maxsize=1)
+def wgs84():
+    """The WGS84 ellipsoid's geodesics (pyproj is imported here: only where a latitude and
+    longitude are needed)."""
+    from pyproj import Geod
+    return Geod(ellps="WGS84")
 
 
 def to_latlon(lat0: float, lon0: float, east_m, north_m) -> tuple[np.ndarray, np.ndarray]:
@@ -17,7 +24,7 @@ def to_latlon(lat0: float, lon0: float, east_m, north_m) -> tuple[np.ndarray, np
     e = np.atleast_1d(np.asarray(east_m, dtype=float))
     n = np.atleast_1d(np.asarray(north_m, dtype=float))
     az = np.degrees(np.arctan2(e, n))
-    lon, lat, _ = WGS84.fwd(np.full(e.shape, lon0), np.full(e.shape, lat0), az, np.hypot(e, n))
+    lon, lat, _ = wgs84().fwd(np.full(e.shape, lon0), np.full(e.shape, lat0), az, np.hypot(e, n))
     return np.asarray(lat), np.asarray(lon)
 
 
@@ -25,7 +32,7 @@ def to_east_north(lat0: float, lon0: float, lat, lon) -> tuple[np.ndarray, np.nd
     """East and north metres from (lat0, lon0) of points at ``lat``/``lon`` (deg)."""
     lat = np.atleast_1d(np.asarray(lat, dtype=float))
     lon = np.atleast_1d(np.asarray(lon, dtype=float))
-    az, _, dist = WGS84.inv(np.full(lat.shape, lon0), np.full(lat.shape, lat0), lon, lat)
+    az, _, dist = wgs84().inv(np.full(lat.shape, lon0), np.full(lat.shape, lat0), lon, lat)
     az = np.radians(np.asarray(az))
     dist = np.asarray(dist)
     return dist * np.sin(az), dist * np.cos(az)

@@ -66,17 +66,37 @@ def _axis(ax_id: int, cross: int, pos: str, title: str, lim, fmt: str = "#,##0")
             f'<c:crosses val="autoZero"/><c:crossBetween val="midCat"/></c:valAx>')
 
 
+#: The share of a chart the axis titles, tick labels and the title take (left, top, and the
+#: legend's side), as fractions of its width and height.
+PLOT_MARGINS = dict(left=0.12, top=0.1, legend_r=0.36, legend_b=0.3, bottom=0.12)
+
+
+def _plot_layout(chart) -> str:
+    """The plot area's layout: automatic, or for a ``square`` chart placed by hand, as tall as
+    it is wide (an equal scale on both axes, when their spans are equal)."""
+    if not chart.square:
+        return "<c:layout/>"
+    w_cm, h_cm = chart.size_cm
+    m = PLOT_MARGINS
+    room_w = w_cm * (1 - m["left"] - (m["legend_r"] if chart.legend == "r" else 0.04))
+    room_h = h_cm * (1 - m["top"] - (m["legend_b"] if chart.legend == "b" else m["bottom"]))
+    side = min(room_w, room_h)
+    return ('<c:layout><c:manualLayout><c:layoutTarget val="inner"/><c:xMode val="edge"/><c:yMode val="edge"/>'
+            f'<c:x val="{m["left"]:.4f}"/><c:y val="{m["top"]:.4f}"/><c:w val="{side / w_cm:.4f}"/>'
+            f'<c:h val="{side / h_cm:.4f}"/></c:manualLayout></c:layout>')
+
+
 def chart_xml(chart) -> bytes:
     """The chart part of a plan :class:`~driftsheet.workbook.plan.Chart`."""
     series = "".join(_series(i, s) for i, s in enumerate(chart.series))
     return (XML_DECL.decode() +
             f'<c:chartSpace xmlns:c="{NS["c"]}" xmlns:a="{NS["a"]}" xmlns:r="{NS["r"]}">'
             '<c:roundedCorners val="0"/><c:chart>' + _title(chart.title) + '<c:autoTitleDeleted val="0"/>'
-            '<c:plotArea><c:layout/><c:scatterChart><c:scatterStyle val="lineMarker"/><c:varyColors val="0"/>'
+            f'<c:plotArea>{_plot_layout(chart)}<c:scatterChart><c:scatterStyle val="lineMarker"/><c:varyColors val="0"/>'
             f'{series}<c:axId val="500100"/><c:axId val="500200"/></c:scatterChart>'
             + _axis(500100, 500200, "b", chart.x_title, chart.x_lim, chart.x_format)
             + _axis(500200, 500100, "l", chart.y_title, chart.y_lim, chart.y_format)
-            + '</c:plotArea><c:legend><c:legendPos val="b"/><c:overlay val="0"/></c:legend>'
+            + f'</c:plotArea><c:legend><c:legendPos val="{chart.legend}"/><c:overlay val="0"/></c:legend>'
             '<c:plotVisOnly val="1"/><c:dispBlanksAs val="gap"/></c:chart></c:chartSpace>').encode()
 
 

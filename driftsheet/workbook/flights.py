@@ -18,7 +18,7 @@ from ..model.inputs import SPEC_BY_KEY, Inputs
 from ..model.parsing import to_number
 from . import layout as L
 from .package import Package
-from .plan import Cell, Sheet
+from .cells import Cell, Sheet
 from .safe_io import read_workbook_bytes, save_atomic
 from .template import book_with_sheets, package_bytes
 from .writer import write_owned_sheets

@@ -22,7 +22,7 @@ from ..units import FT
 from . import layout as L
 from .ownership import owned_sheet_names
 from .package import Package
-from .plan import Cell, Sheet, Table
+from .cells import Cell, Sheet, Table
 from .reader import Locator
 from .xlsx_reader import open_book
 

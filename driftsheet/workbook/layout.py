@@ -13,9 +13,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Callable
 
-from openpyxl.utils.cell import column_index_from_string, coordinate_from_string, get_column_letter
+import datetime as _dt
+import re
 
 from ..model.failures import MODE_SPECS
+from .names import column_letters, column_number
 from ..model.inputs import SPEC_BY_KEY, Spec
 
 if TYPE_CHECKING:
@@ -60,7 +62,6 @@ POINTS_TABLE_COL = 1           # Landing Points: every pass from A, then the cha
 POINTS_TABLE_COLUMNS = ("Pass", "East", "North", "Range", "Bearing", "East of pad", "North of pad")
 POINTS_MARKS_COLUMNS = ("Marker", "East", "North")
 POINTS_MARKS = ("Sub-apogee point", "Mean-pass touchdown", "Scatter mean", "Pad")
-REPORT_NOTE, REPORT_PICTURE = (1, 1), "A3"
 F214_ROWS = 40               # room for the F214 table: a forecast's levels (blank rows are ignored)
 CHART_MAX_POINTS = 2000      # the scatter chart plots at most this many landings
 EXCEL_MAX_ROWS = 1_048_576
@@ -70,15 +71,20 @@ RESULTS_NAME = "results"     # defined name of the Results area's top-left cell
 BUTTON_CELLS = "Q1:S2"       # the .xlsm's "Press to Run" button covers these cells
 
 
+_CELL = re.compile(r"^([A-Za-z]{1,3})(\d+)$")
+
+
 def rc(ref: str) -> tuple[int, int]:
     """'C5' -> (5, 3), 1-based row and column."""
-    col, row = coordinate_from_string(ref.replace("$", ""))
-    return row, column_index_from_string(col)
+    m = _CELL.match(ref.replace("$", "").strip())
+    if not m or int(m.group(2)) < 1:
+        raise ValueError(f"{ref!r} is not a cell reference")
+    return int(m.group(2)), column_number(m.group(1))
 
 
 def ref(row: int, col: int, absolute: bool = False) -> str:
     """(5, 3) -> 'C5' (or '$C$5')."""
-    c = get_column_letter(col)
+    c = column_letters(col)
     return f"${c}${row}" if absolute else f"{c}{row}"
 
 
@@ -204,10 +210,15 @@ PRINT = {
     WIND_SHEET: PrintSetup(True, 1, 1, "P1:Z44"),
     DESCENT_SHEET: PrintSetup(True, 1, 1, "Q1:AA44"),
     # Landing Points: its print area follows its tables (points_layout)
-    REPORT_SHEET: PrintSetup(False, 1, 1, "A1:L58"),
 }
 
 
+
+
+def beside(col: int, width: int) -> int:
+    """The first column of a table placed beside one of ``width`` columns from ``col``, with
+    one blank column between them (every table of driftsheet's sheets is placed so)."""
+    return col + width + 1
 
 
 @dataclass(frozen=True)
@@ -220,15 +231,15 @@ class PointsLayout:
 
     @property
     def chart_col(self) -> int:
-        return POINTS_TABLE_COL + len(POINTS_TABLE_COLUMNS) + 1
+        return beside(POINTS_TABLE_COL, len(POINTS_TABLE_COLUMNS))
 
     @property
     def marks_col(self) -> int:
-        return self.chart_col + self.chart_columns + 1
+        return beside(self.chart_col, self.chart_columns)
 
     @property
     def note(self) -> tuple[int, int]:
-        return 1, self.marks_col + len(POINTS_MARKS_COLUMNS) + 1
+        return 1, beside(self.marks_col, len(POINTS_MARKS_COLUMNS))
 
     @property
     def print_setup(self) -> PrintSetup:
@@ -257,6 +268,20 @@ class RunInfo:
     def to_dict(self) -> dict:
         return dict(at=self.at, version=self.version, chart_note=self.chart_note, chart_points=self.chart_points,
                     listed_points=self.listed_points)
+
+
+def run_info(points: int, now: _dt.datetime | None = None) -> RunInfo:
+    """When a run of ``points`` passes was (UTC), and how many of its landings the chart and
+    the Landing Points sheet hold."""
+    from .. import __version__
+    now = now or _dt.datetime.now(_dt.timezone.utc)
+    shown = min(points, CHART_MAX_POINTS)
+    listed = min(points, EXCEL_MAX_ROWS - POINTS_HEADER_ROWS)
+    note = (f"all {points:,} landings plotted" if shown == points else
+            f"{shown:,} of {points:,} landings plotted (every landing is on '{POINTS_SHEET}')")
+    if listed < points:
+        note += f"; '{POINTS_SHEET}' lists the first {listed:,} (Excel's row limit)"
+    return RunInfo(now.strftime("%Y-%m-%d %H:%M:%S"), __version__, note, shown, listed)
 
 
 #: The value of a result line, from the typed result and the run.

@@ -15,11 +15,15 @@ _R1C1 = re.compile(r"^[Rr](\[?-?\d*\]?)?[Cc](\[?-?\d*\]?)?$|^[Rr]\d*$|^[Cc]\d*$"
 _CHARS = re.compile(r"^[A-Za-z_\\][A-Za-z0-9_.\\]*$")
 
 
-def _column(letters: str) -> int:
+def column_number(letters: str) -> int:
+    """'A' -> 1, 'XFD' -> 16384."""
     n = 0
     for ch in letters.upper():
         n = n * 26 + ord(ch) - 64
     return n
+
+
+_column = column_number
 
 
 def name_problem(name: str) -> str | None:
@@ -133,9 +137,15 @@ def reference(text: str) -> tuple[str, str]:
     return sheet, first if (r0, c0) == (r1, c1) else f"{first}:{_letters(c1)}{r1}"
 
 
-def _letters(col: int) -> str:
+def column_letters(col: int) -> str:
+    """1 -> 'A', 16384 -> 'XFD'."""
+    if not 1 <= col <= MAX_COLUMNS:
+        raise ValueError(f"column {col} is outside A to XFD")
     out = ""
     while col:
         col, rem = divmod(col - 1, 26)
         out = chr(65 + rem) + out
     return out
+
+
+_letters = column_letters

@@ -37,15 +37,39 @@ class Part:
     external_attr: int = FILE_MODE
 
 
-def write_zip(parts: Iterable[Part], f, compresslevel: int | None = None) -> None:
-    """The one zip writer: ``parts`` deflated, in order, into the binary file ``f``."""
-    with zipfile.ZipFile(f, "w", zipfile.ZIP_DEFLATED, compresslevel=compresslevel) as z:
+#: Parts larger than this are deflated at the fastest level: a million landings' sheet
+#: compresses in a second instead of four, a fifth larger; small parts at the usual level.
+FAST_ABOVE = 4 * 1024 * 1024
+FAST_LEVEL, USUAL_LEVEL = 1, 6
+
+
+def write_zip(parts: Iterable[Part], f) -> None:
+    """The one zip writer: ``parts`` deflated, in order, into the binary file ``f`` (which
+    must be seekable: each part's sizes go into its local header once it is written, so no
+    data descriptor and no Zip64 extra are needed). A part given as chunks is streamed, so
+    a million landings are never held twice."""
+    with zipfile.ZipFile(f, "w", zipfile.ZIP_DEFLATED) as z:
         for p in parts:
             zi = zipfile.ZipInfo(p.name, date_time=p.date_time)
             zi.compress_type = zipfile.ZIP_DEFLATED
             zi.external_attr = p.external_attr
-            body = p.body if isinstance(p.body, (bytes, bytearray)) else b"".join(p.body)
-            z.writestr(zi, body, compresslevel=compresslevel)
+            if isinstance(p.body, (bytes, bytearray)):
+                z.writestr(zi, p.body, compresslevel=FAST_LEVEL if len(p.body) > FAST_ABOVE else USUAL_LEVEL)
+                continue
+            _level(zi, FAST_LEVEL)   # a streamed part is a big sheet
+            with z.open(zi, "w") as out:
+                for chunk in p.body:
+                    out.write(chunk)
+
+
+def _level(zi: zipfile.ZipInfo, level: int) -> None:
+    """The deflate level of a part written through ``ZipFile.open`` (Python 3.13 names the
+    attribute ``compress_level``; earlier ones ``_compresslevel``)."""
+    for attr in ("compress_level", "_compresslevel"):
+        try:
+            setattr(zi, attr, level)
+        except AttributeError:
+            pass
 
 
 def read_parts(data: bytes) -> list[Part]:

@@ -25,7 +25,7 @@ from typing import Callable, Iterable
 from ..errors import DriftsheetError
 from ..model.inputs import LEGACY_KEYS, SPECS
 from . import layout as L
-from .plan import Cell, Sheet
+from .cells import Cell, Sheet
 from .names import BadReference, reference
 from .package import Package
 from .record import TITLE, Record, fingerprint, first_row, read_record, results_cells, signature_matches

@@ -93,6 +93,17 @@ class Package:
     def __init__(self, parts: Iterable[Part]):
         self.parts: dict[str, Part] = {p.name: p for p in parts}
         self.changed: set[str] = set()
+        self._trees: dict[str, tuple[bytes, object]] = {}
+
+    def tree(self, name: str):
+        """The parsed XML of part ``name``, parsed once while its bytes stay the same."""
+        data = self.get(name)
+        cached = self._trees.get(name)
+        if cached is not None and cached[0] is data:
+            return cached[1]
+        root = parse(data)
+        self._trees[name] = (data, root)
+        return root
 
     @classmethod
     def from_bytes(cls, data: bytes) -> "Package":
@@ -147,7 +158,7 @@ class Package:
         return self.get(CT_PART) or b""
 
     def content_type(self, name: str) -> str | None:
-        root = parse(self._ct())
+        root = self.tree(CT_PART)
         for o in root.findall("ct:Override", NS):
             if o.get("PartName", "").lstrip("/").lower() == name.lower():
                 return o.get("ContentType")
@@ -194,7 +205,7 @@ class Package:
         if not data:
             return []
         out = []
-        for r in parse(data).findall("rel:Relationship", NS):
+        for r in self.tree(rels_part(part)).findall("rel:Relationship", NS):
             target, external = r.get("Target", ""), r.get("TargetMode") == "External"
             if not external:
                 target = target.lstrip("/") if target.startswith("/") else posixpath.normpath(
@@ -249,7 +260,7 @@ class Package:
 
     def sheets(self) -> list[SheetEntry]:
         wb = self.workbook_part
-        root = parse(self.get(wb))
+        root = self.tree(wb)
         rels = {r.id: r for r in self.rels(wb)}
         out = []
         for s in root.findall("m:sheets/m:sheet", NS):

@@ -8,118 +8,23 @@ writer (:mod:`driftsheet.excel.xlwings_book`) only apply it.
 from __future__ import annotations
 
 import datetime as _dt
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from .. import __version__
+
 from ..model.descent import wind_table
 from ..model.decision import VERDICT_WORDS
 from ..model.failures import SPEC_OF, mode_probabilities
 from ..model.simulate import Result
 from ..model.stats import range_bearing
-from ..outputs.style import COLOURS, DIRECTION_LIMITS, scatter_limits
+from ..outputs.style import COLOURS, DIRECTION_LIMITS
 from ..units import KNOT
 from . import layout as L
-
-
-@dataclass
-class Cell:
-    """One value on a sheet; ``style`` is a tag the backend maps to its formatting:
-    title, header, unit, label, value, warning, note."""
-
-    row: int
-    col: int
-    value: Any
-    fmt: str = "General"
-    style: str = "value"
-
-
-@dataclass
-class Table:
-    """Columns of data starting at (row, col): a header row, a units row, then the values."""
-
-    row: int
-    col: int
-    header: list[str]
-    units: list[str]
-    columns: list[np.ndarray]
-    formats: list[str]
-
-    @property
-    def first_data_row(self) -> int:
-        return self.row + 2
-
-    @property
-    def nrows(self) -> int:
-        return max((len(c) for c in self.columns), default=0)
-
-    def rows(self, start: int = 0, stop: int | None = None):
-        """Data rows as lists of Python values (None where a column is shorter)."""
-        stop = self.nrows if stop is None else stop
-        cols = [c.tolist() if isinstance(c, np.ndarray) else list(c) for c in self.columns]
-        for i in range(start, stop):
-            yield [c[i] if i < len(c) else None for c in cols]
-
-
-@dataclass
-class Series:
-    title: str
-    sheet: str
-    x_col: int
-    y_col: int
-    first_row: int
-    last_row: int
-    style: str  # "markers" (small dots), "marker" (one big marker), "line"
-    colour: str
-
-
-@dataclass
-class Chart:
-    sheet: str
-    anchor: str
-    title: str
-    x_title: str
-    y_title: str
-    series: list[Series]
-    x_lim: tuple[float, float] | None = None
-    y_lim: tuple[float, float] | None = None
-    size_cm: tuple[float, float] = (16.0, 10.0)
-    x_format: str = "#,##0"     # the axes' number formats (Excel codes)
-    y_format: str = "#,##0"
-
-
-@dataclass
-class CellValidation:
-    """A data validation on the cells ``sqref`` (the template's input cells)."""
-
-    sqref: str
-    kind: str
-    operator: str | None
-    formula1: str | None
-    formula2: str | None
-    title: str
-    error: str
-    allow_blank: bool = True
-
-
-@dataclass
-class Sheet:
-    """A sheet driftsheet writes whole: its own output sheets (replaced on each run), and
-    the sheets of a new template."""
-
-    name: str
-    cells: list[Cell] = field(default_factory=list)
-    tables: list[Table] = field(default_factory=list)
-    charts: list[Chart] = field(default_factory=list)
-    widths: dict[int, float] = field(default_factory=dict)
-    images: list[tuple[str, bytes]] = field(default_factory=list)  # (anchor cell, PNG)
-    freeze_rows: int = 2
-    print_setup: L.PrintSetup | None = None
-    validations: list[CellValidation] = field(default_factory=list)
-    state: str | None = None     # None (visible), "hidden" or "veryHidden"
-    code_name: str | None = None  # the sheet's VBA code name (.xlsm)
+from .cells import Cell, Chart, Series, Sheet, Table, series_of
+from .report_sheet import report_sheet
+from .scatter import scatter_chart
 
 
 @dataclass
@@ -133,12 +38,6 @@ class WritePlan:
     main_charts: list[Chart]
     run: L.RunInfo
 
-    def data(self, result: Result) -> dict[str, Any]:
-        """The JSON of the run: ``result.to_dict()`` plus the "run" section."""
-        d = result.to_dict()
-        d["run"] = self.run.to_dict()
-        return d
-
     def series_values(self, s: Series) -> tuple[np.ndarray, np.ndarray]:
         """The x and y values of a chart series, from the plan's own tables."""
         sheet = next(sh for sh in self.sheets if sh.name == s.sheet)
@@ -151,31 +50,18 @@ class WritePlan:
         return out[0], out[1]
 
 
-def run_info(result: Result, now: _dt.datetime | None = None) -> L.RunInfo:
-    """When the run was, and how many landings the chart and the Landing Points sheet hold."""
-    now = now or _dt.datetime.now(_dt.timezone.utc)
-    n_pts = result.points
-    shown = min(n_pts, L.CHART_MAX_POINTS)
-    listed = min(n_pts, L.EXCEL_MAX_ROWS - L.POINTS_HEADER_ROWS)
-    note = (f"all {n_pts:,} landings plotted" if shown == n_pts else
-            f"{shown:,} of {n_pts:,} landings plotted (every landing is on '{L.POINTS_SHEET}')")
-    if listed < n_pts:
-        note += f"; '{L.POINTS_SHEET}' lists the first {listed:,} (Excel's row limit)"
-    return L.RunInfo(now.strftime("%Y-%m-%d %H:%M:%S"), __version__, note, shown, listed)
-
-
 def build_plan(result: Result, results_anchor: tuple[int, int] | None = None,
-               now: _dt.datetime | None = None, picture: bool = True) -> WritePlan:
+               now: _dt.datetime | None = None, report: bool = True) -> WritePlan:
     """Describe the results of ``result`` for a workbook whose Results area starts at
-    ``results_anchor`` (row, col; default the layout's). ``picture`` adds the one-page RSO
-    report as a PNG on the Report sheet."""
-    run = run_info(result, now)
+    ``results_anchor`` (row, col; default the layout's). ``report`` adds the one-page RSO
+    report, as cells and a native chart, on the Report sheet."""
+    run = L.run_info(result.points, now)
     layout = L.ResultsLayout(L.ref(*results_anchor)) if results_anchor else L.RESULTS
     cells, names = _results_cells(layout, result, run)
     points_sheet, scatter = _points_sheet(result, run, layout)
     sheets = [_wind_sheet(result), _descent_sheet(result), points_sheet]
-    if picture:
-        sheets.append(_report_sheet(result, run))
+    if report:
+        sheets.append(report_sheet(result, run.at))
     return WritePlan(results_anchor=layout.title(), results_cells=cells, names=names, sheets=sheets,
                      main_charts=[scatter], run=run)
 
@@ -320,11 +206,6 @@ def _model_cells(lay: L.ResultsLayout, result: Result | None) -> list[Cell]:
 
 
 # ---------------------------------------------------------------------- output sheets
-def series_of(title, sheet, table: Table, x_i, y_i, n, style, colour):
-    return Series(title, sheet, table.col + x_i, table.col + y_i, table.first_data_row,
-                  table.first_data_row + max(n, 1) - 1, style, colour)
-
-
 def _wind_sheet(result: Result) -> Sheet:
     w = result.wind
     h, spd, hdg, var = wind_table(w, result.inputs.top_amsl_ft)
@@ -376,67 +257,18 @@ def _descent_sheet(result: Result) -> Sheet:
 
 def _points_sheet(result: Result, run: L.RunInfo, lay: L.ResultsLayout):
     rso = result.rso
-    shown, listed = run.chart_points, run.listed_points
+    listed = run.listed_points
     rng_m, brg = range_bearing(result.east_m[:listed], result.north_m[:listed])
     pts = Table(1, L.POINTS_TABLE_COL, list(L.POINTS_TABLE_COLUMNS), ["", "m", "m", "m", "° true", "m", "m"],
                 [np.arange(1, listed + 1), result.east_m[:listed], result.north_m[:listed], rng_m, brg,
                  rso.pad_east_m[:listed], rso.pad_north_m[:listed]],
                 ["0", "0.0", "0.0", "0.0", "0.0", "0.0", "0.0"])
-    me, mn = result.scatter.mean_east_m, result.scatter.mean_north_m
-    outlines = []
-    for el in result.scatter.ellipses:
-        outlines += list(el.outline(me, mn))
-    be, bn = rso.boundary.outline()
-    heads = ["Plotted east", "Plotted north"] + sum(
-        ([f"{e.probability:.1%} east", f"{e.probability:.1%} north"] for e in result.scatter.ellipses), [])
-    cols = [result.east_m[:shown], result.north_m[:shown]] + outlines
-    if be.size:  # the range boundary, moved into the sub-apogee frame of the chart
-        heads += ["Boundary east", "Boundary north"]
-        cols += [be - rso.offset_e, bn - rso.offset_n]
-    failed = [o for o in result.modes[1:] if o.flown]
-    mode_at = {}
-    for o in failed:  # each failure mode's own landings
-        mode_at[o.key] = len(cols)
-        heads += [f"{o.mode.label} east", f"{o.mode.label} north"]
-        cols += [o.east_m[:shown], o.north_m[:shown]]
-    place = L.PointsLayout(len(cols))
-    chart_tab = Table(1, place.chart_col, heads, ["m"] * len(heads), cols, ["0.0"] * len(heads))
-    td = result.touchdown
-    marks = Table(1, place.marks_col, list(L.POINTS_MARKS_COLUMNS), ["", "m", "m"],
-                  [np.array(list(L.POINTS_MARKS), dtype=object),
-                   np.array([0.0, td.east_m, me, -rso.offset_e]),
-                   np.array([0.0, td.north_m, mn, -rso.offset_n])], ["@", "0.0", "0.0"])
-    s = L.POINTS_SHEET
-    label = f"Landings ({shown:,})" if not failed else f"Nominal landings ({shown:,})"
-    series = [series_of(label, s, chart_tab, 0, 1, shown, "markers", COLOURS["points"])]
-    for i, e in enumerate(result.scatter.ellipses):
-        series.append(series_of(f"{e.probability:.1%} ellipse", s, chart_tab, 2 + 2 * i, 3 + 2 * i,
-                              len(outlines[2 * i]), "line", COLOURS[f"ellipse{i + 1}"]))
-    if be.size:
-        series.append(series_of("Range boundary", s, chart_tab, 8, 9, be.size, "line", COLOURS["boundary"]))
-    for o in failed:
-        at = mode_at[o.key]
-        series.append(series_of(f"{o.mode.label}, {o.mode.chance}", s, chart_tab, at, at + 1, shown,
-                              "markers", COLOURS[o.key]))
-    for i, key in enumerate(("origin", "mean_pass", "mean", "pad")):
-        r = marks.first_data_row + i
-        series.append(Series(str(marks.columns[0][i]), s, marks.col + 1, marks.col + 2, r, r, "marker",
-                             COLOURS[key]))
-    extra = [(0.0, 0.0), (td.east_m, td.north_m), (-rso.offset_e, -rso.offset_n)]
-    extra += list(zip(be - rso.offset_e, bn - rso.offset_n))
-    all_e = np.concatenate([result.east_m[:shown]] + [o.east_m[:shown] for o in failed])
-    all_n = np.concatenate([result.north_m[:shown]] + [o.north_m[:shown] for o in failed])
-    xl, yl = scatter_limits(all_e, all_n, extra, result.inputs.plot_halfwidth_m)
-    chart = Chart(L.MAIN_SHEET, lay.chart_anchor(), "Landing scatter around the sub-apogee point",
-                  "East (m)", "North (m)", series, xl, yl, L.CHART_SIZE_CM)
+    first = L.PointsLayout(0).chart_col
+    chart_tab, marks, chart = scatter_chart(result, run.chart_points, L.POINTS_SHEET, first, L.MAIN_SHEET,
+                                            lay.chart_anchor(), "Landing scatter around the sub-apogee point", False)
+    place = L.PointsLayout(len(chart_tab.columns))
     cells = [Cell(*place.note, run.chart_note, style="note")]
-    return Sheet(s, cells, [pts, chart_tab, marks], [], {c: 12.0 for c in range(1, place.note[1])},
+    return Sheet(L.POINTS_SHEET, cells, [pts, chart_tab, marks], [], {c: 12.0 for c in range(1, place.note[1])},
                  print_setup=place.print_setup), chart
 
 
-def _report_sheet(result: Result, run: L.RunInfo) -> Sheet:
-    from ..outputs.rso_page import report_png  # matplotlib, only for this picture
-    return Sheet(L.REPORT_SHEET, [Cell(*L.REPORT_NOTE, "One-page RSO report (also `driftsheet BOOK --report report.pdf`). "
-                                       "Advice from an experimental model, not a guarantee.", style="note")],
-                 images=[(L.REPORT_PICTURE, report_png(result, run.at))], freeze_rows=0,
-                 print_setup=L.PRINT[L.REPORT_SHEET])

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import dataclass
 from itertools import chain
 from typing import Callable, Iterable, Iterator
 
@@ -111,69 +112,80 @@ def check_cells(sheet) -> None:
                                  f"{h[0]!r}")
 
 
+@dataclass(frozen=True)
+class _Col:
+    """One column of a table, ready to be written: where its data start, its values, and how
+    each is formatted; ``full`` where every value is present and finite."""
+
+    first: int
+    col: int
+    letter: str
+    style: int
+    values: list
+    text: bool
+    spec: str
+    full: bool
+
+
 def rows_xml(sheet, style_of: StyleOf) -> Iterator[str]:
     """The ``<row>`` elements of a driftsheet sheet: its loose cells and its tables' header,
-    units and data rows, in order (:func:`check_cells` first)."""
+    units and data rows, in order (:func:`check_cells` first). The rows are cut where a
+    column starts or ends or a loose cell sits; between the cuts, where every column that
+    is there is full, rows are formatted a chunk at a time with one template (a million
+    landings' rows in seconds); elsewhere one at a time."""
     check_cells(sheet)
-    plans = []  # (first data row, rows, rows present in full, first column, columns)
     loose: dict[int, list] = {}
     for c in sheet.cells:
         loose.setdefault(c.row, []).append((c.col, c.value, style_of(c.style, c.fmt)))
+    columns: list[_Col] = []
     for t in sheet.tables:
         for j, (h, u) in enumerate(zip(t.header, t.units)):
             loose.setdefault(t.row, []).append((t.col + j, h, style_of("header", "General")))
             loose.setdefault(t.row + 1, []).append((t.col + j, u or None, style_of("unit", "General")))
-        cols = []
-        full = t.nrows
         for j, (values, fmt) in enumerate(zip(t.columns, t.formats)):
             vals, text, ok = _column(values, fmt)
-            cols.append((t.col + j, col_letter(t.col + j), style_of("value", fmt), vals, text, _number_spec(values, fmt)))
-            full = min(full, len(vals) if ok else 0)
-        plans.append((t.first_data_row, t.nrows, full, t.col, cols))
-    last = max([first + n - 1 for first, n, *_ in plans] + list(loose) + [0])
+            columns.append(_Col(t.first_data_row, t.col + j, col_letter(t.col + j), style_of("value", fmt), vals,
+                                text, _number_spec(values, fmt), ok))
+    last = max([c.first + len(c.values) - 1 for c in columns] + list(loose) + [0])
     cuts = {1, last + 1}
-    for first, n, full, *_ in plans:
-        cuts |= {first, first + full, first + n}
+    for c in columns:
+        cuts |= {c.first, c.first + len(c.values)}
     for r in loose:
         cuts |= {r, r + 1}
     cuts = sorted(c for c in cuts if 1 <= c <= last + 1)
     for lo, hi in zip(cuts, cuts[1:]):
-        present = [p for p in plans if p[0] <= lo and lo - p[0] < p[2]]
-        ragged = lo in loose or any(p[0] + p[2] <= lo < p[0] + p[1] for p in plans)
-        if ragged:
+        present = sorted((c for c in columns if c.first <= lo < c.first + len(c.values)), key=lambda c: c.col)
+        if lo in loose or not all(c.full for c in present):
             for r in range(lo, hi):
-                row = _one_row(r, plans, loose.get(r, ()))
+                row = _one_row(r, present, loose.get(r, ()))
                 if row:
                     yield row
         elif present:
-            yield from _row_chunks(lo, hi, sorted(present, key=lambda p: p[3]))
+            yield from _row_chunks(lo, hi, present)
 
 
-def _row_chunks(lo: int, hi: int, present, chunk: int = 4096) -> Iterator[str]:
-    cols = [c for p in present for c in p[4]]
-    contiguous = [c[0] for c in cols] == list(range(1, len(cols) + 1))
-    tpl = '<row r="%d">' + "".join(_template(None if contiguous else c[1], c[2], c[4], c[5]) for c in cols) + "</row>"
-    firsts = {id(c): p[0] for p in present for c in p[4]}
+def _row_chunks(lo: int, hi: int, cols: list[_Col], chunk: int = 4096) -> Iterator[str]:
+    contiguous = [c.col for c in cols] == list(range(1, len(cols) + 1))
+    tpl = '<row r="%d">' + "".join(_template(None if contiguous else c.letter, c.style, c.text, c.spec)
+                                   for c in cols) + "</row>"
     for a in range(lo, hi, chunk):
         b = min(a + chunk, hi)
         rs = range(a, b)
         seqs = [rs]
         for c in cols:
-            i0 = a - firsts[id(c)]
+            i0 = a - c.first
             if not contiguous:
                 seqs.append(rs)
-            seqs.append(c[3][i0:i0 + (b - a)])
+            seqs.append(c.values[i0:i0 + (b - a)])
         yield (tpl * (b - a)) % tuple(chain.from_iterable(zip(*seqs)))
 
 
-def _one_row(r: int, plans, loose) -> str:
+def _one_row(r: int, cols: list[_Col], loose) -> str:
     parts: list[tuple[int, str]] = []
-    for first, n, _full, _col0, cols in plans:
-        i = r - first
-        if 0 <= i < n:
-            for col, letter, st, values, text, spec in cols:
-                if i < len(values) and values[i] is not None:
-                    parts.append((col, _template(letter, st, text, spec) % (r, values[i])))
+    for c in cols:
+        i = r - c.first
+        if 0 <= i < len(c.values) and c.values[i] is not None:
+            parts.append((c.col, _template(c.letter, c.style, c.text, c.spec) % (r, c.values[i])))
     for col, value, st in loose:
         parts.append((col, cell_xml(f"{col_letter(col)}{r}", value, st)))
     if not parts:

@@ -14,6 +14,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from ..outputs.style import VERDICT_COLOURS
 from .xmltext import XML_DECL, element_span, esc, parse, root_prefix, signature
 
 #: Excel's built-in number formats that driftsheet uses, by format code.
@@ -36,7 +37,7 @@ class Look:
 
 
 LOOKS = {
-    "title": Look(bold=True, size=12, colour="1F3864"),
+    "title": Look(bold=True, size=14, colour="1F3864"),
     "header": Look(bold=True, fill="D9E1F2"),
     "unit": Look(italic=True, colour="595959"),
     "label": Look(),
@@ -44,7 +45,13 @@ LOOKS = {
     "input": Look(bold=True, colour="1F3864", fill="FFF2CC", border=True),
     "warning": Look(bold=True, colour="C00000"),
     "note": Look(italic=True, colour="595959"),
+    "fact": Look(bold=True, colour="1F3864"),
 }
+# the verdict banner of the Report sheet: its background and text colours, the headline bold
+for _key, (_bg, _fg) in VERDICT_COLOURS.items():
+    _name = f"verdict_{_key or 'none'}"
+    LOOKS[_name] = Look(colour=_fg, fill=_bg)
+    LOOKS[_name + "_head"] = Look(bold=True, size=13, colour=_fg, fill=_bg)
 
 BASE_STYLESHEET = (
     XML_DECL.decode() +

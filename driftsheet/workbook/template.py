@@ -20,7 +20,8 @@ from ..model.rules import Validation
 from . import layout as L
 from .names import check_defined_names
 from .package import DefinedName, Package, new_package
-from .plan import Cell, CellValidation, Sheet, WritePlan, blank_results
+from .cells import Cell, CellValidation, Sheet
+from .plan import WritePlan, blank_results
 from .sheetxml import cell_xml
 from .writer import StylesPart, patch_sheet, print_names, write_plan, write_sheet
 

@@ -10,7 +10,7 @@ from ..model.window import VERDICT_WORDS, Window
 from ..outputs.style import COLOURS
 from ..utc import UTC, parse_utc
 from . import layout as L
-from .plan import Cell, Chart, Sheet, Table, series_of
+from .cells import Cell, Chart, Sheet, Table, series_of
 
 EXCEL_EPOCH = _dt.datetime(1899, 12, 30, tzinfo=UTC)
 HEADER = ["Valid time", "Surface wind", "Within the limit", "Mean-pass touchdown", "  bearing",

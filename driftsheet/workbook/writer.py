@@ -18,7 +18,8 @@ from . import layout as L
 from .drawing import (OUR_NAME, anchor_name, anchor_rids, anchors, chart_anchor, chart_xml, drawing_xml,
                       max_shape_id, picture_anchor, replace_anchors)
 from .package import CT, REL_CHART, REL_DRAWING, REL_IMAGE, DefinedName, Package
-from .plan import Sheet, WritePlan
+from .cells import Sheet
+from .plan import WritePlan
 from .ownership import (check_sheets, claim_problem, main_sheet_names, marked, record_written, results_claim,
                         rows_to_read, shifts_of)
 from .record import Record, first_row, read_record, results_cells, sheet_values

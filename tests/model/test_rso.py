@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from driftsheet import InputError, Inputs, simulate
-from driftsheet.model.geo import WGS84, to_east_north, to_latlon
+from driftsheet.model.geo import to_east_north, to_latlon, wgs84
 from driftsheet.model.inputs import paper_example
 from driftsheet.model.rso import Boundary, advise, containment_radii, inside_polygon, rso_result, wilson_interval
 
@@ -119,7 +119,7 @@ def test_no_boundary_reports_containment_radii_only(paper):
 def test_a_point_1000_m_east_comes_back_within_a_tenth_of_a_metre():
     lat0, lon0 = 52.9, -1.5
     lat, lon = to_latlon(lat0, lon0, 1000.0, 0.0)
-    az, back_az, dist = WGS84.inv(lon0, lat0, lon[0], lat[0])
+    az, back_az, dist = wgs84().inv(lon0, lat0, lon[0], lat[0])
     assert dist == pytest.approx(1000.0, abs=0.1) and az == pytest.approx(90.0, abs=1e-6)
     e, n = to_east_north(lat0, lon0, lat, lon)
     assert e[0] == pytest.approx(1000.0, abs=0.1) and n[0] == pytest.approx(0.0, abs=0.1)

@@ -58,3 +58,18 @@ def test_summary_of_range():
     s = summarize(np.array([3.0, 0.0, -3.0]), np.array([4.0, 5.0, 4.0]))
     assert s.range_m.mean == pytest.approx(5.0) and s.range_m.sd == 0.0
     assert s.bearing_deg.mean == pytest.approx(0.0, abs=1e-9) or s.bearing_deg.mean == pytest.approx(360)
+
+
+def test_the_maritz_jarrett_weights_match_the_incomplete_beta_function():
+    """The midpoint rule on the Beta density (no scipy on a run's way) against scipy's exact
+    incomplete beta, for the 99.7 % quantile: within the stated 1 / (24 m (n - m) / n)."""
+    import math
+    from scipy.special import betainc
+    from driftsheet.model.convergence import beta_weights
+    for n in (1_000, 3_400, 10_000, 1_000_000):
+        m = int(math.floor(n * 0.997 + 0.5))
+        i = np.arange(m - 200, min(n, m + 200) + 1)
+        exact = betainc(m - 1, n - m, i / n) - betainc(m - 1, n - m, (i - 1) / n)
+        got = beta_weights(m, n, i)
+        bound = 0.0 if m * (n - m) / n < 10 else 1.5 / (24 * m * (n - m) / n)
+        assert np.abs(got - exact).max() <= bound * exact.max() + 1e-15, n

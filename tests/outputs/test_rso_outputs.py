@@ -58,10 +58,13 @@ def test_rso_result_cells_equal_the_model(tmp_path, capsys):
     assert named_value(wb, "result_error_model2_driver") == "yes"
     advice = named_value(wb, "result_advice")
     assert advice.startswith("Advice: NO-GO.") and "Under the profile error model, the most cautious" in advice
-    # the Report sheet carries the one-page report as a picture
+    # the Report sheet carries the one-page report as cells and a native chart, no picture
     with zipfile.ZipFile(path) as z:
-        assert any(n.startswith("xl/media/") and n.endswith(".png") for n in z.namelist())
+        assert not any(n.startswith("xl/media/") for n in z.namelist())
     assert L.REPORT_SHEET in wb.sheetnames
+    ws = wb[L.REPORT_SHEET]
+    head = next(c for row in ws.iter_rows() for c in row if c.value == "NO-GO advised by the model")
+    assert head.column == 1 and advice.startswith(ws.cell(head.row + 1, 1).value)
 
 
 def test_boundary_and_pad_are_drawn_on_the_scatter_chart(tmp_path, capsys):

@@ -3,11 +3,9 @@ members replace the VRB variability; members of another hour, or left stale by a
 fetch, are never flown; and P(outside) has the interval a few members support."""
 import json
 
-import numpy as np
 import pytest
 
 from driftsheet import simulate
-from driftsheet.model.inputs import paper_example
 from driftsheet.model.profiles import Ensemble, Level, Profile
 from driftsheet.model.rso import proportion_interval, wilson_interval
 from driftsheet.model.stats import Z95
@@ -63,7 +61,7 @@ def test_the_interval_accounts_for_few_members(paper, count):
 
 
 def test_the_interval_of_one_member_is_the_widest():
-    p, lo, hi = 0.0, *proportion_interval(0.0, 1)
+    lo, hi = proportion_interval(0.0, 1)
     assert (lo, hi) == (0.0, pytest.approx(0.7935, abs=1e-3))   # z²/(1+z²) for no successes in one draw
     assert proportion_interval(0.0, 51)[1] == pytest.approx(Z95 ** 2 / (51 + Z95 ** 2), rel=1e-12)
 

@@ -2,7 +2,6 @@
 (issue 18, items 13 and 14)."""
 import json
 
-import pytest
 
 from driftsheet import simulate
 from driftsheet.model.window import Hour, window

@@ -151,7 +151,8 @@ def test_the_validator_catches_what_we_fixed(tmp_path):
 def test_charts_carry_scatter_style(written):
     with zipfile.ZipFile(written["results paper-example.xlsx"]) as z:
         charts = [z.read(n) for n in z.namelist() if n.startswith("xl/charts/")]
-    assert len(charts) == 5 and all(b'<c:scatterStyle val="lineMarker"/>' in c for c in charts)
+    # the scatter, two wind plots, two descent plots and the Report's scatter around the pad
+    assert len(charts) == 6 and all(b'<c:scatterStyle val="lineMarker"/>' in c for c in charts)
 
 
 # ---------------------------------------------------------------------- lxml or not
@@ -204,7 +205,7 @@ def test_a_0_1_results_book_has_its_old_sheets_and_chart_replaced_not_refused(tm
     with zipfile.ZipFile(path) as z:
         charts = [n for n in z.namelist() if n.startswith("xl/charts/")]
         drawings = b"".join(z.read(n) for n in z.namelist() if n.startswith("xl/drawings/drawing"))
-    assert len(charts) == 5 and b"Chart 1" not in drawings
+    assert len(charts) == 6 and b"Chart 1" not in drawings
     wb = openpyxl.load_workbook(path)
     assert [s for s in wb.sheetnames if s in L.OUTPUT_SHEETS] == list(L.OUTPUT_SHEETS)
 
@@ -339,7 +340,7 @@ def test_no_defined_name_repeats_within_its_scope(written):
 
 
 def test_a_sheet_that_would_write_a_cell_twice_is_refused():
-    from driftsheet.workbook.plan import Cell, Sheet, Table
+    from driftsheet.workbook.cells import Cell, Sheet, Table
     from driftsheet.workbook.sheetxml import worksheet_xml
     import numpy as np
     t = Table(1, 1, ["a", "b"], ["", ""], [np.arange(3.0), np.arange(3.0)], ["0", "0"])

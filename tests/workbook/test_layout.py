@@ -6,7 +6,11 @@ import pytest
 from driftsheet import simulate
 from driftsheet.model.inputs import paper_example
 from driftsheet.workbook import layout as L
-from driftsheet.workbook.plan import run_info
+from driftsheet.workbook.layout import run_info as _run_info
+
+
+def run_info(result):
+    return _run_info(result.points)
 
 
 @pytest.fixture(scope="module")

@@ -51,7 +51,7 @@ def test_charts_are_parsed_with_their_data(produced):
     for b in books:
         with zipfile.ZipFile(out / b.name) as z:
             charts = [z.read(n).decode() for n in z.namelist() if re.match(r"xl/charts/chart\d+\.xml", n)]
-        assert len(charts) == 5, b.name  # the scatter, two wind plots, two descent plots
+        assert len(charts) == 6, b.name  # the scatter, two wind plots, two descent plots, the Report's
         for xml in charts:
             pts = re.findall(r"<c:pt idx=\"\d+\"><c:v>([^<]+)</c:v>", xml)
             assert len(pts) >= 10, (b.name, xml[:300])

@@ -193,8 +193,10 @@ def workbook_state(path: Path):
                     cells[(ws.title, c.coordinate)] = c.value
     run_at = list(wb.defined_names["result_run_at"].destinations)[0]
     cells.pop((run_at[0], run_at[1].replace("$", "")), None)
-    # the record's fingerprints of what was written include the run's time: leave them out too
-    for key in [k for k in cells if k[0] == L.RECORD_SHEET and k[1].startswith("D")]:
+    # the record's fingerprints of what was written include the run's time, and so does the
+    # Report's footer: leave them out too
+    for key in [k for k in cells if k[0] == L.RECORD_SHEET and k[1].startswith("D")
+                or k[0] == L.REPORT_SHEET and isinstance(cells[k], str) and " UTC.  driftsheet " in cells[k]]:
         cells.pop(key)
     names = {n: dn.attr_text for n, dn in wb.defined_names.items()}
     with zipfile.ZipFile(path) as z:
@@ -322,7 +324,7 @@ def test_xlsm_input_is_accepted(tmp_path, capsys):
 
 def test_a_tables_numbers_keep_their_digits_whatever_the_format_shows():
     # "#,##0" shows 631 but the cell holds 630.63; a date keeps its seconds; whole numbers stay whole
-    from driftsheet.workbook.plan import Sheet, Table
+    from driftsheet.workbook.cells import Sheet, Table
     from driftsheet.workbook.sheetxml import worksheet_xml
     t = Table(1, 1, ["a", "b", "c"], ["", "", ""],
               [np.array([630.629077244336, 1.5]), np.array([46371.5, 46371.541666666664]), np.array([3, 4])],

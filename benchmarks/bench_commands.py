@@ -1,0 +1,96 @@
+"""The commands as a user runs them, from outside, against a baseline timed in the same run.
+
+Each command runs ``--repeat`` times as a new process (``python -m driftsheet ...``); the
+median wall time and the largest peak memory (the child's maximum resident set) are
+reported, beside the baseline ``python -c "import numpy, openpyxl"`` timed the same way in
+the same run. The targets (issue 20) are printed with each line; nothing here fails: a
+benchmark reports, the tests check behaviour.
+
+    python benchmarks/bench_commands.py [--repeat 5] [--skip-big]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+SAMPLES = ROOT / "samples"
+
+
+def run_once(argv: list[str], cwd: Path) -> tuple[float, float]:
+    """(wall seconds, peak resident MB) of one run of ``argv`` as a new process."""
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(argv, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t0
+    if os.waitstatus_to_exitcode(status) != 0:
+        raise SystemExit(f"{' '.join(argv)} failed")
+    scale = 1 if sys.platform == "darwin" else 1024   # ru_maxrss: bytes on macOS, KiB on Linux
+    return wall, usage.ru_maxrss * scale / 1e6
+
+
+def measure(argv: list[str], cwd: Path, repeat: int, before=None) -> tuple[float, float]:
+    walls, peaks = [], []
+    for _ in range(repeat):
+        if before:
+            before()
+        w, m = run_once(argv, cwd)
+        walls.append(w)
+        peaks.append(m)
+    return statistics.median(walls), max(peaks)
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--repeat", type=int, default=5)
+    p.add_argument("--skip-big", action="store_true", help="leave out the million-point run")
+    a = p.parse_args()
+    py = [sys.executable]
+    ds = py + ["-m", "driftsheet"]
+    with tempfile.TemporaryDirectory() as tmp:
+        d = Path(tmp)
+        book = d / "paper.xlsx"
+        shutil.copy(SAMPLES / "paper-example.xlsx", book)
+        flights = d / "flights.xlsx"
+        shutil.copy(SAMPLES / "flights-synthetic.xlsx", flights)
+        from driftsheet.model.inputs import paper_example
+        inputs = dict(paper_example(), points=10_000, seed=1)
+        (d / "flight.json").write_text(json.dumps(inputs))
+        base, base_mb = measure(py + ["-c", "import numpy, openpyxl"], d, a.repeat)
+        rows = [("baseline: python -c 'import numpy, openpyxl'", base, base_mb, "")]
+
+        def add(what, argv, target_s=None, ratio=None, mb=None, before=None, repeat=a.repeat):
+            wall, peak = measure(argv, d, repeat, before)
+            goal = ", ".join(x for x in (f"<= {target_s:g} s" if target_s else "",
+                                         f"<= {ratio:g}x baseline" if ratio else "",
+                                         f"<= {mb:g} MB" if mb else "") if x)
+            rows.append((what, wall, peak, goal))
+
+        add("driftsheet --version", ds + ["--version"], 0.2)
+        add("driftsheet new book.xlsx", ds + ["new", "new.xlsx", "--force"], 0.5)
+        add("driftsheet paper.xlsx --points 10000 -o out.xlsx", ds + [str(book), "--points", "10000", "--seed", "1",
+                                                                      "-o", "out.xlsx", "-q"], 1.0, 2.0)
+        add("driftsheet flight.json --json (10,000 points)", ds + ["flight.json", "--json"], None, 1.5)
+        add("driftsheet calibrate flights-synthetic.xlsx", ds + ["calibrate", str(flights), "-o", "cal.xlsx"], 5.0,
+            repeat=max(1, a.repeat // 2))
+        if not a.skip_big:
+            add("driftsheet paper.xlsx --points 1000000 -o big.xlsx", ds + [str(book), "--points", "1000000", "--seed",
+                                                                           "1", "-o", "big.xlsx", "-q"], 5.0, None,
+                500, repeat=max(1, a.repeat // 2))
+    print(f"driftsheet commands, median of {a.repeat} runs each (fewer for the long ones), on "
+          f"{platform.machine()} {platform.system()} with {os.cpu_count()} cores, Python {platform.python_version()}")
+    for what, wall, peak, goal in rows:
+        print(f"  {what:<55} {wall:7.3f} s {wall / base:5.2f}x  peak {peak:6.0f} MB   {goal}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,156 @@
+"""The facts of the one-page RSO report, in the order they are shown: one declaration for the
+PDF page (:mod:`driftsheet.outputs.rso_page`, drawn with matplotlib) and the workbook's
+Report sheet (:mod:`driftsheet.workbook.report_sheet`, cells and a native chart), so that the
+two cannot drift apart. Nothing here draws: it is words and numbers.
+
+Every distance is from the pad (the RSO's frame), in m; P(outside) is a share with its 95 %
+interval; energies in J.
+"""
+from __future__ import annotations
+
+import textwrap
+from dataclasses import dataclass, field
+
+from .. import __version__
+from ..model.decision import VERDICT_WORDS
+from ..model.failures import SPEC_OF
+
+#: The report's headline, by verdict.
+HEADLINES = {"go": "GO is supported by the model", "no-go": "NO-GO advised by the model",
+             "undecided": "Undecided: the model cannot separate P(outside) from the threshold",
+             None: "No range boundary given"}
+DISCLAIMER = ("The model is experimental and uncalibrated (the paper's words). It starts at apogee and moves with "
+              "the forecast wind; a failure mode flies without the failed chutes.")
+
+
+@dataclass(frozen=True)
+class Fact:
+    """One labelled fact, in words and numbers as the page prints it and the sheet holds it."""
+
+    label: str
+    text: str
+
+
+@dataclass(frozen=True)
+class FactTable:
+    """A small table: its title, header and rows of text, and the share of the width each
+    column takes on the page."""
+
+    title: str
+    header: list[str]
+    rows: list[list[str]]
+    widths: list[float]
+
+
+@dataclass(frozen=True)
+class Report:
+    """The one-page report's content, top to bottom."""
+
+    title: str
+    book: str
+    lines: list[str]                 # the run, in words
+    verdict: str | None
+    headline: str
+    advice: str
+    inputs: list[Fact]
+    results: list[Fact]
+    modes: FactTable
+    models: FactTable
+    same_note: str | None
+    warnings: list[str] = field(default_factory=list)
+    footer: list[str] = field(default_factory=list)
+
+    def advice_lines(self, width: int = 118) -> list[str]:
+        return textwrap.wrap(self.advice, width)
+
+
+def _pct(p) -> str:
+    return f"{p:.2%}"
+
+
+def _band(p, lo, hi) -> str:
+    return f"{_pct(p)} ({_pct(lo)}–{_pct(hi)})"
+
+
+def mode_table(result) -> FactTable:
+    """Every distinct descent: its chance, its mean pass from the pad, P(outside)."""
+    rows = []
+    for o in result.modes:
+        po = o.outside
+        risk = _band(po.p, po.ci_low, po.ci_high) if po else ("not flown" if not o.flown else "—")
+        rows.append([o.mode.label + (" +" if o.mode.same_as else ""), f"{o.mode.probability * 100:.6g} %",
+                     f"{o.pad_range_m:,.0f} m at {o.pad_bearing_deg:.0f}°", f"{o.touchdown.descent_time_s:,.0f} s",
+                     f"{o.touchdown.landing_speed_ms:.1f} m/s", f"{o.energy.mean_pass_j:,.0f} J", risk])
+    if result.combined:
+        c = result.combined
+        rows.append(["All descents, weighted", "100 %", "", "", "", "", _band(c.p, c.ci_low, c.ci_high)])
+    return FactTable("Failure modes (the same winds and error model; chances as typed, excluding each other)",
+                     ["Mode", "Chance", "From pad", "Descent", "Landing", "Energy", "P(outside), 95 %"], rows,
+                     [0.25, 0.08, 0.17, 0.08, 0.08, 0.09, 0.25])
+
+
+def model_table(result) -> FactTable:
+    """P(outside) under each error model, and which drives the advice."""
+    d = result.decision
+    if not d:
+        return FactTable("P(outside) by error model", ["Model", "P(outside), 95 %", "Verdict"],
+                         [["no range boundary: nothing to compare", "", ""]], [1.0, 0.0, 0.0])
+    return FactTable("P(outside) by error model", ["Model", "P(outside), 95 %", "Verdict"],
+                     [[r.model.short + (" (configured)" if r.configured else ""), _band(r.p, r.ci_low, r.ci_high),
+                       VERDICT_WORDS[r.verdict] + (" ◀ the advice" if r is d.driver else "")] for r in d.risks],
+                     [0.25, 0.42, 0.33])
+
+
+def report(result, run_at: str, book: str = "") -> Report:
+    """The facts of the report of ``result``, run at ``run_at`` (UTC), from ``book``."""
+    inp = result.inputs
+    rso, td = result.rso, result.touchdown
+    po = rso.outside
+    offset = (f"{inp.apogee_offset_m:,.0f} m at {inp.apogee_offset_bearing_deg:.0f}° true"
+              if inp.apogee_offset_m else "none (apogee over the pad)")
+    site = f"{inp.launch_lat_deg:.5f}, {inp.launch_lon_deg:.5f}" if inp.has_site else "not given"
+    inputs = [
+        Fact("Apogee / main deploy", f"{inp.apogee_ft:,.0f} / {inp.main_ft:,.0f} ft AGL"),
+        Fact("Launch site altitude", f"{inp.launch_alt_ft:,.0f} ft AMSL"),
+        Fact("Site (lat, lon)", site),
+        Fact("Apogee from the pad", offset),
+        Fact("Mass", f"{inp.mass_kg:g} kg"),
+        Fact("Drogue", f"{inp.drogue_diameter_in:g} in, Cd {inp.drogue_cd:g}" if inp.drogue_diameter_in else "none"),
+        Fact("Main", f"{inp.main_diameter_in:g} in, Cd {inp.main_cd:g}" if inp.main_diameter_in else "none"),
+        Fact("Deploy", td.deployment.replace("dual deploy: ", "")),
+        Fact("Range boundary", rso.boundary.describe()),
+        Fact("Thresholds", f"P(outside) {inp.outside_threshold_pct:g} %, energy {inp.energy_threshold_j:g} J"),
+    ]
+    radii = rso.radii
+    el = rso.pad_stats.ellipses[-1]
+    pad_range = rso.pad_stats.range_m
+    sw = result.surface
+    results = [
+        Fact("P(outside), nominal",
+             f"{_pct(po.p)} (95 %: {_pct(po.ci_low)}–{_pct(po.ci_high)})" if po else "—"),
+        Fact("Surface wind", f"{sw.mph:.1f} mph (limit {inp.surface_wind_limit_mph:g} mph)" if sw.known
+             else "not known: limit not checked"),
+        Fact("Mean pass, from pad", f"{rso.touchdown_range_m:,.0f} m at {rso.touchdown_bearing_deg:.0f}°"),
+        Fact("Range from pad ± 3σ", f"{pad_range.mean:,.0f} ± {3 * pad_range.sd:,.0f} m"),
+        Fact("Radii 50 / 95 / 99.7 %", f"{radii[0.5]:,.0f} / {radii[0.95]:,.0f} / {radii[0.997]:,.0f} m"),
+        Fact("99.7 % ellipse", f"{el.semi_major_m:,.0f} × {el.semi_minor_m:,.0f} m, "
+                                           f"{el.orientation_deg:.0f}°"),
+        Fact("Descent time", f"{td.descent_time_s:,.0f} s"),
+        Fact("Landing speed", f"{td.landing_speed_ms:.1f} m/s"),
+        Fact("Landing energy", f"{rso.energy.mean_pass_j:,.0f} J ({'ABOVE' if rso.energy.above else 'below'} "
+                               f"{rso.energy.threshold_j:g} J)"),
+    ]
+    same = None
+    if any(o.mode.same_as for o in result.modes):
+        same = "+ the same descent for this rocket, chances added: " + "; ".join(
+            f"{o.mode.label} + {', '.join(SPEC_OF[k].label.lower() for k in o.mode.same_as)}"
+            for o in result.modes if o.mode.same_as)
+    return Report(
+        title="driftsheet — RSO report", book=book,
+        lines=[f"Descent from {inp.apogee_ft:,.0f} ft AGL; {result.points:,} randomised passes; {result.model}",
+               f"Winds: {result.wind_source.describe()}"],
+        verdict=result.verdict, headline=HEADLINES[result.verdict], advice=result.advice,
+        inputs=inputs, results=results, modes=mode_table(result), models=model_table(result), same_note=same,
+        warnings=list(result.warnings),
+        footer=[f"Model: {result.model}.  Seed {result.seed}.  Run {run_at} UTC.  driftsheet {__version__}.",
+                DISCLAIMER])

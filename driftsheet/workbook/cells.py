@@ -1,0 +1,117 @@
+"""The pieces every sheet of driftsheet's is described in, for every backend: cells, tables
+of columns, chart series and charts, data validations, and the sheet that holds them."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import layout as L
+
+
+@dataclass
+class Cell:
+    """One value on a sheet; ``style`` is a tag the backend maps to its formatting:
+    title, header, unit, label, value, warning, note."""
+
+    row: int
+    col: int
+    value: Any
+    fmt: str = "General"
+    style: str = "value"
+
+
+@dataclass
+class Table:
+    """Columns of data starting at (row, col): a header row, a units row, then the values."""
+
+    row: int
+    col: int
+    header: list[str]
+    units: list[str]
+    columns: list[np.ndarray]
+    formats: list[str]
+
+    @property
+    def first_data_row(self) -> int:
+        return self.row + 2
+
+    @property
+    def nrows(self) -> int:
+        return max((len(c) for c in self.columns), default=0)
+
+    def rows(self, start: int = 0, stop: int | None = None):
+        """Data rows as lists of Python values (None where a column is shorter)."""
+        stop = self.nrows if stop is None else stop
+        cols = [c.tolist() if isinstance(c, np.ndarray) else list(c) for c in self.columns]
+        for i in range(start, stop):
+            yield [c[i] if i < len(c) else None for c in cols]
+
+
+@dataclass
+class Series:
+    title: str
+    sheet: str
+    x_col: int
+    y_col: int
+    first_row: int
+    last_row: int
+    style: str  # "markers" (small dots), "marker" (one big marker), "line"
+    colour: str
+
+
+@dataclass
+class Chart:
+    sheet: str
+    anchor: str
+    title: str
+    x_title: str
+    y_title: str
+    series: list[Series]
+    x_lim: tuple[float, float] | None = None
+    y_lim: tuple[float, float] | None = None
+    size_cm: tuple[float, float] = (16.0, 10.0)
+    x_format: str = "#,##0"     # the axes' number formats (Excel codes)
+    y_format: str = "#,##0"
+    legend: str = "b"           # where the legend goes: "b" (below) or "r" (right)
+    square: bool = False        # a plot area as tall as it is wide, so a circle is drawn round
+
+
+@dataclass
+class CellValidation:
+    """A data validation on the cells ``sqref`` (the template's input cells)."""
+
+    sqref: str
+    kind: str
+    operator: str | None
+    formula1: str | None
+    formula2: str | None
+    title: str
+    error: str
+    allow_blank: bool = True
+
+
+@dataclass
+class Sheet:
+    """A sheet driftsheet writes whole: its own output sheets (replaced on each run), and
+    the sheets of a new template."""
+
+    name: str
+    cells: list[Cell] = field(default_factory=list)
+    tables: list[Table] = field(default_factory=list)
+    charts: list[Chart] = field(default_factory=list)
+    widths: dict[int, float] = field(default_factory=dict)
+    images: list[tuple[str, bytes]] = field(default_factory=list)  # (anchor cell, PNG)
+    freeze_rows: int = 2
+    print_setup: L.PrintSetup | None = None
+    validations: list[CellValidation] = field(default_factory=list)
+    state: str | None = None     # None (visible), "hidden" or "veryHidden"
+    code_name: str | None = None  # the sheet's VBA code name (.xlsm)
+
+
+def series_of(title, sheet, table: Table, x_i, y_i, n, style, colour):
+    return Series(title, sheet, table.col + x_i, table.col + y_i, table.first_data_row,
+                  table.first_data_row + max(n, 1) - 1, style, colour)
+
+

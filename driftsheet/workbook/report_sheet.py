@@ -1,0 +1,120 @@
+"""The Report sheet: the one-page RSO report as formatted cells and a native chart, so that it
+prints crisply, its text can be selected and copied, and no picture is drawn on a run.
+
+Its facts, in their order, are :func:`driftsheet.outputs.report.report`'s, the same as the PDF
+page's. Every position comes from :class:`ReportLayout`: the verdict banner across the page,
+the key inputs on the left and the results on the right, the scatter around the pad (a
+native chart, with the range boundary) under them, the failure-mode and error-model tables,
+the warnings and the footer. The chart's data sit beyond the print area.
+"""
+from __future__ import annotations
+
+import textwrap
+from dataclasses import dataclass
+
+from ..model.simulate import Result
+from ..outputs.report import FactTable, report
+from . import layout as L
+from .cells import Cell, Sheet
+from .scatter import scatter_chart
+
+#: Characters of a wrapped line across the page, and in a warning.
+LINE_WIDTH = 120
+#: Warnings shown at most (the Results area lists every one).
+MAX_WARNINGS = 6
+
+
+@dataclass(frozen=True)
+class ReportLayout:
+    """Where each part of the Report sheet goes (1-based rows and columns)."""
+
+    LAST_COL = 12                       # A to L: one A4 page wide
+    TITLE_ROW = 1
+    LINES_ROW = 2                       # the run, in words
+    BANNER_ROW = 5                      # headline, then the advice's lines
+    BANNER_ROWS = 5
+    FACTS_ROW = 11                      # "Key inputs" | "Results" headers, then the facts
+    INPUT_COLS = (1, 3)                 # label, value
+    RESULT_COLS = (7, 9)                # (labels of at most two columns, values of four)
+    CHART_ROW = 23
+    CHART_ROWS = 25
+    CHART_SIZE_CM = (19.0, 12.5)
+    DATA_COL = LAST_COL + 3             # the chart's data, beyond the print area
+
+    @property
+    def tables_row(self) -> int:
+        return self.CHART_ROW + self.CHART_ROWS + 1
+
+    def print_area(self, last_row: int) -> str:
+        return f"A1:{L.ref(last_row, self.LAST_COL)}"
+
+
+LAYOUT = ReportLayout()
+WIDTHS = {c: 10.5 for c in range(1, ReportLayout.LAST_COL + 1)}
+
+
+def _facts_cells(row: int, cols: tuple[int, int], title: str, facts) -> list[Cell]:
+    label_col, value_col = cols
+    cells = [Cell(row, label_col, title, style="header")]
+    for i, f in enumerate(facts, start=1):
+        cells += [Cell(row + i, label_col, f.label, "@", "label"), Cell(row + i, value_col, f.text, "@", "fact")]
+    return cells
+
+
+def _table_cells(row: int, table: FactTable) -> list[Cell]:
+    """A fact table from ``row``: its title, header and rows, spread over the page's columns."""
+    starts, at = [], 0.0
+    for w in table.widths:   # the page's shares of the width, on the sheet's columns
+        starts.append(1 + round(at * LAYOUT.LAST_COL))
+        at += w
+    cells = [Cell(row, 1, table.title, style="header")]
+    for i, line in enumerate([table.header] + table.rows, start=1):
+        for j, text in enumerate(line):
+            if j < len(starts) and starts[j] <= LAYOUT.LAST_COL and text != "":
+                cells.append(Cell(row + i, starts[j], text, "@", "header" if i == 1 else "label"))
+    return cells
+
+
+def report_sheet(result: Result, run_at: str, book: str = "") -> Sheet:
+    """The Report sheet of ``result``."""
+    facts = report(result, run_at, book)
+    lay = LAYOUT
+    cells = [Cell(lay.TITLE_ROW, 1, facts.title, style="title"), Cell(lay.TITLE_ROW, lay.LAST_COL - 2, facts.book,
+                                                                        "@", "note")]
+    for i, line in enumerate(facts.lines):
+        cells.append(Cell(lay.LINES_ROW + i, 1, line, "@", "note"))
+    banner = f"verdict_{facts.verdict or 'none'}"
+    lines = [facts.headline] + facts.advice_lines(LINE_WIDTH)[:lay.BANNER_ROWS - 1]
+    for i in range(lay.BANNER_ROWS):
+        for c in range(1, lay.LAST_COL + 1):
+            text = lines[i] if c == 1 and i < len(lines) else None
+            cells.append(Cell(lay.BANNER_ROW + i, c, text, "@", banner + ("_head" if i == 0 else "")))
+    cells += _facts_cells(lay.FACTS_ROW, lay.INPUT_COLS, "Key inputs", facts.inputs)
+    cells += _facts_cells(lay.FACTS_ROW, lay.RESULT_COLS, "Results (around the pad)", facts.results)
+    row = lay.tables_row
+    for table in (facts.modes, facts.models):
+        cells += _table_cells(row, table)
+        row += len(table.rows) + 3
+    if facts.same_note:
+        cells.append(Cell(row - 1, 1, facts.same_note, "@", "note"))
+    cells.append(Cell(row, 1, "Warnings", style="header"))
+    warnings = facts.warnings[:MAX_WARNINGS] or ["none"]
+    if len(facts.warnings) > MAX_WARNINGS:
+        warnings[-1] = f"... and {len(facts.warnings) - MAX_WARNINGS + 1} more: see the Results area"
+    r = row + 1
+    for w in warnings:
+        for part in textwrap.wrap(w, LINE_WIDTH) or [w]:
+            cells.append(Cell(r, 1, part, "@", "warning" if facts.warnings else "note"))
+            r += 1
+    r += 1
+    for line in facts.footer:
+        for part in textwrap.wrap(line, LINE_WIDTH + 20):
+            cells.append(Cell(r, 1, part, "@", "note"))
+            r += 1
+    shown = min(result.points, L.CHART_MAX_POINTS)
+    chart_tab, marks, chart = scatter_chart(result, shown, L.REPORT_SHEET, lay.DATA_COL, L.REPORT_SHEET,
+                                            L.ref(lay.CHART_ROW, 1), "Where it lands, around the pad", True,
+                                            lay.CHART_SIZE_CM, legend="r")
+    widths = dict(WIDTHS)
+    return Sheet(L.REPORT_SHEET, cells, [chart_tab, marks], [chart], widths, freeze_rows=0,
+                 print_setup=L.PrintSetup(False, 1, 1, lay.print_area(r)))
