@@ -64,7 +64,7 @@ def _new(argv: list[str]) -> int:
     p.add_argument("--example", metavar="NAME", help="write a bundled example instead: paper, cpr, motor-ejection or "
                                                      "launch-window")
     p.add_argument("--from", dest="design", type=Path, metavar="DESIGN",
-                   help="fill the rocket from an OpenRocket design (.ork), as `driftsheet import` does")
+                   help="fill the rocket from an OpenRocket (.ork) or RockSim (.rkt) design, as `driftsheet import` does")
     p.add_argument("--lat", help="the launch site's latitude, decimal degrees north (for `driftsheet wind` and maps)")
     p.add_argument("--lon", help="the launch site's longitude, decimal degrees east")
     p.add_argument("--alt-ft", help="the launch site's altitude, ft AMSL")
@@ -107,7 +107,7 @@ def _new(argv: list[str]) -> int:
     if a.design is not None and a.flights:
         raise DriftsheetError("option --from fills a new book's rocket; a flights layout has one rocket a row")
     if a.design is not None and not a.design.is_file():
-        raise DriftsheetError(f"{a.design}: no such file; expected an OpenRocket design (.ork)")
+        raise DriftsheetError(f"{a.design}: no such file; expected an OpenRocket (.ork) or RockSim (.rkt) design")
     save_atomic(data, a.path)
     if a.design is not None:
         from .import_command import import_design
@@ -225,7 +225,7 @@ def _parser() -> argparse.ArgumentParser:
                "BOOK.xlsm` puts back the VBA project and the Press to Run button; `driftsheet wind BOOK` fetches the "
                "forecast winds; `driftsheet window BOOK` finds the safest hour of a launch window; `driftsheet limits BOOK` "
                "the highest apogee and the best pad; `driftsheet import DESIGN BOOK` the rocket from an OpenRocket "
-               "design. Exit codes: 0 ok, 1 input or file "
+               "or RockSim design. Exit codes: 0 ok, 1 input or file "
                "error, 2 usage.")
     p.add_argument("book", type=Path, help="the workbook (.xlsx/.xlsm) or a JSON file of inputs")
     p.add_argument("-o", "--output", type=Path, help="write the results here and leave BOOK untouched")
@@ -427,10 +427,11 @@ def _verify(argv: list[str]) -> int:
 
 def _import(argv: list[str]) -> int:
     p = argparse.ArgumentParser(prog="driftsheet import",
-                                description="Fill the book's rocket and descent inputs from an OpenRocket design "
-                                            "(.ork): the body, the fins, the chutes and their deployment, and from a "
-                                            "stored simulation the apogee, the mass at apogee and the apogee's offset.")
-    p.add_argument("design", type=Path, help="the OpenRocket design (.ork: a zip, a gzip or plain XML)")
+                                description="Fill the book's rocket and descent inputs from an OpenRocket (.ork) or "
+                                            "RockSim (.rkt) design: the body, the fins, the chutes and their "
+                                            "deployment, and from a stored simulation the apogee (and, from "
+                                            "OpenRocket, the mass at apogee and the apogee's offset).")
+    p.add_argument("design", type=Path, help="the design: OpenRocket .ork (a zip, a gzip or plain XML) or RockSim .rkt")
     p.add_argument("book", type=Path, help="the driftsheet workbook to fill (.xlsx/.xlsm)")
     p.add_argument("-o", "--output", type=Path, help="write into a copy here and leave BOOK untouched")
     p.add_argument("--simulation", metavar="NAME", help="the stored simulation to take the apogee and mass from")
@@ -439,14 +440,14 @@ def _import(argv: list[str]) -> int:
         a = p.parse_args(argv)
     except SystemExit as e:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
-    from .import_command import import_design
+    from .import_command import PLACES, import_design
     from .workbook.targets import Target, check_targets
     targets = [Target("the design", a.design, written=False)]
     targets += ([Target("the book", a.book, written=False), Target("-o", a.output, "book")] if a.output
                 else [Target("the book", a.book, "book", elsewhere="write a copy with -o")])
     check_targets(targets)
     if not a.design.is_file():
-        raise DriftsheetError(f"{a.design}: no such file; expected an OpenRocket design (.ork)")
+        raise DriftsheetError(f"{a.design}: no such file; expected an OpenRocket (.ork) or RockSim (.rkt) design")
     imp = import_design(a.design, a.book, a.output, a.simulation)
     for n in imp.notes:
         print(f"driftsheet: warning: {n}", file=sys.stderr)
@@ -454,7 +455,7 @@ def _import(argv: list[str]) -> int:
     print(f"Rocket from {a.design.name} ({d.creator}" + (f", simulation {imp.simulation!r})" if imp.simulation else ")")
           + f": {d.name}")
     for k, v in imp.values.items():
-        print(f"  {k:<26} {v:>12,.3f}   {imp.sources.get(k, '')}")
+        print(f"  {k:<26} {v:>12,.{PLACES.get(k, 3)}f}   {imp.sources.get(k, '')}")
     if imp.check:
         print(f"Check       {imp.check}")
     print(f"Written into {a.output or a.book} (the rest of the book as it was; a 'Design' sheet says where each "

@@ -1,10 +1,10 @@
 """``driftsheet import DESIGN BOOK``: the rocket and descent inputs from an OpenRocket design
-(:mod:`driftsheet.model.design`), and a "Design" sheet saying where each came from. Everything
-else in the book is left as it was.
+(:mod:`driftsheet.model.design`) or a RockSim one (:mod:`driftsheet.model.rocksim`), and a
+"Design" sheet saying where each came from. Everything else in the book is left as it was.
 
-The file may be a zip holding ``rocket.ork`` (OpenRocket's own), a gzip, or plain XML. It is
-parsed with defusedxml: no DTD, no entities (an XML bomb is refused). A RockSim ``.rkt`` is
-refused by name: its reader is not written yet.
+An OpenRocket file may be a zip holding ``rocket.ork`` (OpenRocket's own), a gzip, or plain
+XML; a RockSim ``.rkt`` is plain XML. Which it is follows from the XML's root element, not the
+file's name. It is parsed with defusedxml: no DTD, no entities (an XML bomb is refused).
 """
 from __future__ import annotations
 
@@ -16,6 +16,7 @@ from pathlib import Path
 
 from .errors import DriftsheetError, InputError
 from .model.design import Design, design_inputs, read_design
+from .model.rocksim import read_rocksim
 from .model.inputs import Inputs
 from .workbook.design_sheet import design_sheet
 
@@ -60,9 +61,6 @@ def parse_design(path: Path) -> Design:
     from defusedxml import DefusedXmlException
     from defusedxml import ElementTree as DET
     from xml.etree.ElementTree import ParseError
-    if path.suffix.lower() == ".rkt":
-        raise DriftsheetError(f"{path.name}: is a RockSim design; driftsheet reads OpenRocket (.ork) designs only so "
-                              f"far (export it to OpenRocket, or type the rocket in)")
     data = design_xml(path)
     try:
         root = DET.fromstring(data, forbid_dtd=True)
@@ -70,8 +68,10 @@ def parse_design(path: Path) -> Design:
         raise DriftsheetError(f"{path.name}: its XML uses a DTD or entities ({type(e).__name__}), which a design "
                               f"never needs; refused") from None
     except ParseError as e:
-        raise DriftsheetError(f"{path.name}: is not an OpenRocket design (not XML: {e})") from None
+        raise DriftsheetError(f"{path.name}: is not an OpenRocket or RockSim design (not XML: {e})") from None
     try:
+        if root.tag == "RockSimDocument":
+            return read_rocksim(root)
         return read_design(root)
     except InputError as e:
         raise DriftsheetError(f"{path.name}: {e.problem}; expected {e.expected}") from None
@@ -132,6 +132,8 @@ def import_design(design: Path, book: Path, out: Path | None = None, simulation:
             ours = mean_pass(inp).descent_time_s
             imp.check = (f"the book's mean pass descends in {ours:,.0f} s from the imported apogee; the simulation "
                          f"took {sim.descent_s:,.0f} s from apogee to the ground ({ours / sim.descent_s - 1:+.0%})")
+        elif sim is not None and sim.has_data:
+            imp.notes.append(f"simulation {sim.name!r} holds no time of ground hit: the descent time is not checked")
         pkg = Package.from_bytes(data)
         write_inputs(pkg, values)
         about = dict(file=design.name, digest=sha(design.read_bytes()), creator=d.creator, rocket=d.name,

@@ -85,6 +85,33 @@ def design_xml() -> str:
             "</subcomponents></stage></subcomponents></rocket><simulations>" + sim + "</simulations></openrocket>\n")
 
 
+#: The same rocket as a RockSim design, in RockSim's millimetres (written here from OpenRocket's
+#: RockSim reader, not copied from any example file): Stage3Parts is the sustainer, and the
+#: chutes open on the SimulationEvents of their SerialNo. The stored result is SYNTHETIC too.
+RKT = "dual-deploy.rkt"
+
+
+def rocksim_xml() -> str:
+    return ("<?xml version='1.0' encoding='utf-8'?>\n<RockSimDocument><FileVersion>4</FileVersion><DesignInformation>"
+            "<RocketDesign><Name>Dual deploy 4in</Name><StageCount>1</StageCount><SimulationEventList>"
+            "<SimulationEvent><PartSerialNo>21</PartSerialNo><Type>4</Type></SimulationEvent>"
+            "<SimulationEvent><PartSerialNo>22</PartSerialNo><Type>5</Type><DeployAltitude>250.0</DeployAltitude>"
+            "</SimulationEvent></SimulationEventList><Stage3Parts>"
+            "<NoseCone><Name>Nose</Name><Len>400</Len><BaseDia>101.6</BaseDia></NoseCone>"
+            "<BodyTube><Name>Upper</Name><Len>700</Len><OD>101.6</OD><AttachedParts><Parachute><Name>Main 60in</Name>"
+            "<SerialNo>22</SerialNo><Dia>1524</Dia><SideCount>0</SideCount><DragCoefficient>2.0</DragCoefficient>"
+            "</Parachute></AttachedParts></BodyTube>"
+            "<BodyTube><Name>Booster</Name><Len>900</Len><OD>101.6</OD><AttachedParts><FinSet><Name>Fins</Name>"
+            "<ShapeCode>0</ShapeCode><FinCount>3</FinCount><RootChord>200</RootChord><TipChord>80</TipChord>"
+            "<SemiSpan>110</SemiSpan><SweepDistance>100</SweepDistance></FinSet><Parachute><Name>Drogue 24in</Name>"
+            "<SerialNo>21</SerialNo><Dia>609.6</Dia><SideCount>0</SideCount><DragCoefficient>1.5</DragCoefficient>"
+            "</Parachute></AttachedParts></BodyTube></Stage3Parts></RocketDesign></DesignInformation>"
+            "<SimulationResultsList><SimulationResults><SimulationName>Synthetic, 4 m/s</SimulationName>"
+            "<MaxAltitude>1850000</MaxAltitude><TimeToApogee>16.5</TimeToApogee><LaunchWindLowSpeed>4"
+            "</LaunchWindLowSpeed><LaunchWindHighSpeed>4</LaunchWindHighSpeed></SimulationResults>"
+            "</SimulationResultsList></RockSimDocument>\n")
+
+
 def design_sample() -> None:
     import io
     import zipfile
@@ -94,6 +121,8 @@ def design_sample() -> None:
         z.writestr(info, design_xml())
     save_atomic(buf.getvalue(), HERE / DESIGN)
     print("wrote", HERE / DESIGN)
+    save_atomic(rocksim_xml().encode(), HERE / RKT)
+    print("wrote", HERE / RKT)
 
 
 def main() -> None:

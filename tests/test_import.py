@@ -51,6 +51,35 @@ def as_zip(xml: str) -> bytes:
     return b.getvalue()
 
 
+# --- RockSim (.rkt): plain XML in millimetres and grams, stages numbered from the top (Stage3Parts is the
+# sustainer), deployments as SimulationEvents keyed by the part's SerialNo (OpenRocket's RockSim reader).
+
+def rkt_chute(name, serial, dia_mm, cd="1.5", extra=""):
+    return (f"<Parachute><Name>{name}</Name><SerialNo>{serial}</SerialNo><Dia>{dia_mm}</Dia>"
+            f"<DragCoefficient>{cd}</DragCoefficient>{extra}</Parachute>")
+
+
+def rkt_event(serial, kind, altitude_m=None):
+    return (f"<SimulationEvent><PartSerialNo>{serial}</PartSerialNo><Type>{kind}</Type>"
+            + (f"<DeployAltitude>{altitude_m}</DeployAltitude>" if altitude_m is not None else "") + "</SimulationEvent>")
+
+
+def rkt(chutes, events="", sims="", fins="<FinSet><Name>Fins</Name><ShapeCode>0</ShapeCode><RootChord>150</RootChord>"
+        "<TipChord>50</TipChord><SemiSpan>80</SemiSpan></FinSet>", boosters="", stages=1, extra=""):
+    return (f"<?xml version='1.0'?><RockSimDocument><FileVersion>4</FileVersion><DesignInformation><RocketDesign>"
+            f"<Name>Test rkt</Name><StageCount>{stages}</StageCount><SimulationEventList>{events}</SimulationEventList>"
+            f"<Stage3Parts><NoseCone><Name>Nose</Name><Len>300</Len><BaseDia>98</BaseDia></NoseCone>"
+            f"<BodyTube><Name>Body</Name><Len>1200</Len><OD>102</OD><AttachedParts>{fins}{chutes}{extra}"
+            f"</AttachedParts></BodyTube><Transition><Name>Tail</Name><Len>100</Len><FrontDia>102</FrontDia>"
+            f"<RearDia>80</RearDia></Transition></Stage3Parts>{boosters}</RocketDesign></DesignInformation>"
+            f"<SimulationResultsList>{sims}</SimulationResultsList></RockSimDocument>").encode()
+
+
+def rkt_sim(name, apogee_mm, events=""):
+    return (f"<SimulationResults><SimulationName>{name}</SimulationName><MaxAltitude>{apogee_mm}</MaxAltitude>"
+            f"<SimulationEvents>{events}</SimulationEvents></SimulationResults>")
+
+
 def run_import(tmp_path, capsys, data: bytes, *args, name="design.ork"):
     src = tmp_path / name
     src.write_bytes(data)
@@ -124,14 +153,21 @@ def test_the_imported_descent_time_is_checked_against_the_simulation(tmp_path, c
 
 
 @pytest.mark.parametrize("data,words", [
-    (b"not a design at all", "is not an OpenRocket design"),
+    (b"not a design at all", "is not an OpenRocket or RockSim design"),
     (b"PK\x03\x04garbage", "is a damaged zip"),
     (("<?xml version='1.0'?><!DOCTYPE b [<!ENTITY a 'aaaa'><!ENTITY b '&a;&a;&a;'>]><openrocket>&b;</openrocket>"
       ).encode(), "uses a DTD or entities"),
     (design("").encode(), "has no parachute"),
     (design(chute("M", 1.0), extra="<podset><name>Pods</name></podset>").encode(), "has pods"),
     (design(chute("A", 1.0) + chute("B", 1.0)).encode(), "a cluster of parachutes"),
-], ids=["text", "damaged-zip", "xml-bomb", "no-chute", "pods", "cluster"])
+    (rkt(""), "has no parachute"),
+    (rkt(rkt_chute("M", 1, 1000, extra="<ChuteCount>3</ChuteCount>")), "a cluster of parachutes ('M' x3)"),
+    (rkt("<Parachute><Name>M</Name><SerialNo>1</SerialNo><Dia>900</Dia></Parachute>"), "no <DragCoefficient>"),
+    (rkt(rkt_chute("M", 1, 1000), rkt_event(1, 3)), "deploys 'M' on 'time after apogee'"),
+    (rkt(rkt_chute("M", 1, 1000), rkt_event(1, 5)), "at an altitude without a <DeployAltitude>"),
+    (rkt(rkt_chute("M", 1, 1000), extra="<PodSet><Name>Pods</Name></PodSet>"), "has pods"),
+    (rkt(rkt_chute("M", 1, "1,2")), "gives <Dia> as '1,2' in <Parachute> 'M'"),
+], ids=["text", "damaged-zip", "xml-bomb", "no-chute", "pods", "cluster", "rkt-no-chute", "rkt-cluster", "no-cd", "timed", "no-altitude", "rkt-pods", "comma"])
 def test_refusals_are_one_line_and_leave_the_book_alone(tmp_path, capsys, data, words):
     src = tmp_path / "bad.ork"
     src.write_bytes(data)
@@ -153,7 +189,13 @@ def test_an_encrypted_zip_and_a_rocksim_file_are_refused_by_name(tmp_path, capsy
     rc, out, err, book = run_import(tmp_path, capsys, bytes(raw))
     assert rc == 1 and "encrypted zip" in err
     rc, out, err, book = run_import(tmp_path, capsys, b"<RockSimDocument/>", name="r.rkt")
-    assert rc == 1 and "RockSim design" in err
+    assert rc == 1 and "has no <DesignInformation><RocketDesign>" in err and err.count("\n") == 1
+
+
+def test_column_names_in_another_language_are_refused_not_guessed(tmp_path, capsys):
+    german = simulation("Sim").replace("Time,Altitude,Mass", "Zeit,H\u00f6he,Masse")
+    rc, out, err, book = run_import(tmp_path, capsys, as_zip(design(chute("M", 1.2), german)))
+    assert rc == 1 and "'Zeit', 'H\u00f6he', 'Masse'" in err and "another language" in err and err.count("\n") == 1
 
 
 def test_new_from_a_design(tmp_path, capsys):
@@ -219,3 +261,82 @@ def test_a_chute_without_a_diameter_or_a_height_is_refused_not_zeroed(tmp_path, 
                  "<diameter>1.0</diameter></parachute>")
     rc, out, err, book = run_import(tmp_path, capsys, as_zip(design(no_height)))
     assert rc == 1 and "without a <deployaltitude>" in err
+
+
+def test_a_rocksim_dual_deploy_design_from_millimetres(tmp_path, capsys):
+    data = rkt(rkt_chute("Drogue", 11, 450, "1.5") + rkt_chute("Main", 12, 1500, "2.2"),
+               rkt_event(11, 4) + rkt_event(12, 5, 150.0), rkt_sim("J350", 1_500_000))
+    rc, out, err, book = run_import(tmp_path, capsys, data, name="d.rkt")
+    assert rc == 0, err
+    inp = book_inputs(book)
+    assert inp.body_length_in == pytest.approx(1.6 / INCH, abs=1e-3)           # 300 + 1200 + 100 mm
+    assert inp.body_diameter_in == pytest.approx(0.102 / INCH, abs=1e-3)       # the largest of 98, 102, 80 mm
+    assert inp.fin_area_sqin == pytest.approx(0.5 * (0.15 + 0.05) * 0.08 / INCH ** 2, abs=0.01)
+    assert (inp.drogue_diameter_in, inp.drogue_cd) == (pytest.approx(0.45 / INCH, abs=1e-3), 1.5)
+    assert (inp.main_diameter_in, inp.main_cd) == (pytest.approx(1.5 / INCH, abs=1e-3), 2.2)
+    assert inp.main_ft == round(150.0 / FT) and inp.apogee_ft == round(1500.0 / FT)
+    (tmp_path / "fresh").mkdir()
+    assert inp.mass_kg == book_inputs(new_book(tmp_path / "fresh")).mass_kg    # RockSim stores no mass at apogee
+    assert "holds no mass at apogee" in err and "no position at apogee" in err and "not checked" in err
+    assert "RockSim file version 4, simulation 'J350'" in out
+    ws = openpyxl.load_workbook(book)[L.DESIGN_SHEET]
+    cells = {ws.cell(r, 1).value: ws.cell(r, 5).value for r in range(1, ws.max_row + 1)}
+    assert "<DeployAltitude>" in cells["main_ft"] and "<MaxAltitude>" in cells["apogee_ft"]
+
+
+def test_a_rocksim_chute_without_an_event_opens_at_the_motors_charge(tmp_path, capsys):
+    rc, out, err, book = run_import(tmp_path, capsys, rkt(rkt_chute("Chute", 1, 900, "0.75")), name="m.rkt")
+    assert rc == 0, err
+    inp = book_inputs(book)
+    assert inp.drogue_diameter_in == 0 and inp.main_cd == 0.75                 # motor ejection: the main at apogee
+    assert inp.main_diameter_in == pytest.approx(0.9 / INCH, abs=1e-3)
+
+
+def test_a_rocksim_polygon_canopy_with_a_spill_hole_is_a_round_one_of_its_area(tmp_path, capsys):
+    hexagon = "<SideCount>6</SideCount><SpillHoleDia>100</SpillHoleDia>"
+    rc, out, err, book = run_import(tmp_path, capsys, rkt(rkt_chute("Hex", 1, 1000, "1.5", hexagon)), name="h.rkt")
+    assert rc == 0, err
+    area = 0.5 * 6 * 0.5 ** 2 * math.sin(2 * math.pi / 6) - math.pi * 0.05 ** 2
+    assert book_inputs(book).main_diameter_in == pytest.approx(2 * math.sqrt(area / math.pi) / INCH, abs=1e-3)
+    assert "read as a round canopy of the same area" in err
+
+
+def test_a_rocksim_custom_fin_and_the_sustainer_is_the_top_stage(tmp_path, capsys):
+    fins = "<CustomFinSet><Name>Swept</Name><PointList>0,0|50,80|120,80|150,0|</PointList></CustomFinSet>"
+    booster = ("<Stage2Parts><BodyTube><Name>Booster</Name><Len>900</Len><OD>150</OD><AttachedParts>"
+               + rkt_chute("Booster chute", 9, 2000) + "</AttachedParts></BodyTube></Stage2Parts>")
+    rc, out, err, book = run_import(tmp_path, capsys, rkt(rkt_chute("Main", 1, 1200), fins=fins, boosters=booster,
+                                                          stages=2), name="s.rkt")
+    assert rc == 0, err
+    inp = book_inputs(book)
+    assert inp.fin_area_sqin == pytest.approx(0.5 * (0.15 + 0.07) * 0.08 / INCH ** 2, abs=0.01)
+    assert inp.body_length_in == pytest.approx(1.6 / INCH, abs=1e-3)           # the booster's 900 mm not added
+    assert inp.main_diameter_in == pytest.approx(1.2 / INCH, abs=1e-3)         # the booster's chute not read
+    assert "the sustainer (RockSim's Stage3Parts, the top one) is read" in err
+
+
+def test_each_rocksim_simulation_deploys_the_chutes_its_own_way(tmp_path, capsys):
+    chutes = rkt_chute("Drogue", 11, 450) + rkt_chute("Main", 12, 1500, "2.2")
+    sims = (rkt_sim("Dual", 1_200_000, rkt_event(11, 4) + rkt_event(12, 5, 200.0))
+            + rkt_sim("High main", 1_300_000, rkt_event(11, 4) + rkt_event(12, 5, 300.0)))
+    rc, out, err, book = run_import(tmp_path, capsys, rkt(chutes, sims=sims), name="two.rkt")
+    assert rc == 1 and "choose one with --simulation NAME" in err
+    rc, out, err, book = run_import(tmp_path, capsys, rkt(chutes, sims=sims), "--simulation", "High main",
+                                    name="two.rkt")
+    assert rc == 0, err
+    inp = book_inputs(book)
+    assert (inp.main_ft, inp.apogee_ft) == (round(300.0 / FT), round(1300.0 / FT))
+
+
+def test_the_rocksim_sample_is_the_openrocket_samples_rocket(tmp_path, capsys):
+    from helpers import ROOT
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    ork = run_import(tmp_path / "a", capsys, (ROOT / "samples" / "dual-deploy.ork").read_bytes())
+    rkt_ = run_import(tmp_path / "b", capsys, (ROOT / "samples" / "dual-deploy.rkt").read_bytes(), name="d.rkt")
+    assert ork[0] == 0 and rkt_[0] == 0, rkt_[2]
+    a, b = book_inputs(ork[3]), book_inputs(rkt_[3])
+    for key in ("body_length_in", "body_diameter_in", "fin_area_sqin", "main_diameter_in", "main_cd", "main_ft",
+                "drogue_diameter_in", "drogue_cd"):
+        assert getattr(a, key) == pytest.approx(getattr(b, key), abs=1e-3), key
+    assert b.apogee_ft == round(1850.0 / FT)                  # <MaxAltitude>1850000</MaxAltitude>, in mm

@@ -43,6 +43,9 @@ class Simulation:
     descent_s: float | None = None
     wind_ms: float | None = None
     wind_dir_deg: float | None = None
+    chutes: tuple[Chute, ...] | None = None   # the chutes as this simulation deploys them (RockSim), else the design's
+    notes: tuple[str, ...] = ()
+    apogee_source: str = "Altitude at the APOGEE event"
 
 
 @dataclass
@@ -57,6 +60,13 @@ class Design:
     simulations: list[Simulation]
     sources: dict[str, str] = field(default_factory=dict)   # input key -> where it came from
     notes: list[str] = field(default_factory=list)
+    elements: dict[str, str] = field(default_factory=lambda: dict(ORK_ELEMENTS))   # what each value is read from
+
+
+#: Where each imported value comes from in an OpenRocket design (RockSim names its own).
+ORK_ELEMENTS = {"length": "nose cone, body tubes and transitions of the sustainer (<length>)",
+                "diameter": "the largest <radius> x 2", "fin": "the fin set's own geometry",
+                "chute_diameter": "<diameter>", "cd": "<cd>", "altitude": "<deployaltitude>"}
 
 
 def _num(el, tag: str) -> float | None:
@@ -69,7 +79,8 @@ def _num(el, tag: str) -> float | None:
     try:
         return float(t)
     except ValueError:
-        raise InputError(tag, f"is {t!r} in <{el.tag}>", "a number (OpenRocket writes SI units)") from None
+        raise InputError(tag, f"gives <{tag}> as {t!r} in <{el.tag}> {el.findtext('name') or ''!r}",
+                         "a number (OpenRocket writes SI units)") from None
 
 
 def _fin_area(fs) -> float:
@@ -91,7 +102,7 @@ def _children(el):
 def read_design(root) -> Design:
     """A :class:`Design` from the root ``<openrocket>`` element."""
     if root.tag != "openrocket":
-        raise InputError("design", f"has the root element <{root.tag}>", "an OpenRocket design (<openrocket>)")
+        raise InputError("design", f"has the root element <{root.tag}>", "an OpenRocket design (<openrocket>) or a RockSim one (<RockSimDocument>)")
     rocket = root.find("rocket")
     if rocket is None:
         raise InputError("design", "has no <rocket>", "an OpenRocket design with a rocket")
@@ -161,9 +172,15 @@ def _simulation(sim) -> Simulation:
     types = [t.strip() for t in (branch.get("types") or "").split(",")]
     rows = [[float(v) for v in p.text.split(",")] for p in branch.findall("datapoint")]
     col = {t: i for i, t in enumerate(types)}
+    if "Time" not in col or "Altitude" not in col:
+        raise InputError("design", f"names simulation {name!r}'s data columns "
+                         + ", ".join(repr(t) for t in types[:3]) + ", not OpenRocket's English 'Time' and 'Altitude' "
+                         "(saved in another language?)",
+                         "a design saved by OpenRocket in English (Preferences > General > Language), whose "
+                         "columns driftsheet can tell apart; it never guesses which column is which")
     apogee = next((float(e.get("time")) for e in branch.findall("event") if e.get("type") == "apogee"), None)
     ground = next((float(e.get("time")) for e in branch.findall("event") if e.get("type") == "groundhit"), None)
-    if apogee is None or "Time" not in col:
+    if apogee is None:
         return Simulation(name, False, wind_ms=wind, wind_dir_deg=wdir)
     t = [r[col["Time"]] for r in rows]
 
@@ -184,13 +201,14 @@ def _simulation(sim) -> Simulation:
 def design_inputs(d: Design, sim: Simulation | None) -> tuple[dict, dict, list[str]]:
     """The book's rocket and descent inputs from ``d`` (and ``sim``): values by key, where
     each came from, and notes."""
-    notes = list(d.notes)
-    if not d.chutes:
+    notes = list(dict.fromkeys(list(d.notes) + list(sim.notes if sim is not None else ())))
+    chutes = list(sim.chutes) if sim is not None and sim.chutes is not None else d.chutes
+    if not chutes:
         raise InputError("design", "has no parachute", "a design with at least one parachute (a streamer alone is "
                          "not mapped: driftsheet flies chutes)")
-    early = [c for c in d.chutes if c.event in APOGEE_EVENTS]
-    late = [c for c in d.chutes if c.event == "altitude"]
-    other = [c for c in d.chutes if c not in early and c not in late]
+    early = [c for c in chutes if c.event in APOGEE_EVENTS]
+    late = [c for c in chutes if c.event == "altitude"]
+    other = [c for c in chutes if c not in early and c not in late]
     if other:
         raise InputError("design", f"deploys {other[0].name!r} on '{other[0].event}'",
                          "parachutes deployed at apogee (or ejection) or at an altitude")
@@ -199,24 +217,24 @@ def design_inputs(d: Design, sim: Simulation | None) -> tuple[dict, dict, list[s
                          "one parachute at apogee and at most one at an altitude")
     v: dict = dict(body_length_in=d.body_length_m / INCH, body_diameter_in=d.diameter_m / INCH,
                    fin_area_sqin=d.fin_area_m2 / INCH ** 2)
-    src = {"body_length_in": "nose cone, body tubes and transitions of the sustainer (<length>)",
-           "body_diameter_in": "the largest <radius> x 2", "fin_area_sqin": "the fin set's own geometry"}
+    el = d.elements
+    src = {"body_length_in": el["length"], "body_diameter_in": el["diameter"], "fin_area_sqin": el["fin"]}
     if late:
         main = late[0]
         v.update(main_diameter_in=main.diameter_m / INCH, main_cd=main.cd, main_ft=main.altitude_m / FT)
-        src.update(main_diameter_in=f"parachute {main.name!r} <diameter>", main_cd=f"parachute {main.name!r} <cd>",
-                   main_ft=f"parachute {main.name!r} <deployaltitude>")
+        src.update(main_diameter_in=f"parachute {main.name!r} {el['chute_diameter']}", main_cd=f"parachute {main.name!r} {el['cd']}",
+                   main_ft=f"parachute {main.name!r} {el['altitude']}")
         if early:
             dro = early[0]
             v.update(drogue_diameter_in=dro.diameter_m / INCH, drogue_cd=dro.cd)
-            src.update(drogue_diameter_in=f"parachute {dro.name!r} <diameter>", drogue_cd=f"parachute {dro.name!r} <cd>")
+            src.update(drogue_diameter_in=f"parachute {dro.name!r} {el['chute_diameter']}", drogue_cd=f"parachute {dro.name!r} {el['cd']}")
         else:
             v.update(drogue_diameter_in=0.0)
             src.update(drogue_diameter_in="no parachute opens at apogee")
     else:   # one chute at apogee: a motor-ejection flight, the main at apogee
         main = early[0]
         v.update(main_diameter_in=main.diameter_m / INCH, main_cd=main.cd, drogue_diameter_in=0.0)
-        src.update(main_diameter_in=f"parachute {main.name!r} <diameter>", main_cd=f"parachute {main.name!r} <cd>",
+        src.update(main_diameter_in=f"parachute {main.name!r} {el['chute_diameter']}", main_cd=f"parachute {main.name!r} {el['cd']}",
                    drogue_diameter_in="the only parachute opens at apogee: motor ejection")
     if d.streamers:
         notes.append("streamers are not flown: " + ", ".join(f"{n} (drag area {a:.3f} m²)" for n, a in d.streamers))
@@ -227,7 +245,7 @@ def design_inputs(d: Design, sim: Simulation | None) -> tuple[dict, dict, list[s
         return v, src, notes
     if sim.apogee_m is not None:
         v["apogee_ft"] = sim.apogee_m / FT
-        src["apogee_ft"] = f"simulation {sim.name!r}: Altitude at the APOGEE event"
+        src["apogee_ft"] = f"simulation {sim.name!r}: {sim.apogee_source}"
         if not late:
             v["main_ft"] = v["apogee_ft"]
             src["main_ft"] = "motor ejection: the main at apogee"
@@ -235,8 +253,11 @@ def design_inputs(d: Design, sim: Simulation | None) -> tuple[dict, dict, list[s
         v["mass_kg"] = sim.mass_kg
         src["mass_kg"] = f"simulation {sim.name!r}: Mass at the APOGEE event (burnt motor included)"
     else:
-        notes.append(f"simulation {sim.name!r} has no Mass column: the mass is left as the book has it")
-    if sim.east_m is not None and sim.north_m is not None:
+        notes.append(f"simulation {sim.name!r} holds no mass at apogee: the mass is left as the book has it")
+    if sim.east_m is None or sim.north_m is None:
+        notes.append(f"simulation {sim.name!r} holds no position at apogee: the apogee offset is left as the book "
+                     f"has it")
+    else:
         v["apogee_offset_m"] = math.hypot(sim.east_m, sim.north_m)
         v["apogee_offset_bearing_deg"] = math.degrees(math.atan2(sim.east_m, sim.north_m)) % 360
         src["apogee_offset_m"] = src["apogee_offset_bearing_deg"] = (
