@@ -340,3 +340,15 @@ def test_the_rocksim_sample_is_the_openrocket_samples_rocket(tmp_path, capsys):
                 "drogue_diameter_in", "drogue_cd"):
         assert getattr(a, key) == pytest.approx(getattr(b, key), abs=1e-3), key
     assert b.apogee_ft == round(1850.0 / FT)                  # <MaxAltitude>1850000</MaxAltitude>, in mm
+
+
+def test_no_drogue_falls_free_to_the_main_and_a_streamer_is_reported_with_its_drag_area(tmp_path, capsys):
+    streamer = ("<streamer><name>Tracer</name><striplength>2.0</striplength><stripwidth>0.1</stripwidth>"
+                "<cd>0.6</cd></streamer>")
+    rc, out, err, book = run_import(tmp_path, capsys, as_zip(design(chute("Main", 1.2, "1.8", "altitude", 300.0)
+                                                                   + streamer)))
+    assert rc == 0, err
+    inp = book_inputs(book)
+    assert inp.drogue_diameter_in == 0 and inp.main_ft == round(300.0 / FT) and inp.main_cd == 1.8
+    assert "no parachute opens at apogee" in out
+    assert "Tracer (drag area 0.120 m²)" in err                  # 0.6 x 2.0 m x 0.1 m
