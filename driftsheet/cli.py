@@ -474,20 +474,20 @@ def _limits(argv: list[str]) -> int:
     p.add_argument("--seed", help="random seed, the same for every trial (overrides the workbook)")
     p.add_argument("--step-ft", default="500", help="apogee steps the user can fly (default 500 ft)")
     p.add_argument("--area-radius", help="the launch area: pads within this many m of today's (default the book's "
-                                         "launch_area_radius_m)")
+                                         "launch_area_radius_m or launch area polygon)")
     p.add_argument("--json", action="store_true", help="print the limits as JSON")
     p.add_argument("--kml", type=Path, metavar="FILE", help="also save a KML map with the launch area and the best pad")
     p.add_argument("--geojson", type=Path, metavar="FILE", help="also save a GeoJSON map of the same")
+    p.add_argument("--report", type=Path, metavar="PDF", help="also save the limits page: the limits, the trials, "
+                                                              "and the map with the launch area and the best pad")
     try:
         a = p.parse_args(argv)
     except SystemExit as e:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
     from .errors import InputError
     from .limits_command import run_limits
-    from .workbook.targets import Target, check_targets
-    check_targets(([Target("the book", a.book, written=False), Target("-o", a.output, "book")] if a.output
-                   else [Target("the book", a.book, "book", elsewhere="write a copy with -o")])
-                  + [Target(f"--{k}", getattr(a, k), k) for k in ("kml", "geojson") if getattr(a, k)])
+    from .workbook.targets import book_targets, check_targets, outputs
+    check_targets(book_targets(a.book, a.output) + outputs(kml=a.kml, geojson=a.geojson, report=a.report))
     from .model.rules import between
     try:
         step = between(100, 10_000).convert("step_ft", a.step_ft, "ft")
@@ -501,13 +501,17 @@ def _limits(argv: list[str]) -> int:
     if a.kml or a.geojson:
         if o.result is None:
             raise DriftsheetError("option --kml/--geojson draws the best pad: give a launch area (--area-radius, or "
-                                  "launch_area_radius_m in the book)")
+                                  "launch_area_radius_m or the launch area polygon in the book)")
         from .outputs import maps
         from .workbook.safe_io import save_atomic
         if a.kml:
-            save_atomic(maps.kml(o.result, a.book.stem, o.best, o.area_radius_m).encode("utf-8"), a.kml)
+            save_atomic(maps.kml(o.result, a.book.stem, o.best, o.area).encode("utf-8"), a.kml)
         if a.geojson:
-            save_atomic(maps.geojson(o.result, o.best, o.area_radius_m).encode("utf-8"), a.geojson)
+            save_atomic(maps.geojson(o.result, o.best, o.area).encode("utf-8"), a.geojson)
+    if a.report:
+        from .outputs.limits_page import save_limits_pdf
+        from .workbook.safe_io import save_atomic
+        save_atomic(lambda f: save_limits_pdf(o, o.about, f, a.book.name), a.report)
     if a.json:
         print(json.dumps(_jsonable(o.to_dict()), indent=1))
         return 0
@@ -516,11 +520,7 @@ def _limits(argv: list[str]) -> int:
     for t, lim in o.rows:
         print(f"{t or 'the book':<18} {lim.describe()}")
     if o.best:
-        b = o.best
-        where = f" ({b.lat_deg:.5f}, {b.lon_deg:.5f})" if b.lat_deg is not None else ""
-        print(f"Best pad           {b.where()}{where}: P(outside) "
-              f"{100 * b.p:.2f} % ({100 * b.ci_low:.2f} % to {100 * b.ci_high:.2f} %), against {100 * b.here_p:.2f} % "
-              f"here; there {o.best_limit.describe()}")
+        print(f"Best pad           {o.best.describe()}; there {o.best_limit.describe()}")
     if o.output:
         print(f"Written to the 'Limits' sheet of {o.output}")
     return 0

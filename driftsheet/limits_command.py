@@ -11,9 +11,10 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from .errors import DriftsheetError, InputError
-from .model.geo import to_latlon
+from .model.geo import to_east_north, to_latlon
 from .model.limits import BestPad, Limit, apogee_limit, best_pad, risk_of
 from .model.montecarlo import new_seed
+from .model.rso import Boundary, launch_area_from_inputs
 from .model.simulate import simulate
 from .model.surface import over_limit_wind
 from .runner import open_run
@@ -33,7 +34,8 @@ class LimitsOutcome:
     seed: int
     notes: list[str] = field(default_factory=list)
     result: object = None            # the run the best pad was searched in (for the maps)
-    area_radius_m: float | None = None
+    area: Boundary | None = None     # the launch area, metres from today's pad
+    about: list = field(default_factory=list)   # the Limits sheet's facts (model, threshold, passes, ...)
 
     def to_dict(self) -> dict:
         return dict(limits=[dict(valid_time=t, **lim.to_dict()) for t, lim in self.rows],
@@ -90,15 +92,19 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
                 raise run.error(e) from None
             rows.append((hour, lim))
         best = best_limit = result = None
-        radius = area_radius_m if area_radius_m is not None else inp.launch_area_radius_m
-        if radius:
+        area = (Boundary("radius", radius_m=area_radius_m) if area_radius_m is not None
+                else launch_area_from_inputs(inp, to_east_north))
+        if area.kind != "none":
             hour, hinp, ens, src = plans[0]
             result = simulate(hinp, ensemble=ens, wind_source=src, compare_models=cautious)
             if result.decision and result.decision.driver.model.ensemble:
                 run.notes.append("the best pad is not searched under the ensemble (its interval is the members', "
                                  "which a moved pad's Wilson interval would understate)")
             else:
-                best = best_pad(result, radius)
+                best = best_pad(result, area)
+                if not best.here_in_area:
+                    run.notes.append(f"today's pad is outside the launch area ({area.describe()}): the best pad is "
+                                     f"inside it, and 'here' is today's pad")
                 if inp.has_site:
                     la, lo = to_latlon(inp.launch_lat_deg, inp.launch_lon_deg, [best.east_m], [best.north_m])
                     best = replace(best, lat_deg=float(la[0]), lon_deg=float(lo[0]))
@@ -116,7 +122,7 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
         run.notes += write_owned_sheets(run.pkg, [limits_sheet(rows, about, best)], name)
         run.save()
     return LimitsOutcome(rows, best, best_limit, run.target if write else None, run_seed, run.notes,
-                         result if radius else None, radius)
+                         result if area.kind != "none" else None, area if area.kind != "none" else None, about)
 
 
 def _limit_at_pad(inp, ens, src, cautious, best: BestPad, step_ft: float) -> Limit:

@@ -75,3 +75,33 @@ def soffice(*args, cwd: Path, timeout=300):
     env = dict(os.environ, HOME=str(cwd))
     return subprocess.run([exe, f"-env:UserInstallation=file://{profile}", "--headless", *args], cwd=cwd,
                           env=env, capture_output=True, text=True, timeout=timeout)
+
+
+def overlapping_texts(fig, pad_px: float = 0.5) -> list[tuple[str, str]]:
+    """Every pair of drawn text boxes on ``fig`` that overlap (by more than ``pad_px`` pixels
+    each way), and every text that runs off the page, as ("text", "other text" or "page")."""
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    texts = [t for t in fig.texts]
+    for ax in fig.axes:
+        texts += list(ax.texts)
+        texts += [ax.title, ax._left_title, ax._right_title]
+        if ax.axison:
+            for axis in (ax.xaxis, ax.yaxis):
+                if not axis.get_visible():
+                    continue
+                texts.append(axis.label)
+                for tick in axis._update_ticks():      # the ticks drawn: those inside the view
+                    texts += [lab for lab in (tick.label1, tick.label2) if lab.get_visible()]
+        legend = ax.get_legend()
+        if legend is not None:
+            texts += list(legend.get_texts())
+    boxes = [(t.get_text().strip(), t.get_window_extent(r)) for t in texts if t.get_visible() and t.get_text().strip()]
+    page = fig.bbox
+    out = [(s, "page") for s, b in boxes
+           if b.x0 < page.x0 - pad_px or b.x1 > page.x1 + pad_px or b.y0 < page.y0 - pad_px or b.y1 > page.y1 + pad_px]
+    for i, (s1, b1) in enumerate(boxes):
+        for s2, b2 in boxes[i + 1:]:
+            if (min(b1.x1, b2.x1) - max(b1.x0, b2.x0) > pad_px and min(b1.y1, b2.y1) - max(b1.y0, b2.y0) > pad_px):
+                out.append((s1[:60], s2[:60]))
+    return out

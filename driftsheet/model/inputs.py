@@ -63,6 +63,10 @@ def _spec(key, label, unit, default, rule, note=""):
                  metadata={"spec": Spec(key, label, unit, default, rule, note)})
 
 
+#: The inputs that are polygons (rows of east/north metres or latitude/longitude).
+POLYGON_KEYS = ("range_polygon", "launch_area_polygon")
+
+
 @dataclass(frozen=True)
 class Inputs:
     """Everything a descent needs, in the workbook's units (docs/MODEL.md "Units").
@@ -148,7 +152,10 @@ class Inputs:
                                  R.POLYGON_TABLE)
     launch_area_radius_m: float | None = _spec("launch_area_radius_m", "Launch area: pads within", "m of the pad "
                                                "(blank = none)", None, R.OPTIONAL_POSITIVE,
-                                               "driftsheet limits finds the best pad in it")
+                                               "or give a polygon below; driftsheet limits finds "
+                                               "the best pad in it")
+    launch_area_polygon: tuple = _spec("launch_area_polygon", "Launch area polygon", "m from the pad, or lat/lon", (),
+                                       R.POLYGON_TABLE)
     outside_threshold_pct: float = _spec("outside_threshold_pct", "Go/no-go threshold on P(outside)", "%", 1.0,
                                          R.PERCENT)
     energy_threshold_j: float = _spec("energy_threshold_j", "Landing energy threshold", "J", 20.0, R.positive(1e9),
@@ -212,7 +219,7 @@ class Inputs:
             if s.key == "f214_input":
                 v = [[r.alt_kft, "VRB" if r.heading_vrb else r.heading_deg, int(r.variable), r.speed_kt]
                      for r in v]
-            elif s.key == "range_polygon":
+            elif s.key in POLYGON_KEYS:
                 v = [list(r) for r in v]
             out[s.key] = v
         return out
@@ -250,9 +257,13 @@ class Inputs:
         if self.range_radius_m is not None and self.range_polygon:
             raise InputError("range_radius_m", "is given together with a range polygon",
                              "either a radius or a polygon (clear one of them)")
-        if any(len(v) == 4 and v[2] is not None for v in self.range_polygon) and not self.has_site:
-            raise InputError("range_polygon", "has vertices in latitude/longitude but the launch site has none",
-                             "the launch site latitude and longitude, or vertices as east/north metres")
+        if self.launch_area_radius_m is not None and self.launch_area_polygon:
+            raise InputError("launch_area_radius_m", "is given together with a launch area polygon",
+                             "either a radius or a polygon for the launch area (clear one of them)")
+        for key in POLYGON_KEYS:
+            if any(len(v) == 4 and v[2] is not None for v in getattr(self, key)) and not self.has_site:
+                raise InputError(key, "has vertices in latitude/longitude but the launch site has none",
+                                 "the launch site latitude and longitude, or vertices as east/north metres")
         if self.slice_ft > self.apogee_ft:
             raise InputError("slice_ft", f"is {fmt(self.slice_ft)} ft, more than the whole descent "
                              f"({fmt(self.apogee_ft)} ft)", f"a thickness between 0 and {fmt(self.apogee_ft)} ft "

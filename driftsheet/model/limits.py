@@ -25,7 +25,7 @@ import numpy as np
 
 from .failures import mixture_interval
 from .inputs import Inputs
-from .rso import verdict_of, wilson_interval
+from .rso import Boundary, verdict_of, wilson_interval
 from .simulate import Result
 
 STEP_FT = 500.0
@@ -184,6 +184,8 @@ class BestPad:
     spacing_m: float
     lat_deg: float | None = None
     lon_deg: float | None = None
+    area: str = ""                # the launch area, in words
+    here_in_area: bool = True     # whether today's pad stands in the launch area
 
     def where(self) -> str:
         """The move in words: "270 m west and 420 m south of today's pad"."""
@@ -191,30 +193,52 @@ class BestPad:
         ns = f"{abs(self.north_m):,.0f} m {'north' if self.north_m >= 0 else 'south'}"
         return f"{ew} and {ns} of today's pad"
 
+    def describe(self) -> str:
+        """The best pad, its P(outside) with its 95 % interval, and today's, in one line."""
+        return (self.where() + (f" ({self.lat_deg:.5f}, {self.lon_deg:.5f})" if self.lat_deg is not None else "")
+                + f", in the launch area ({self.area}): P(outside) {self.p:.2%} ({self.ci_low:.2%} to "
+                  f"{self.ci_high:.2%}), against {self.here_p:.2%} at today's pad"
+                + ("" if self.here_in_area else " (which is outside the launch area)"))
+
     def to_dict(self) -> dict:
         return dict(self.__dict__)
 
 
-def best_pad(result: Result, radius_m: float, grid: int = 21) -> BestPad:
-    """The best pad within ``radius_m`` of today's pad: a ``grid`` x ``grid`` search, then a
-    finer one around its best point (the landings shifted, no new passes)."""
-    spacing = 2 * radius_m / (grid - 1)
+def best_pad(result: Result, area: Boundary, grid: int = 21) -> BestPad:
+    """The best pad in the launch ``area`` (a circle round today's pad or a polygon, metres
+    from it): a ``grid`` x ``grid`` search over the area's bounding box, pads inside it only,
+    then a finer one around its best point (the landings shifted, no new passes). Today's
+    pad is kept when it is in the area and no position does better."""
+    if area.kind == "radius":
+        e_lo, n_lo, e_hi, n_hi = -area.radius_m, -area.radius_m, area.radius_m, area.radius_m
+    elif area.kind == "polygon":
+        (e_lo, n_lo), (e_hi, n_hi) = area.polygon_m.min(axis=0), area.polygon_m.max(axis=0)
+    else:
+        raise ValueError("best_pad needs a launch area")
+    spacing = max(e_hi - e_lo, n_hi - n_lo) / (grid - 1)
     fine = spacing / 5
     tried: dict[tuple[float, float], tuple] = {}
 
-    def search(centre_e: float, centre_n: float, axis: np.ndarray):
-        for de in axis:
-            for dn in axis:
-                e, n = centre_e + de, centre_n + dn
-                if math.hypot(e, n) <= radius_m + 1e-9 and (e, n) not in tried:
-                    p, lo, hi = risk_of(result, e, n)
-                    tried[(e, n)] = ((hi, p), (p, lo, hi))   # the lowest upper bound, then the lowest P
-        return min(tried.items(), key=lambda kv: kv[1][0])[0]
+    def search(es: np.ndarray, ns: np.ndarray):
+        ee, nn = np.meshgrid(es, ns)
+        keep = area.inside(ee.ravel(), nn.ravel())
+        for e, n in zip(ee.ravel()[keep], nn.ravel()[keep]):
+            if (e, n) not in tried:
+                p, lo, hi = risk_of(result, e, n)
+                tried[(e, n)] = ((hi, p), (p, lo, hi))   # the lowest upper bound, then the lowest P
 
-    e0, n0 = search(0.0, 0.0, np.linspace(-radius_m, radius_m, grid))
-    search(e0, n0, np.arange(-spacing, spacing + 1e-9, fine))
+    search(np.linspace(e_lo, e_hi, grid), np.linspace(n_lo, n_hi, grid))
+    if area.kind == "polygon":   # a sliver the grid misses still has its vertices' mean to try
+        search(*(np.array([c]) for c in area.polygon_m.mean(axis=0)))
+    if not tried:
+        raise ValueError("the launch area holds no pad position on its grid")
+    e0, n0 = min(tried.items(), key=lambda kv: kv[1][0])[0]
+    offsets = np.arange(-spacing, spacing + 1e-9, fine)
+    search(e0 + offsets, n0 + offsets)
     (e, n), (_, (p, lo, hi)) = min(tried.items(), key=lambda kv: kv[1][0])
     here = risk_of(result)
-    if here[2] <= hi:   # no position does better than today's pad: stay
+    here_in_area = bool(area.inside(np.array([0.0]), np.array([0.0]))[0])
+    if here_in_area and here[2] <= hi:   # no position does better than today's pad: stay
         e, n, (p, lo, hi) = 0.0, 0.0, here
-    return BestPad(float(e), float(n), p, lo, hi, here[0], len(tried), fine)
+    return BestPad(float(e), float(n), p, lo, hi, here[0], len(tried), fine, area=area.describe(),
+                   here_in_area=here_in_area)

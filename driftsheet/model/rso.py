@@ -127,13 +127,24 @@ class Boundary:
 
 
 def boundary_from_inputs(inp: Inputs, to_east_north=None) -> Boundary:
-    """The boundary of ``inp``; lat/lon vertices are converted with ``to_east_north``
+    """The range boundary of ``inp``; lat/lon vertices are converted with ``to_east_north``
     (``driftsheet.geo.to_east_north``)."""
-    if inp.range_radius_m is not None:
-        return Boundary("radius", radius_m=inp.range_radius_m)
-    if inp.range_polygon:
+    return region(inp, inp.range_radius_m, inp.range_polygon, to_east_north)
+
+
+def launch_area_from_inputs(inp: Inputs, to_east_north=None) -> Boundary:
+    """The launch area of ``inp`` (where a pad may stand), as :func:`boundary_from_inputs`."""
+    return region(inp, inp.launch_area_radius_m, inp.launch_area_polygon, to_east_north)
+
+
+def region(inp: Inputs, radius_m: float | None, polygon: tuple, to_east_north=None) -> Boundary:
+    """A circle of ``radius_m`` round the pad, or the polygon (rows of east/north metres or
+    lat/lon, the latter converted with ``to_east_north``), or none."""
+    if radius_m is not None:
+        return Boundary("radius", radius_m=radius_m)
+    if polygon:
         pts = []
-        for v in inp.range_polygon:
+        for v in polygon:
             if v[0] is not None:
                 pts.append((v[0], v[1]))
             else:

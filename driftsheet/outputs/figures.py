@@ -40,8 +40,9 @@ def scatter_axes(ax, result: Result, halfwidth: float | None = None) -> None:
     ax.legend(loc="best", fontsize=7, framealpha=0.85)
 
 
-def wind_axes(ax, result: Result) -> None:
-    """Wind speed (kt, bottom axis) and direction FROM (deg true, top axis) against altitude."""
+def wind_axes(ax, result: Result, legend: dict | None = None) -> None:
+    """Wind speed (kt, bottom axis) and direction FROM (deg true, top axis) against altitude;
+    ``legend`` places the legend (matplotlib's keywords; default the lower right corner)."""
     h, spd, hdg, var = wind_table(result.wind, result.inputs.top_amsl_ft)
     w = result.wind
     ax.plot(spd, h, color=hex_colour("profile"), label="speed (kt)")
@@ -58,13 +59,13 @@ def wind_axes(ax, result: Result) -> None:
         ax.fill_betweenx(h, 0, max(spd.max(), 1) * 1.05, where=var, color="0.85", label="VRB (variable)")
     top = result.inputs.top_amsl_ft
     ax.axhline(top, color="k", ls="--", lw=0.8)
-    ax.text(0.02, top, " apogee", va="bottom", fontsize=7, transform=ax.get_yaxis_transform())
+    ax.text(0.02, top, " apogee", va="top", fontsize=7, transform=ax.get_yaxis_transform())
     ax.axhline(result.inputs.launch_alt_ft, color="0.4", ls=":", lw=0.8)
     ax.set_ylim(0, max(h.max(), top) * 1.02)
     ax.grid(alpha=0.3)
     lines = ax.get_legend_handles_labels()
     lines2 = ax2.get_legend_handles_labels()
-    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], fontsize=7, loc="lower right")
+    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], **(legend or dict(fontsize=7, loc="lower right")))
 
 
 def overview_figure(result: Result, title: str = ""):

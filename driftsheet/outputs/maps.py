@@ -23,7 +23,7 @@ from .style import COLOURS
 MAP_MAX_POINTS = 5000
 
 
-def _features(result, best=None, area_radius_m: float | None = None):
+def _features(result, best=None, area=None):
     inp = result.inputs
     if not inp.has_site:
         raise DriftsheetError("a map needs the launch site's latitude and longitude (launch_lat_deg and "
@@ -50,9 +50,8 @@ def _features(result, best=None, area_radius_m: float | None = None):
     be, bn = rso.boundary.outline(73)
     if be.size:
         polygons.append((f"Range boundary ({rso.boundary.describe()})", "boundary", ll(be, bn)))
-    if area_radius_m:
-        polygons.append((f"Launch area ({area_radius_m:,.0f} m round the pad)", "launch_area",
-                         ll(area_radius_m * np.sin(t), area_radius_m * np.cos(t))))
+    if area is not None and area.kind != "none":
+        polygons.append((f"Launch area ({area.describe()})", "launch_area", ll(*area.outline(73))))
     if best is not None:
         points.append((f"Best pad: P(outside) {best.p:.2%} ({best.ci_low:.2%} to {best.ci_high:.2%}), against "
                        f"{best.here_p:.2%} at the pad", "best_pad", ll([best.east_m], [best.north_m])[0]))
@@ -70,8 +69,8 @@ def _features(result, best=None, area_radius_m: float | None = None):
     return points, polygons, landings, n
 
 
-def geojson(result, best=None, area_radius_m: float | None = None) -> str:
-    points, polygons, landings, n = _features(result, best, area_radius_m)
+def geojson(result, best=None, area=None) -> str:
+    points, polygons, landings, n = _features(result, best, area)
     feats = [dict(type="Feature", properties=dict(name=name, kind=kind), geometry=dict(type="Point", coordinates=c))
              for name, kind, c in points]
     feats += [dict(type="Feature", properties=dict(name=name, kind=kind),
@@ -89,8 +88,8 @@ KML_STYLES = {"pad": "ff00c0ff", "origin": "ff000000", "mean_pass": "ff0000c0", 
                  for k in ("main_fails", "drogue_fails", "nothing_opens")}}
 
 
-def kml(result, name: str = "driftsheet", best=None, area_radius_m: float | None = None) -> str:
-    points, polygons, landings, n = _features(result, best, area_radius_m)
+def kml(result, name: str = "driftsheet", best=None, area=None) -> str:
+    points, polygons, landings, n = _features(result, best, area)
     coords = lambda cs: " ".join(f"{c[0]},{c[1]},0" for c in cs)
     out = ['<?xml version="1.0" encoding="UTF-8"?>', '<kml xmlns="http://www.opengis.net/kml/2.2">', "<Document>",
            f"<name>{escape(name)}</name>",

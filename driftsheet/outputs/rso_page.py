@@ -141,18 +141,34 @@ def _rows(ax, title: str, rows: list[tuple[str, str]], size: float = 7.5) -> Non
         y -= step
 
 
-def _table(ax, title: str, header: list[str], rows: list[list[str]], widths: list[float], size: float = 6.5) -> None:
-    """A small table of text: the first column left-aligned, the others right-aligned."""
+def _table(ax, title: str, header: list[str], rows: list[list[str]], size: float = 6.5, gap: float = 0.025) -> None:
+    """A small table of text: the first column left-aligned, the others right-aligned, each
+    column as wide as its widest text (measured, so no two touch) and the spare width shared
+    out between them; the font shrinks, down to 5 pt, where the columns would not fit."""
     ax.axis("off")
     ax.set_title(title, fontsize=9, loc="left", fontweight="bold")
     step = 1.0 / (len(rows) + 1.6)
-    xs = np.cumsum([0.0] + widths[:-1])
-    for i, row in enumerate([header] + rows):
-        y = 0.97 - i * step
-        for j, (x, text) in enumerate(zip(xs, row)):
-            right = j > 0
-            ax.text(x + (widths[j] if right else 0.0), y, text, fontsize=size, va="top", transform=ax.transAxes,
-                    ha="right" if right else "left", fontweight="bold" if i == 0 else "normal")
+    cells = [[ax.text(0.0, 0.97 - i * step, text, fontsize=size, va="top", transform=ax.transAxes,
+                      fontweight="bold" if i == 0 else "normal") for text in row]
+             for i, row in enumerate([header] + rows)]
+    renderer = ax.figure.canvas.get_renderer()
+    width_px = ax.get_window_extent(renderer).width
+    while True:
+        widths = [max(c[j].get_window_extent(renderer).width for c in cells) / width_px for j in range(len(header))]
+        need = sum(widths) + gap * (len(widths) - 1)
+        if need <= 1.0 or size <= 5.0:
+            break
+        size = max(5.0, size * 0.95)
+        for t in (t for c in cells for t in c):
+            t.set_fontsize(size)
+    spare = (1.0 - need) / max(len(widths) - 1, 1) if need < 1.0 else 0.0
+    x = 0.0
+    for j, w in enumerate(widths):
+        right = x + w if j else x
+        for c in cells:
+            c[j].set_x(right)
+            c[j].set_horizontalalignment("right" if j else "left")
+        x += w + gap + spare
 
 
 def report_figure(result, run_at: str, book: str = ""):
@@ -172,8 +188,9 @@ def report_figure(result, run_at: str, book: str = ""):
 
     ax1 = fig.add_axes((0.08, 0.49, 0.5, 0.325))
     _scatter_pad(ax1, result)
-    ax2 = fig.add_axes((0.68, 0.52, 0.27, 0.27))
-    wind_axes(ax2, result)
+    ax2 = fig.add_axes((0.68, 0.545, 0.27, 0.245))
+    wind_axes(ax2, result, legend=dict(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=6,
+                                       frameon=False))   # below the axes: it covers no wind
     ax2.tick_params(labelsize=6)
     for a in fig.axes[-1:]:
         a.tick_params(labelsize=6)
@@ -188,14 +205,14 @@ def report_figure(result, run_at: str, book: str = ""):
           [(f.label, f.text) for f in facts.results], 7)
     for t, box in ((facts.modes, (0.06, 0.15, 0.585, 0.1)), (facts.models, (0.675, 0.15, 0.285, 0.1))):
         _table(fig.add_axes(box), t.title if t is facts.models else "Failure modes (the same winds and error model)",
-               t.header, t.rows, t.widths, 6)
+               t.header, t.rows, 6)
     if facts.same_note:
         fig.text(0.06, 0.142, facts.same_note, fontsize=5.5, color="0.3", va="top")
     warnings = facts.warnings or ["none"]
     text = "\n".join("• " + "\n  ".join(textwrap.wrap(w, 125)) for w in warnings[:4])
     fig.text(0.06, 0.125, "Warnings", fontsize=9, fontweight="bold", va="top")
     fig.text(0.06, 0.107, text, fontsize=6.5, va="top", color="#9C0006" if facts.warnings else "0.3")
-    foot = textwrap.wrap(facts.footer[0], 150) + textwrap.wrap(facts.footer[1], 165)
+    foot = textwrap.wrap(facts.footer[0], 145) + textwrap.wrap(facts.footer[1], 150)
     fig.text(0.06, 0.05, "\n".join(foot), fontsize=6.2, color="0.3", va="top", linespacing=1.3)
     return fig
 

@@ -104,7 +104,8 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
                 fontsize=6, transform=ax.transAxes)
     info = "  ".join(f"{k}: {v}" for k, v in about if k in ("Winds", "Passes an hour, seed", "Failure modes"))
     fig.text(0.05, 0.035, "\n".join(textwrap.wrap(info, 160)), fontsize=6.5, color="0.3", va="top")
-    fig.text(0.05, 0.012, f"driftsheet {__version__}. {TAIL}", fontsize=6.5, color="0.3")
+    fig.text(0.05, 0.022, "\n".join(textwrap.wrap(f"driftsheet {__version__}. {TAIL}", 160)), fontsize=6,
+             color="0.3", va="top")
     return fig
 
 

@@ -174,9 +174,11 @@ def _stack(column: str, first_row: int, *areas):
     return out
 
 
+POLYGON_COLUMNS = ("East", "North", "Latitude", "Longitude")
+POLYGON_UNITS = ("m from pad", "m from pad", "° N", "° E")
 F214_COLUMNS = ("Alt (k ft)", "Heading", "Variable", "Speed")
 F214_UNITS = ("kft AMSL", "° true FROM or VRB", "1 = VRB", "kt")
-F214_AREA, *INPUT_AREAS, RANGE_AREA = _stack(
+F214_AREA, *INPUT_AREAS, RANGE_AREA, LAUNCH_AREA = _stack(
     "B", 3,
     lambda a: TableArea("F214 Input", a, "f214_input", F214_ROWS, F214_COLUMNS, F214_UNITS),
     lambda a: InputArea("Descent Input", a, ("apogee_ft", "main_ft")),
@@ -199,12 +201,14 @@ F214_AREA, *INPUT_AREAS, RANGE_AREA = _stack(
                                                      "surface_wind_from_deg")),
     lambda a: InputArea("Failure modes", a, ("p_main_fails_pct", "p_drogue_fails_pct", "p_nothing_opens_pct")),
     lambda a: TableArea("Range boundary polygon (or a radius above)", a, "range_polygon", 30,
-                        ("East", "North", "Latitude", "Longitude"), ("m from pad", "m from pad", "° N", "° E")),
+                        POLYGON_COLUMNS, POLYGON_UNITS),
+    lambda a: TableArea("Launch area polygon (or a radius above)", a, "launch_area_polygon", 12,
+                        POLYGON_COLUMNS, POLYGON_UNITS),
 )
 INPUT_AREAS = tuple(INPUT_AREAS)
-TABLE_AREAS = {a.key: a for a in (F214_AREA, RANGE_AREA)}
-#: The last row of the input areas (the range polygon's last row).
-INPUTS_LAST_ROW = span(RANGE_AREA.data_range())[2]
+TABLE_AREAS = {a.key: a for a in (F214_AREA, RANGE_AREA, LAUNCH_AREA)}
+#: The last row of the input areas (the launch area polygon's last row).
+INPUTS_LAST_ROW = span(LAUNCH_AREA.data_range())[2]
 AREA_OF_KEY = {k: a for a in INPUT_AREAS for k in a.keys}
 
 

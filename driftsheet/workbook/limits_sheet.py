@@ -32,10 +32,7 @@ def limits_sheet(rows: list[tuple[str | None, object]], about: list[tuple[str, o
     cells = [Cell(1, 1, "Altitude limits: the highest apogee whose P(outside) stays under the threshold", style="title")]
     info = list(about)
     if best is not None:
-        info.append(("Best pad", best.where()
-                     + (f" ({best.lat_deg:.5f}, {best.lon_deg:.5f})" if best.lat_deg is not None else "")
-                     + f": P(outside) {best.p:.2%} ({best.ci_low:.2%} to {best.ci_high:.2%}), against "
-                       f"{best.here_p:.2%} at today's pad"))
+        info.append(("Best pad", best.describe()))
     for i, (label, value) in enumerate(info[:TABLE_ROW - 3], start=2):
         cells += [Cell(i, 1, label, style="label"), Cell(i, 2, value, "@" if isinstance(value, str) else "General")]
     hours = [[excel_time(t) if t else None, lim.limit_ft, lim.nogo_ft, *(lim.undecided or (None, None)),

@@ -4,6 +4,7 @@ import pytest
 
 from driftsheet import Inputs, simulate
 from driftsheet.model.limits import apogee_limit, at_apogee, best_pad, risk_of
+from driftsheet.model.rso import Boundary
 from driftsheet.model.inputs import paper_example
 from driftsheet.model.rso import verdict_of
 
@@ -61,7 +62,7 @@ def test_the_best_pad_is_a_direct_run_with_the_pad_moved_there():
     square = [[-1500, -1500], [1500, -1500], [1500, 1500], [-1500, 1500]]
     inp = flight(range_radius_m=None, range_polygon=square, apogee_ft=10_000.0, points=20_000)
     r = fly(inp)
-    best = best_pad(r, 800.0)
+    best = best_pad(r, Boundary("radius", radius_m=800.0))
     assert best.east_m < -100 and best.p < best.here_p
     # a direct run with the pad moved: the range's vertices are metres from the pad, so they move the other way
     moved = inp.replace(range_polygon=[[e - best.east_m, n - best.north_m] for e, n in square])
@@ -117,8 +118,28 @@ def test_the_maps_draw_the_launch_area_and_the_best_pad(tmp_path, capsys):
     lat, lon = to_latlon(53.0, -1.0, [best["east_m"]], [best["north_m"]])
     assert feats["best_pad"]["geometry"]["coordinates"] == pytest.approx([float(lon[0]), float(lat[0])], abs=1e-7)
     assert feats["launch_area"]["geometry"]["type"] == "Polygon"
-    assert "<styleUrl>#best_pad</styleUrl>" in km.read_text() and "Launch area (400 m round the pad)" in km.read_text()
+    assert "<styleUrl>#best_pad</styleUrl>" in km.read_text() and "Launch area (circle of 400 m radius around the pad)" in km.read_text()
     # the same file twice is refused before anything runs
     rc, out, err = cli("limits", ROOT / "samples" / "launch-window.xlsx", "-o", tmp_path / "m.xlsx", "--kml",
                        tmp_path / "m.xlsx", capsys=capsys)
     assert rc == 1 and not (tmp_path / "m.xlsx").exists()
+
+
+def test_a_polygon_launch_area_keeps_the_best_pad_inside_it():
+    """A launch area east of today's pad (which stands outside it): the best pad is the area's
+    best point, inside it, and equals a direct run with the pad moved there."""
+    square = [[-1500, -1500], [1500, -1500], [1500, 1500], [-1500, 1500]]
+    inp = flight(range_radius_m=None, range_polygon=square, apogee_ft=10_000.0, points=20_000)
+    r = fly(inp)
+    strip = Boundary("polygon", polygon_m=np.array([[100.0, -300.0], [600.0, -300.0], [600.0, 300.0],
+                                                    [100.0, 300.0]]))
+    best = best_pad(r, strip)
+    assert not best.here_in_area and strip.inside(np.array([best.east_m]), np.array([best.north_m]))[0]
+    moved = inp.replace(range_polygon=[[e - best.east_m, n - best.north_m] for e, n in square])
+    assert risk_of(fly(moved))[0] == pytest.approx(best.p, abs=1e-12)
+    se = np.sqrt(max(best.p * (1 - best.p), 1e-6) / r.points)
+    for e in np.linspace(100, 600, 11):
+        for n in np.linspace(-300, 300, 13):
+            assert risk_of(r, e, n)[0] >= best.p - 3 * se
+    # the wind carries the landings east: the best of an eastern strip is its western edge
+    assert best.east_m < 200

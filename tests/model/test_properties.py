@@ -66,7 +66,8 @@ cell_values = st.one_of(
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                  HealthCheck.function_scoped_fixture])
-@given(st.lists(cell_values, min_size=len(SPECS) + 8, max_size=len(SPECS) + 8), st.integers(0, 2 ** 32 - 1))
+@given(st.lists(cell_values, min_size=len(SPECS) + 3 * len(L.TABLE_AREAS), max_size=len(SPECS) + 3 * len(L.TABLE_AREAS)),
+       st.integers(0, 2 ** 32 - 1))
 def test_fuzzing_every_input_cell_ends_in_0_or_1_never_a_traceback(tmp_path_factory, capsys, values, pick):
     book = new_book(tmp_path_factory.mktemp("fuzz"))
     wb = openpyxl.load_workbook(book)

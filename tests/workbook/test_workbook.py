@@ -65,7 +65,7 @@ def test_inputs_are_read_from_moved_areas(tmp_path):
     path = new_book(tmp_path)
     wb = openpyxl.load_workbook(path)
     ws = wb[L.MAIN_SHEET]
-    last = L.rc(L.RANGE_AREA.data_range().split(":")[1])[0]
+    last = L.rc(L.LAUNCH_AREA.data_range().split(":")[1])[0]
     ws.move_range(f"B3:E{last}", rows=60, cols=20)
     for name, dn in list(wb.defined_names.items()):
         sheet, rng = list(dn.destinations)[0]

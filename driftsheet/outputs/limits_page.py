@@ -1,0 +1,179 @@
+"""The altitude-limits page of the report (matplotlib, ``driftsheet limits --report``): the
+apogee limit by hour (or the one limit of the book's winds), P(outside) against apogee from
+the trials with their intervals and the threshold, the map of the landings with the range
+boundary, the launch area and the best pad (and the landings moved there), and the table of
+hours."""
+from __future__ import annotations
+
+import textwrap
+
+import numpy as np
+from matplotlib.ticker import MaxNLocator, PercentFormatter
+
+from .. import __version__
+from ..model.rso import TAIL
+from ..utc import parse_utc
+from .figures import plt
+from .style import PLOT_MAX_POINTS, VERDICT_COLOURS, fit_limits, hex_colour as _c
+
+A4 = (8.27, 11.69)
+TABLE_ROWS = 26
+BEST_PAD_LABEL = "best pad"
+
+
+def _headline(rows) -> tuple[str, str | None]:
+    """The banner: the limit of the book's winds, or the range of limits over the hours."""
+    limits = [(t, lim) for t, lim in rows if lim.limit_ft is not None]
+    if len(rows) == 1:
+        lim = rows[0][1]
+        return (f"Apogee limit: {lim.limit_ft:,.0f} ft AGL" if lim.limit_ft is not None
+                else "No apogee is GO in these winds"), ("go" if lim.limit_ft is not None else "no-go")
+    if not limits:
+        return "No hour allows any apogee tried", "no-go"
+    hi = max(limits, key=lambda r: r[1].limit_ft)
+    lo = min(limits, key=lambda r: r[1].limit_ft)
+    none = [t[11:16] + "Z" for t, lim in rows if lim.limit_ft is None]
+    return (f"Apogee limit by hour: {lo[1].limit_ft:,.0f} to {hi[1].limit_ft:,.0f} ft AGL"
+            + (f"; none at {', '.join(none[:4])}{' ...' if len(none) > 4 else ''}" if none else "")), "go"
+
+
+def _trials_axes(ax, lim, hour) -> None:
+    trials = sorted(lim.trials, key=lambda t: t.apogee_ft)
+    if not trials:
+        ax.text(0.5, 0.5, "no trial (" + (lim.stopped or "none run") + ")", ha="center", va="center",
+                transform=ax.transAxes, fontsize=7)
+        ax.set_axis_off()
+        return
+    a = np.array([t.apogee_ft for t in trials])
+    p = np.array([t.p for t in trials])
+    err = [p - np.array([t.ci_low for t in trials]), np.array([t.ci_high for t in trials]) - p]
+    ax.errorbar(a, p, yerr=err, fmt="o-", color=_c("mean_pass"), ms=3, lw=0.8, capsize=2,
+                label="P(outside), 95 % interval (each a direct run, the book's seed)")
+    ax.axhline(lim.threshold, color="0.3", ls="--", lw=0.8, label=f"threshold {lim.threshold:.1%}")
+    if lim.limit_ft is not None:
+        ax.axvline(lim.limit_ft, color=_c("ellipse1"), lw=1.2, label=f"limit {lim.limit_ft:,.0f} ft")
+    ax.set_yscale("symlog", linthresh=lim.threshold / 10, linscale=0.5)
+    ax.set_ylim(0.0, 1.0)
+    ax.yaxis.set_major_formatter(PercentFormatter(1.0, decimals=1))
+    ax.set_xlabel("apogee (ft AGL)" + (f", winds of {hour}" if hour else ", the book's winds"), fontsize=7.5)
+    ax.set_ylabel("P(outside)", fontsize=7.5)
+    ax.legend(fontsize=6, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=3, frameon=False)
+
+
+def _hours_axes(ax, rows) -> None:
+    times = [parse_utc(t) for t, _ in rows]
+    ok = [(t, lim) for t, (_, lim) in zip(times, rows) if lim.limit_ft is not None]
+    if ok:
+        ax.plot([t for t, _ in ok], [lim.limit_ft for _, lim in ok], "o-", color=_c("points"), ms=3,
+                label="apogee limit (highest GO)")
+    und = [(t, lim.undecided[0]) for t, (_, lim) in zip(times, rows) if lim.undecided]
+    if und:
+        ax.plot([t for t, _ in und], [u for _, u in und], "s", color=_c("ellipse2"), ms=4, mfc="none",
+                label="lowest undecided apogee")
+    stopped = [t for t, (_, lim) in zip(times, rows) if not lim.trials]
+    if stopped:
+        ax.plot(stopped, [0.0] * len(stopped), "x", color=_c("mean_pass"), ms=6,
+                label="NO-GO at any apogee (surface wind)")
+    ax.set_ylim(bottom=0.0)
+    ax.set_ylabel("apogee (ft AGL)", fontsize=7.5)
+    ax.set_xlabel("valid time (UTC)", fontsize=7.5)
+    ax.legend(fontsize=6, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=3, frameon=False)
+
+
+def _map_axes(ax, result, best, area, hour) -> None:
+    """The landings at the book's apogee round today's pad, the range boundary, the launch
+    area, the best pad and the landings as they fall from it."""
+    rso = result.rso
+    n = min(result.points, PLOT_MAX_POINTS)
+    e, nn = rso.pad_east_m[:n], rso.pad_north_m[:n]
+    ax.scatter(e, nn, s=2, color=_c("points"), alpha=0.6, lw=0, label=f"landings from today's pad ({n:,} shown)")
+    pts = [e, nn]
+    if best is not None and (best.east_m or best.north_m):
+        ax.scatter(e + best.east_m, nn + best.north_m, s=2, color=_c("ellipse1"), alpha=0.6, lw=0,
+                   label="landings from the best pad")
+        pts = [np.concatenate([e, e + best.east_m]), np.concatenate([nn, nn + best.north_m])]
+    be, bn = rso.boundary.outline()
+    extra = [(0.0, 0.0)]
+    if be.size:
+        ax.plot(be, bn, color=_c("boundary"), lw=2.0, label=f"range boundary ({rso.boundary.describe()})")
+        extra += list(zip(be, bn))
+    ae, an = area.outline()
+    ax.fill(ae, an, facecolor=_c("pad"), alpha=0.25, edgecolor=_c("pad"), lw=1.5,
+            label=f"launch area ({area.describe()})")
+    extra += list(zip(ae, an))
+    ax.plot([0.0], [0.0], "^", color="black", ms=7, label="today's pad")
+    if best is not None:
+        ax.plot([best.east_m], [best.north_m], "*", color=_c("mean_pass"), ms=13, mec="black", mew=0.5,
+                label=BEST_PAD_LABEL)
+    (x0, x1), (y0, y1) = fit_limits(*pts, extra)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.xaxis.set_major_locator(MaxNLocator(5))
+    ax.yaxis.set_major_locator(MaxNLocator(5))
+    ax.tick_params(labelsize=6.5)
+    ax.set_title(f"Landings at the book's apogee ({result.inputs.apogee_ft:,.0f} ft AGL)"
+                 + (f", winds of {hour}" if hour else ", the book's winds"), fontsize=7.5)
+    ax.set_xlabel("east of today's pad (m)", fontsize=7.5)
+    ax.set_ylabel("north (m)", fontsize=7.5)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=5.8, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
+
+
+def limits_figure(outcome, about: list[tuple[str, object]], book: str = ""):
+    """The page of ``outcome`` (a :class:`driftsheet.limits_command.LimitsOutcome`)."""
+    rows = outcome.rows
+    fig = plt.figure(figsize=A4)
+    fig.text(0.05, 0.975, "driftsheet — altitude limits", fontsize=15, fontweight="bold", va="top")
+    fig.text(0.95, 0.975, book, fontsize=9, va="top", ha="right")
+    head, verdict = _headline(rows)
+    bg, fg = ("#" + c for c in VERDICT_COLOURS[verdict])
+    fig.patches.append(plt.Rectangle((0.04, 0.885), 0.92, 0.065, transform=fig.transFigure, facecolor=bg,
+                                     edgecolor=fg, lw=1.5))
+    fig.text(0.055, 0.942, head, fontsize=12, fontweight="bold", color=fg, va="top")
+    sub = (f"Best pad: {outcome.best.describe()}; there {outcome.best_limit.describe()}"
+           if outcome.best is not None else "No launch area given: no best pad (set launch_area_radius_m or the "
+                                            "launch area polygon, or --area-radius)")
+    fig.text(0.055, 0.918, "\n".join(textwrap.wrap(sub, 140)), fontsize=6.8, color=fg, va="top")
+
+    hourly = len(rows) > 1 and all(t for t, _ in rows)
+    _trials_axes(fig.add_axes((0.1, 0.70, 0.85, 0.13)), rows[0][1], rows[0][0])
+    if hourly:
+        _hours_axes(fig.add_axes((0.1, 0.525, 0.85, 0.11)), rows)
+    if outcome.result is not None:
+        _map_axes(fig.add_axes((0.08, 0.255, 0.5, 0.22) if hourly else (0.08, 0.30, 0.5, 0.33)),
+                  outcome.result, outcome.best, outcome.area, rows[0][0])
+
+    ax = fig.add_axes((0.05, 0.05, 0.9, 0.17))
+    ax.axis("off")
+    header = ["Valid time (UTC)", "Apogee limit", "NO-GO from", "Undecided", "Trials", "Note"]
+    xs = [0.0, 0.18, 0.31, 0.44, 0.6, 0.68]
+    table = []
+    for t, lim in rows[:TABLE_ROWS]:
+        und = ("" if not lim.undecided else f"{lim.undecided[0]:,.0f} ft" if lim.undecided[0] == lim.undecided[1]
+               else f"{lim.undecided[0]:,.0f}–{lim.undecided[1]:,.0f} ft")
+        table.append([t or "the book's winds", f"{lim.limit_ft:,.0f} ft" if lim.limit_ft is not None else "—",
+                      f"{lim.nogo_ft:,.0f} ft" if lim.nogo_ft is not None else "—", und, f"{len(lim.trials)}",
+                      textwrap.shorten(lim.stopped, 60) if lim.stopped else ""])
+    step = 1.0 / (max(len(table), 12) + 1.5)
+    for i, row in enumerate([header] + table):
+        for x, text in zip(xs, row):
+            ax.text(x, 1.0 - i * step, text, fontsize=6, va="top", transform=ax.transAxes,
+                    fontweight="bold" if i == 0 else "normal")
+    if len(rows) > TABLE_ROWS:
+        ax.text(0, -0.03, f"... and {len(rows) - TABLE_ROWS} more hours on the 'Limits' sheet", fontsize=6,
+                transform=ax.transAxes)
+    info = "  ".join(f"{k}: {v}" for k, v in about if k in ("Error model", "Threshold", "Passes, seed",
+                                                              "Held as typed"))
+    fig.text(0.05, 0.045, "\n".join(textwrap.wrap(info, 170)), fontsize=6, color="0.3", va="top")
+    fig.text(0.05, 0.022, "\n".join(textwrap.wrap(f"driftsheet {__version__}. {TAIL}", 160)), fontsize=6,
+             color="0.3", va="top")
+    return fig
+
+
+def save_limits_pdf(outcome, about, f, book: str = "") -> None:
+    """Write the limits page as PDF to the binary file ``f``."""
+    fig = limits_figure(outcome, about, book)
+    fig.savefig(f, format="pdf")
+    plt.close(fig)
+

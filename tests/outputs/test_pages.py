@@ -1,0 +1,68 @@
+"""The report's pages as a reader sees them (issue 21, item 6; issue 22, item 3): no two text
+boxes overlap and none runs off the page, on the RSO report, the launch-window page and the
+limits page; the limits page's map puts the best pad where the search found it."""
+import numpy as np
+import pytest
+
+from driftsheet import simulate
+from driftsheet.model.inputs import Inputs
+from driftsheet.outputs.figures import plt
+from driftsheet.workbook.xlsx_reader import read_book_inputs
+from helpers import ROOT, overlapping_texts
+
+SAMPLES = ["paper-example.xlsx", "launch-window.xlsx", "cpr-18000ft-drogue.xlsx", "motor-ejection-3000ft.xlsx"]
+
+
+def sample_inputs(name):
+    path = ROOT / "samples" / name
+    return Inputs.from_dict(read_book_inputs(path, path.read_bytes()).values)
+
+
+def check(fig):
+    try:
+        assert overlapping_texts(fig) == []
+    finally:
+        plt.close(fig)
+
+
+def test_the_overlap_check_sees_overlapping_text():
+    fig = plt.figure(figsize=(4, 3))
+    fig.text(0.1, 0.5, "P(landing outside), as configured")
+    fig.text(0.3, 0.5, "100.00%")
+    fig.text(0.95, 0.1, "runs off the page")
+    found = overlapping_texts(fig)
+    plt.close(fig)
+    assert ("P(landing outside), as configured", "100.00%") in found and ("runs off the page", "page") in found
+
+
+@pytest.mark.parametrize("sample", SAMPLES)
+def test_the_rso_report_has_no_overlapping_text(sample):
+    from driftsheet.outputs.rso_page import report_figure
+    check(report_figure(simulate(sample_inputs(sample), points=2000, seed=1), "2026-01-01 00:00:00", sample))
+
+
+def test_the_launch_window_page_has_no_overlapping_text():
+    from driftsheet.outputs.window_page import window_figure
+    from driftsheet.window_command import run_window
+    o = run_window(ROOT / "samples" / "launch-window.xlsx", points=1000, seed=1, write=False)
+    check(window_figure(o.window, o.about, "launch-window.xlsx"))
+
+
+@pytest.mark.parametrize("hours", [False, True], ids=["the-book", "by-hour"])
+def test_the_limits_page_has_no_overlapping_text_and_draws_the_best_pad_where_it_is(hours):
+    from driftsheet.limits_command import run_limits
+    from driftsheet.outputs.limits_page import BEST_PAD_LABEL, limits_figure
+    o = run_limits(ROOT / "samples" / "launch-window.xlsx", points=1000, seed=1, area_radius_m=500.0, hours=hours,
+                   write=False)
+    fig = limits_figure(o, o.about, "launch-window.xlsx")
+    ax = next(a for a in fig.axes if a.get_title().startswith("Landings at the book's apogee"))
+    star = next(line for line in ax.get_lines() if line.get_label() == BEST_PAD_LABEL)
+    assert (star.get_xdata()[0], star.get_ydata()[0]) == (o.best.east_m, o.best.north_m)
+    area = next(p for p in ax.patches if p.get_label().startswith("launch area"))
+    r = np.hypot(*area.get_xy().T)
+    assert r.max() == pytest.approx(500.0, rel=1e-9)         # the 500 m circle round today's pad
+    # the landings moved to the best pad are the landings shifted by the move
+    moved = next(c for c in ax.collections if c.get_label() == "landings from the best pad").get_offsets()
+    from_pad = next(c for c in ax.collections if c.get_label().startswith("landings from today's pad")).get_offsets()
+    assert np.allclose(moved - from_pad, [o.best.east_m, o.best.north_m])
+    check(fig)
