@@ -21,7 +21,7 @@ from .workbook.ownership import owned_sheet_names
 from .workbook.package import Package
 from .json_command import Outcome, option_problem, require_site, with_overrides
 from .workbook.plan import build_plan
-from .workbook.reader import check_inputs
+from .workbook.reader import check_inputs, passes_source
 from .workbook.targets import output_target
 from .workbook.safe_io import (BookLock, check_readable, check_writable, digest, hard_link_note,
                                read_workbook_bytes, real_target, remove_stale_temps, save_atomic)
@@ -137,6 +137,7 @@ def run_book(path: Path | str, out: Path | str | None = None, *, points: int | s
             raise run.error(e) from None
         result.warnings[:0] = notes   # about the book and its winds: in the results too, first
         result.rocket_source = rocket_source(read_design(run.path, run.data, run.owned_sheets), run.inp)
+        result.passes_source = passes_source(run.overrides, run.book.values, run.book.locator)
         run.notes = []
         plan = build_plan(result, run.book.results_anchor)
         write_plan(run.pkg, plan, run.path.name)

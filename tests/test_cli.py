@@ -398,3 +398,31 @@ def test_an_example_leaves_a_file_of_the_users_beside_it_alone(tmp_path, capsys)
     (tmp_path / "d" / "launch-window-winds.csv").mkdir()
     assert cli("new", tmp_path / "d" / "w.xlsx", "--example", "launch-window", capsys=capsys)[0] == 0
     assert (tmp_path / "d" / "launch-window-winds.csv").is_dir()
+
+
+def test_the_results_say_where_the_points_and_seed_came_from(tmp_path, capsys):
+    """Issue 21, item 13: a run with --points and --seed says so beside the Run section's
+    points and seed, naming the input cells and what they hold; a run as typed says that."""
+    import json
+
+    import openpyxl
+
+    from helpers import named_value, new_book, set_cell
+    from driftsheet.workbook import layout as L
+    book = new_book(tmp_path)
+    points_cell, seed_cell = L.input_cell("points"), L.input_cell("seed")
+    rc, out, err = cli(book, "--points", 700, "--seed", 3, capsys=capsys)
+    assert rc == 0, err
+    wb = openpyxl.load_workbook(book)
+    typed = wb[L.MAIN_SHEET][points_cell].value
+    assert named_value(wb, "result_points") == 700 and named_value(wb, "result_seed") == 3
+    assert named_value(wb, "result_passes_source") == (
+        f"--points 700 on the command line (sheet '{L.MAIN_SHEET}' cell {points_cell} (Number of points) holds "
+        f"{typed:,}); --seed 3 on the command line (sheet '{L.MAIN_SHEET}' cell {seed_cell} (Random seed) is blank)")
+    set_cell(book, "seed", 5)
+    rc, out, err = cli(book, "--json", "--no-save", capsys=capsys)
+    assert json.loads(out)["passes_source"] == "the inputs as typed"
+    set_cell(book, "seed", None)
+    rc, out, err = cli(book, "--json", "--no-save", capsys=capsys)
+    assert json.loads(out)["passes_source"].startswith(f"seed drawn for this run (sheet '{L.MAIN_SHEET}' cell "
+                                                      f"{seed_cell} (Random seed) is blank")

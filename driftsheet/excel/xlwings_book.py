@@ -367,6 +367,7 @@ def run(book) -> WritePlan:
     result = simulate(inp, progress=ui.progress, ensemble=ensemble, wind_source=source)
     result.warnings += notes
     result.rocket_source = saved_rocket_source(book, inp)
+    result.passes_source = reader.passes_source({}, values, loc)
     plan = build_plan(result, results_anchor(book))
     ui.status("driftsheet: writing the results...")
     for note in write_plan(book, plan, native_charts=ui.native_charts):

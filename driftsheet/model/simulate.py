@@ -131,6 +131,7 @@ class Result:
     decision: Decision | None = None
     surface: SurfaceWind = SurfaceWind(None, None, "not computed")
     rocket_source: str = "typed"   # "from DESIGN (...)" when driftsheet import filled the rocket
+    passes_source: str = "the inputs as typed"   # or the command line's --points/--seed, said with the cells
 
     @property
     def surface_wind_mph(self) -> float | None:
@@ -216,6 +217,7 @@ class Result:
             "model": self.model,
             "wind_source": self.wind_source.to_dict(),
             "rocket_source": self.rocket_source,
+            "passes_source": self.passes_source,
             "units": dict(UNITS),
             "inputs": self.inputs.to_dict(),
         }

@@ -375,6 +375,7 @@ RUN_LINES = (
     ResultLine("result_se_radius_997_m", "Standard error: 99.7 % radius", "m", _se("radius_997_m"), "0.00"),
     ResultLine("result_se_p_outside", "Standard error: P(outside)", "", _se("p_outside"), "0.000%"),
     ResultLine("result_seed", "Seed used", "", lambda r, run: r.seed, "0"),
+    ResultLine("result_passes_source", "Points and seed from", "", lambda r, run: r.passes_source, "@"),
     ResultLine("result_model", "Wind-error model", "", lambda r, run: r.model, "@"),
     ResultLine("result_wind_source", "Wind source", "", lambda r, run: r.wind_source.describe(), "@"),
     ResultLine("result_rocket_source", "Rocket from", "", lambda r, run: r.rocket_source, "@"),

@@ -62,6 +62,24 @@ class Locator:
         return e.describe(self.place(e.key, e.row, e.col))
 
 
+def passes_source(overrides: dict, typed: dict, locator: Locator) -> str:
+    """Where the run's passes and seed came from, beside the inputs' cells: the command
+    line's ``--points``/``--seed`` (``overrides``) and what the cells hold (``typed``), so a
+    book whose inputs say 200 and blank never hides a run of 10,000 with seed 1."""
+    parts = []
+    for key, flag in (("points", "--points"), ("seed", "--seed")):
+        cell = locator.place(key)
+        held = typed.get(key)
+        blank = held is None or (isinstance(held, str) and not held.strip())
+        shown = f"{held:,}" if isinstance(held, int) and key == "points" else f"{held}"
+        if key in overrides:
+            parts.append(f"{flag} {overrides[key]} on the command line ({cell} " + ("is blank)" if blank else
+                                                                                     f"holds {shown})"))
+        elif key == "seed" and blank:
+            parts.append(f"seed drawn for this run ({cell} is blank: type the seed used there to repeat the run)")
+    return "; ".join(parts) if parts else "the inputs as typed"
+
+
 def results_anchor(src: CellSource, book: str = "the workbook") -> tuple[int, int]:
     """(row, col) of the Results area: the defined name ``results`` where the user moved it,
     else the layout's place. An error where the name is broken or the area would not fit
