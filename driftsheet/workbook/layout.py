@@ -379,7 +379,7 @@ RUN_LINES = (
     ResultLine("result_model", "Wind-error model", "", lambda r, run: r.model, "@"),
     ResultLine("result_wind_source", "Wind source", "", lambda r, run: r.wind_source.describe(), "@"),
     ResultLine("result_rocket_source", "Rocket from", "", lambda r, run: r.rocket_source, "@"),
-    ResultLine("result_run_at", "Run at", "UTC", lambda r, run: run.at, "@"),
+    ResultLine("result_run_at", "Run at (UTC)", "", lambda r, run: run.at, "@"),   # no unit cell: it shows whole
     ResultLine("result_version", "driftsheet version", "", lambda r, run: run.version, "@"),
     ResultLine("result_chart_note", "Scatter chart", "", lambda r, run: run.chart_note, "@"),
 )

@@ -157,7 +157,8 @@ def mode_values(result: Result, key: str) -> dict[str, Any]:
 def _mode_cells(lay: L.ResultsLayout, result: Result | None) -> list[Cell]:
     r0, c0 = lay.title()
     cells = [Cell(r0 + lay.MODES_AT, c0, MODE_TITLE, style="header")]
-    heads = [SPEC_OF[k].label for k in L.MODE_KEYS] + ["Combined", "unit"]
+    # the short name ("Main only fails"): the row below says what each mode flies
+    heads = [SPEC_OF[k].label.split(" (")[0] for k in L.MODE_KEYS] + ["Combined", "unit"]
     for j, head in enumerate(heads):
         cells.append(Cell(r0 + lay.MODES_AT + 1, c0 + 1 + j, head, style="header"))
     columns = [mode_values(result, k) for k in L.MODE_KEYS] if result else [{}] * len(L.MODE_KEYS)

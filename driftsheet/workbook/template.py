@@ -30,7 +30,9 @@ INSTRUCTIONS = ("Type your values into the yellow cells (F214 rows from the Met 
                 "Results, plots and every landing are written back into this workbook.")
 #: Excel's limits on a data validation's title and error text (characters).
 ERROR_TITLE_MAX, ERROR_TEXT_MAX = 32, 225
-MAIN_WIDTHS = {1: 2, 2: 30, 3: 11, 4: 17, 5: 10, 6: 2, 7: 2, 8: 34, 9: 11, 10: 11, 11: 11, 12: 11, 13: 11, 14: 11,
+#: Column widths (characters) of the input sheet: the Results columns I to M hold the failure
+#: modes' short names and a run's date whole.
+MAIN_WIDTHS = {1: 2, 2: 30, 3: 11, 4: 17, 5: 10, 6: 2, 7: 2, 8: 34, 9: 15, 10: 15, 11: 15, 12: 15, 13: 15, 14: 11,
                15: 9}
 
 
