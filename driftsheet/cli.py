@@ -620,10 +620,14 @@ def window_summary(o) -> str:
         p = f"{r.p:.2%} ({r.ci_low:.2%}-{r.ci_high:.2%})" if r else "—"
         mark = "  <- best" if h is o.window.best else ("  <- least bad, not GO" if h is o.window.least_bad else "")
         wind = f"{h.surface_wind_mph:>8.1f}" if h.surface_wind_mph is not None else f"{'?':>8}"
+        star = "*" if h in o.window.beyond_radius else " "
         lines.append(f"{h.valid_time:<18} {wind} {h.touchdown_range_m:>11,.0f} "
-                     f"{h.radius_997_m:>8,.0f} {p:>26} {h.model:>8}  {VERDICT_WORDS[h.verdict] if h.verdict else '—'}{mark}")
+                     f"{h.radius_997_m:>7,.0f}{star} {p:>26} {h.model:>8}  "
+                     f"{VERDICT_WORDS[h.verdict] if h.verdict else '—'}{mark}")
     if not any(h.risk for h in o.window.hours if h.ok):
         lines.append("(no range boundary: no P(outside) in any hour; the 99.7 % radius is round the pad)")
+    if o.window.beyond_radius_note():
+        lines.append(o.window.beyond_radius_note())
     lines.append(f"Best hour   {o.window.best.valid_time if o.window.best else 'none'}: {o.window.why}")
     if o.output:
         lines.append(f"Written to the '{WINDOW_SHEET}' sheet of {o.output}")

@@ -426,3 +426,36 @@ def test_the_results_say_where_the_points_and_seed_came_from(tmp_path, capsys):
     rc, out, err = cli(book, "--json", "--no-save", capsys=capsys)
     assert json.loads(out)["passes_source"].startswith(f"seed drawn for this run (sheet '{L.MAIN_SHEET}' cell "
                                                       f"{seed_cell} (Random seed) is blank")
+
+
+def test_a_touchdown_beyond_the_997_radius_is_explained_once_with_its_hours(tmp_path, capsys):
+    """Issue 21, item 10: under the paper's model the scatter is not centred on the mean pass,
+    so at 19Z the touchdown (from the pad) lies beyond the 99.7 % radius (from the pad). The
+    console, the JSON, the sheet and the page say why, naming exactly those hours."""
+    import json
+    import shutil
+
+    import openpyxl
+
+    from helpers import ROOT, set_cell
+    from driftsheet.workbook import layout as L
+    book = tmp_path / "lw.xlsx"
+    shutil.copy(ROOT / "samples" / "launch-window.xlsx", book)
+    set_cell(book, "error_model", "paper")
+    rc, out, err = cli("window", book, "--points", 4000, "--seed", 1, "--json", "-o", tmp_path / "o.xlsx",
+                       capsys=capsys)
+    assert rc == 0, err
+    d = json.loads(out)
+    far = [h for h in d["window"] if h["status"] == "ok" and h["touchdown_range_m"] > h["radius_997_m"]]
+    assert far, "the sample's windy evening puts a touchdown beyond the paper model's radius"
+    note = d["beyond_radius_note"]
+    for h in far:
+        assert f"{h['valid_time'][11:16]}Z ({h['touchdown_range_m']:,.0f} m against {h['radius_997_m']:,.0f} m" in note
+    assert note.count("Z (") == len(far) and "measured from the pad" in note
+    rc, out, err = cli("window", book, "--points", 4000, "--seed", 1, "-o", tmp_path / "o.xlsx", capsys=capsys)
+    starred = [line for line in out.splitlines() if line[:4] == "2027" and "*" in line]
+    assert [line[:17] for line in starred] == [h["valid_time"] for h in far]
+    assert out.count("* The mean-pass touchdown lies beyond") == 1
+    ws = openpyxl.load_workbook(tmp_path / "o.xlsx")[L.WINDOW_SHEET]
+    labels = {ws.cell(r, 1).value: ws.cell(r, 2).value for r in range(2, L.WINDOW_TABLE_ROW)}
+    assert labels["Touchdown beyond 99.7 %"] == note[2:]

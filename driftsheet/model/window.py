@@ -133,11 +133,29 @@ class Window:
         """The hour a table marks: the best, or else the least bad."""
         return self.best or self.least_bad
 
+    @property
+    def beyond_radius(self) -> list[Hour]:
+        """The hours whose mean-pass touchdown lies farther from the pad than their 99.7 % radius."""
+        return [h for h in self.hours if h.ok and h.touchdown_range_m > h.radius_997_m]
+
+    def beyond_radius_note(self) -> str | None:
+        """Why a touchdown can lie beyond the 99.7 % radius, naming the hours, or None."""
+        far = self.beyond_radius
+        if not far:
+            return None
+        which = ", ".join(f"{h.valid_time[11:16]}Z ({h.touchdown_range_m:,.0f} m against {h.radius_997_m:,.0f} m, "
+                          f"{h.model})" for h in far[:4]) + (" ..." if len(far) > 4 else "")
+        return (f"* The mean-pass touchdown lies beyond the 99.7 % radius at {which}: the radius is measured from "
+                f"the pad and holds 99.7 % of that hour's landings under its deciding model, whose scatter is not "
+                f"centred on the mean pass (the mean pass flies the forecast with no error; the scatter's own "
+                f"centre is elsewhere), so the two are different figures, not a contradiction.")
+
     def to_dict(self) -> dict:
         return dict(window=[h.to_dict(h is self.best) for h in self.hours],
                     best_hour=self.best.valid_time if self.best else None,
                     least_bad_hour=self.least_bad.valid_time if self.least_bad else None, why=self.why,
                     missing_hours=[dict(valid_time=h.valid_time, reason=h.missing) for h in self.missing],
+                    beyond_radius_note=self.beyond_radius_note(),
                     units=dict(distance="m from the pad", wind="mph", energy="J", time="UTC",
                                model="every figure of an hour comes from the error model in its 'model'"))
 

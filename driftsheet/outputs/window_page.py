@@ -92,9 +92,11 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
         mark = ("  ◀ best" if win.best else "  ◀ least bad") if h is best else ""
         rows.append([h.valid_time + mark,
                      f"{h.surface_wind_mph:.1f}" if h.surface_wind_mph is not None else "?",
-                     f"{h.touchdown_range_m:,.0f}", f"{h.radius_997_m:,.0f}", f"{r.p:.2%}" if r else "—",
+                     f"{h.touchdown_range_m:,.0f}",
+                     f"{h.radius_997_m:,.0f}" + ("*" if h in win.beyond_radius else ""), f"{r.p:.2%}" if r else "—",
                      f"{r.ci_low:.2%}–{r.ci_high:.2%}" if r else "—", h.model, VERDICT_WORDS[h.verdict]])
-    step = 1.0 / (max(len(rows), 12) + 1.5)
+    note = win.beyond_radius_note()
+    step = 1.0 / (max(len(rows), 12) + 1.5 + (3.0 if note else 0.0))   # room below the rows for the note
     for i, row in enumerate([header] + rows):
         for x, text in zip(xs, row):
             ax.text(x, 1.0 - i * step, text, fontsize=6, va="top", transform=ax.transAxes,
@@ -102,6 +104,9 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
     if len(win.hours) > TABLE_ROWS:
         ax.text(0, -0.02, f"... and {len(win.hours) - TABLE_ROWS} more hours on the 'Launch Window' sheet",
                 fontsize=6, transform=ax.transAxes)
+    if note:
+        ax.text(0, 1.0 - (len(rows) + 1.3) * step, "\n".join(textwrap.wrap(note, 175)), fontsize=5.8, va="top",
+                transform=ax.transAxes)
     info = "  ".join(f"{k}: {v}" for k, v in about if k in ("Winds", "Passes an hour, seed", "Failure modes"))
     fig.text(0.05, 0.035, "\n".join(textwrap.wrap(info, 160)), fontsize=6.5, color="0.3", va="top")
     fig.text(0.05, 0.022, "\n".join(textwrap.wrap(f"driftsheet {__version__}. {TAIL}", 160)), fontsize=6,

@@ -45,7 +45,7 @@ FORECAST_TABLE_ROW = 16
 #: driftsheet window: the hours of the launch window, their table from this header row,
 #: and its two charts (P(outside), touchdown range against time) beside it.
 WINDOW_SHEET = "Launch Window"
-WINDOW_TABLE_ROW = 12
+WINDOW_TABLE_ROW = 16
 WINDOW_CHARTS = ("Q2", "Q24")
 
 #: Every sheet driftsheet may own in a book, and so write whole. A sheet of one of these

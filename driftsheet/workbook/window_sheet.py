@@ -36,6 +36,8 @@ def window_sheet(win: Window, about: list[tuple[str, object]]) -> Sheet:
                                          "column, the one its advice follows")]
     if win.missing:
         rows.append(("Missing hours", ", ".join(f"{h.valid_time} ({h.missing})" for h in win.missing)))
+    if win.beyond_radius_note():
+        rows.append(("Touchdown beyond 99.7 %", win.beyond_radius_note()[2:]))
     rows += list(about)
     for i, (label, value) in enumerate(rows[:L.WINDOW_TABLE_ROW - 3], start=2):
         cells += [Cell(i, 1, label, style="label"), Cell(i, 2, value, "@" if isinstance(value, str) else "General")]

@@ -41,11 +41,23 @@ def test_the_rso_report_has_no_overlapping_text(sample):
     check(report_figure(simulate(sample_inputs(sample), points=2000, seed=1), "2026-01-01 00:00:00", sample))
 
 
-def test_the_launch_window_page_has_no_overlapping_text():
+@pytest.mark.parametrize("model", ["forecast", "paper"])
+def test_the_launch_window_page_has_no_overlapping_text(tmp_path, model):
+    """Under the paper's model the page carries the note on a touchdown beyond the 99.7 % radius too."""
+    import shutil
+
     from driftsheet.outputs.window_page import window_figure
     from driftsheet.window_command import run_window
-    o = run_window(ROOT / "samples" / "launch-window.xlsx", points=1000, seed=1, write=False)
-    check(window_figure(o.window, o.about, "launch-window.xlsx"))
+    from helpers import set_cell
+    book = tmp_path / "lw.xlsx"
+    shutil.copy(ROOT / "samples" / "launch-window.xlsx", book)
+    set_cell(book, "error_model", model)
+    o = run_window(book, points=1000, seed=1, write=False)
+    assert (o.window.beyond_radius_note() is not None) == (model == "paper")
+    fig = window_figure(o.window, o.about, "launch-window.xlsx")
+    if model == "paper":
+        assert any(t.get_text().startswith("* The mean-pass touchdown") for a in fig.axes for t in a.texts)
+    check(fig)
 
 
 @pytest.mark.parametrize("hours", [False, True], ids=["the-book", "by-hour"])
