@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Callable
 
 import datetime as _dt
+import math
 import re
 
 from ..model.failures import MODE_SPECS
@@ -216,7 +217,6 @@ AREA_OF_KEY = {k: a for a in INPUT_AREAS for k in a.keys}
 #: plot sheet prints its charts on one page; Landing Points prints only its summary (the
 #: markers and the note, never the million rows); the Report is one A4 page.
 PRINT = {
-    MAIN_SHEET: PrintSetup(True, 1, 0, f"A1:Z{INPUTS_LAST_ROW + 2}", "1:2"),
     WIND_SHEET: PrintSetup(True, 1, 1, "P1:Z44"),
     DESCENT_SHEET: PrintSetup(True, 1, 1, "Q1:AA44"),
     # Landing Points: its print area follows its tables (points_layout)
@@ -466,7 +466,9 @@ class ResultsLayout:
         return self._at(self.WARN_AT + 1 + i, 0)
 
     def chart_anchor(self) -> str:
-        r, c = self._at(0, self.WIDTH + 1)
+        """The scatter chart's top-left cell: below the Warnings, one row clear, so the chart
+        prints with the Results (the sheet's print area is the inputs and the Results columns)."""
+        r, c = self._at(self.HEIGHT + 1, 0)
         return ref(r, c)
 
     def names(self) -> dict[str, tuple[int, int]]:
@@ -496,11 +498,17 @@ class ResultsLayout:
 
 
 RESULTS = ResultsLayout()
+#: The input sheet prints its inputs and the Results area (columns A to the Results' last),
+#: landscape and one page wide: about 8.5 pt at Calibri 11, as many pages tall as the inputs
+#: take, the title rows on each. The scatter chart beside the Results is left out (the Report
+#: sheet prints it, and every text the Results columns cut, on one page).
+PRINT[MAIN_SHEET] = PrintSetup(True, 1, 0, f"A1:{ref(1, rc(RESULTS.anchor)[1] + ResultsLayout.WIDTH - 1)[:-1]}"
+                                           f"{INPUTS_LAST_ROW + 2}", "1:2")
 CHART_SIZE_CM = (16.0, 16.0)  # the scatter chart, square so both axes share a scale
-#: Columns the scatter chart covers at Excel's default width (about 1.7 cm a column).
-CHART_COLUMNS = 10
-#: Rows and columns the Results area takes from its top-left cell, its chart included.
-RESULTS_EXTENT = (ResultsLayout.HEIGHT, ResultsLayout.WIDTH + 1 + CHART_COLUMNS)
+#: Rows the scatter chart covers at Excel's default row height (15 pt, 0.529 cm).
+CHART_ROWS = math.ceil(CHART_SIZE_CM[1] / (15 / 72 * 2.54))
+#: Rows and columns the Results area takes from its top-left cell, its chart (below it) included.
+RESULTS_EXTENT = (ResultsLayout.HEIGHT + 1 + CHART_ROWS, ResultsLayout.WIDTH)
 
 
 # ---------------------------------------------------------------------- flights workbook (calibration)

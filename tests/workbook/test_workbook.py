@@ -339,3 +339,27 @@ def test_a_tables_numbers_keep_their_digits_whatever_the_format_shows():
     xml = b"".join(worksheet_xml(Sheet("s", tables=[t]), lambda tag, fmt: 0)).decode()
     values = re.findall(r"<v>([^<]*)</v>", xml)
     assert values[:6] == ["630.6290772", "46371.5", "3", "1.5", "46371.5416666667", "4"]
+
+
+def test_the_input_sheet_prints_one_landscape_page_wide_at_8_pt_or_more_with_its_chart():
+    """Issue 21, item 11: the print area is the inputs and the Results columns (the chart below
+    the Results, inside it), and Excel's fit-to-width scale puts Calibri 11 at 8 pt or more.
+    Excel draws a column of width w (characters of Calibri 11's 7-pixel digit) as 7·w pixels
+    at 96 dpi; A4 landscape is 842 pt wide, less the page setup's left and right margins."""
+    import re
+
+    from driftsheet.workbook.sheetxml import page_setup_xml
+    from driftsheet.workbook.template import MAIN_WIDTHS
+    setup = L.PRINT[L.MAIN_SHEET]
+    r0, c0, r1, c1 = L.span(setup.area)
+    res_row, res_col = L.rc(L.RESULTS.anchor)
+    assert (r0, c0) == (1, 1) and c1 == res_col + L.ResultsLayout.WIDTH - 1 and r1 >= L.INPUTS_LAST_ROW
+    chart_row, chart_col = L.rc(L.RESULTS.chart_anchor())
+    assert chart_col == res_col and chart_row + L.CHART_ROWS - 1 <= r1     # the chart prints with the Results
+    assert chart_row > res_row + L.ResultsLayout.HEIGHT - 1                # below the Warnings, not over them
+    width_pt = sum(7 * MAIN_WIDTHS.get(c, 8.43) for c in range(c0, c1 + 1)) * 72 / 96
+    tail = page_setup_xml(setup)[1]
+    margins = {k: float(v) for k, v in re.findall(r'(left|right)="([\d.]+)"', tail)}
+    assert 'orientation="landscape"' in tail and 'fitToWidth="1"' in tail
+    scale = min(1.0, (842 - 72 * (margins["left"] + margins["right"])) / width_pt)
+    assert 11 * scale >= 8.0, f"prints at {11 * scale:.1f} pt"
