@@ -167,7 +167,11 @@ def test_the_imported_descent_time_is_checked_against_the_simulation(tmp_path, c
     (rkt(rkt_chute("M", 1, 1000), rkt_event(1, 5)), "at an altitude without a <DeployAltitude>"),
     (rkt(rkt_chute("M", 1, 1000), extra="<PodSet><Name>Pods</Name></PodSet>"), "has pods"),
     (rkt(rkt_chute("M", 1, "1,2")), "gives <Dia> as '1,2' in <Parachute> 'M'"),
-], ids=["text", "damaged-zip", "xml-bomb", "no-chute", "pods", "cluster", "rkt-no-chute", "rkt-cluster", "no-cd", "timed", "no-altitude", "rkt-pods", "comma"])
+    (rkt(rkt_chute("M", 1, 1000), rkt_event(1, 5, 150_000)), "deploys parachute 'M' at 150,000 m"),
+    (rkt(rkt_chute("M", 1, 1000), rkt_event(1, 5, 400.0), rkt_sim("S", 300_000)),
+     "at 400 m in simulation 'S', above that simulation's apogee of 300 m"),
+], ids=["text", "damaged-zip", "xml-bomb", "no-chute", "pods", "cluster", "rkt-no-chute", "rkt-cluster", "no-cd",
+        "timed", "no-altitude", "rkt-pods", "comma", "in-mm?", "above-apogee"])
 def test_refusals_are_one_line_and_leave_the_book_alone(tmp_path, capsys, data, words):
     src = tmp_path / "bad.ork"
     src.write_bytes(data)

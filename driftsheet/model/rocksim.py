@@ -20,6 +20,7 @@ from ..errors import InputError
 from .design import Chute, Design, Simulation
 
 MM = 1e-3           # m per RockSim millimetre
+MAX_DEPLOY_M = 30_000   # no chute deploys higher above the site than the winds driftsheet flies reach
 SUSTAINER = "Stage3Parts"
 BOOSTERS = ("Stage2Parts", "Stage1Parts")
 BODY = ("NoseCone", "BodyTube", "Transition")
@@ -122,6 +123,10 @@ def _chute(p, events: dict) -> tuple[Chute | None, list[str]]:
     if event == "altitude" and (altitude is None or altitude < 0):
         raise InputError("design", f"deploys parachute {name!r} at an altitude without a <DeployAltitude>",
                          "its deployment altitude in metres above the launch site")
+    if event == "altitude" and altitude > MAX_DEPLOY_M:
+        raise InputError("design", f"deploys parachute {name!r} at {altitude:,.0f} m (<DeployAltitude>)",
+                         f"a deployment altitude in metres above the launch site, at most {MAX_DEPLOY_M:,} m (a "
+                         f"value this large may be in another unit: driftsheet does not guess which)")
     return Chute(name, round_dia, cd, False, event, altitude if event == "altitude" else None), notes
 
 
@@ -140,6 +145,11 @@ def _simulation(sim, parts, defaults: dict) -> Simulation:
     name = (sim.findtext("SimulationName") or sim.findtext("Comments") or "simulation").strip()
     chutes, notes = _chutes(parts, {**defaults, **_events(sim)})
     apogee = _num(sim, "MaxAltitude", MM)
+    late = next((c for c in chutes if c.event == "altitude" and apogee and c.altitude_m > apogee), None)
+    if late is not None:
+        raise InputError("design", f"deploys parachute {late.name!r} at {late.altitude_m:,.0f} m in simulation "
+                         f"{name!r}, above that simulation's apogee of {apogee:,.0f} m",
+                         "a deployment altitude below the apogee, in metres above the launch site")
     low, high = _num(sim, "LaunchWindLowSpeed"), _num(sim, "LaunchWindHighSpeed")
     wind = None if low is None else (low + (high if high is not None else low)) / 2
     return Simulation(name, bool(apogee and apogee > 0), apogee if apogee and apogee > 0 else None,

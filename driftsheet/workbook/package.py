@@ -11,6 +11,7 @@ from __future__ import annotations
 import posixpath
 import re
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Iterable
 
 from .ooxml import FIXED_DATE, Body, Part, read_parts, write_zip
@@ -422,10 +423,15 @@ def _main_prefix(xml: bytes) -> str:
     return m.group(1).decode() if m and m.group(1) else ""
 
 
+#: Office's default theme, the very text openpyxl writes (openpyxl, MIT licence), kept beside
+#: this module so that a new book needs no openpyxl import; a test checks it is still the same.
+THEME = Path(__file__).with_name("theme1.xml")
+
+
 def new_package(creator: str = "driftsheet") -> Package:
     """An empty workbook package (no sheets yet), with fixed time stamps so that what is
     built from it is byte-reproducible."""
-    from openpyxl.writer.theme import theme_xml  # Office's default theme, a fixed text
+    theme = THEME.read_bytes()
 
     decl = '<?xml version="1.0" encoding="UTF-8" standalone="yes"?>\n'
     ct = (decl + '<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">'
@@ -458,5 +464,5 @@ def new_package(creator: str = "driftsheet") -> Package:
     parts = [Part(CT_PART, ct.encode()), Part("_rels/.rels", root_rels.encode()),
              Part("docProps/core.xml", core.encode()), Part("docProps/app.xml", app.encode()),
              Part("xl/workbook.xml", wb.encode()), Part("xl/_rels/workbook.xml.rels", wb_rels.encode()),
-             Part("xl/styles.xml", BASE_STYLESHEET), Part("xl/theme/theme1.xml", theme_xml.encode())]
+             Part("xl/styles.xml", BASE_STYLESHEET), Part("xl/theme/theme1.xml", theme)]
     return Package(parts)

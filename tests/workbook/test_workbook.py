@@ -363,3 +363,12 @@ def test_the_input_sheet_prints_one_landscape_page_wide_at_8_pt_or_more_with_its
     assert 'orientation="landscape"' in tail and 'fitToWidth="1"' in tail
     scale = min(1.0, (842 - 72 * (margins["left"] + margins["right"])) / width_pt)
     assert 11 * scale >= 8.0, f"prints at {11 * scale:.1f} pt"
+
+
+def test_the_bundled_theme_is_the_one_openpyxl_writes():
+    """A new book takes Office's default theme from driftsheet's copy (no openpyxl import on
+    the way); the copy must stay the text openpyxl itself writes."""
+    from openpyxl.writer.theme import theme_xml
+
+    from driftsheet.workbook.package import THEME
+    assert THEME.read_bytes() == theme_xml.encode()
