@@ -299,17 +299,19 @@ def test_a_landing_far_too_fast_for_the_model_is_warned_of(tmp_path, capsys):
 # ---------------------------------------------------------------------- issue 20: nothing loaded or built that nothing uses
 def test_a_whole_run_loads_no_plotting_library_and_no_excel(tmp_path):
     """After importing the runner, and after a whole run of a book (its Report sheet
-    included, now cells and a native chart), neither matplotlib nor xlwings is loaded."""
+    included, now cells and a native chart), neither matplotlib nor xlwings is loaded, nor
+    openpyxl: the book is read and written straight from its XML."""
     import shutil
     import subprocess
     import sys
     from helpers import ROOT
     book = tmp_path / "book.xlsx"
     shutil.copy(ROOT / "samples" / "paper-example.xlsx", book)
-    code = ("import sys\nimport driftsheet.runner\nafter_import = sorted(m for m in ('matplotlib', 'xlwings') "
+    heavy = "('matplotlib', 'xlwings', 'openpyxl')"
+    code = (f"import sys\nimport driftsheet.runner\nafter_import = sorted(m for m in {heavy} "
             "if m in sys.modules)\nfrom driftsheet.cli import main\n"
             f"rc = main([{str(book)!r}, '--points', '2000', '-q'])\n"
-            "print(rc, after_import, sorted(m for m in ('matplotlib', 'xlwings') if m in sys.modules))")
+            f"print(rc, after_import, sorted(m for m in {heavy} if m in sys.modules))")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0 and p.stdout.split() == ["0", "[]", "[]"], p.stdout + p.stderr
 

@@ -1,11 +1,11 @@
 """Opening and saving workbooks without ever losing the user's data.
 
-* Before openpyxl sees a file it is checked: it exists, is a regular file with something in
+* Before any of its XML is parsed a file is checked: it exists, is a regular file with something in
   it, is an OOXML zip (not a renamed .xls/.ods/.csv, not a password-protected OLE
   container), is not locked by another program, and its zip is not a bomb (declared and
   actual uncompressed sizes are bounded).
-* openpyxl parses XML through defusedxml (installed as a dependency), which refuses entity
-  expansion bombs; formulas are never evaluated and macros never run.
+* Every part is parsed through defusedxml (:mod:`driftsheet.workbook.xlsx_reader`), which
+  refuses entity expansion bombs; formulas are never evaluated and macros never run.
 * A run holds a lock beside the book (:class:`BookLock`), so a second run on the same book
   stops with a clear message instead of racing it.
 * Saving puts the finished bytes in a temporary file in the target's folder (created only
@@ -35,7 +35,7 @@ WINDOWS = os.name == "nt"
 TEMP_SUFFIX = ".driftsheet-tmp"
 
 MAX_UNCOMPRESSED = 512 * 1024 * 1024   # bytes, the whole workbook unpacked
-MAX_PARSED = 160 * 1024 * 1024         # bytes of parts openpyxl will parse (driftsheet's own sheets aside)
+MAX_PARSED = 160 * 1024 * 1024         # bytes of parts driftsheet will parse (its own sheets aside)
 MAX_MEMBERS = 10_000
 OLE_MAGIC = b"\xd0\xcf\x11\xe0\xa1\xb1\x1a\xe1"
 ZIP_MAGIC = b"PK\x03\x04"

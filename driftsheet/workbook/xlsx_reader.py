@@ -1,46 +1,244 @@
-"""Reading a workbook's inputs with openpyxl, read-only.
+"""Reading a workbook's inputs, read-only, straight from its XML (no openpyxl on the way).
 
-Only the sheets that hold inputs are parsed, each in one pass; a formula is read through the
-value its program last saved. Reading never changes the file: writing is
-:mod:`driftsheet.workbook.writer`'s, on the package's parts.
+:class:`Book` gives what openpyxl's read-only mode gave, for the sheets driftsheet reads:
+sheet names, the workbook's defined names, and a sheet's rows of values. Each part is parsed
+with defusedxml, so a DTD or an entity (an "XML bomb") is refused, and a part that is not
+well-formed is an error, never half read. Cell values follow the file format: shared and
+inline strings, numbers (an integer where the text has no point or exponent, as openpyxl
+gave), booleans, error values as their text, and a number in a date format as a date. A
+formula cell is read through the value its program last saved.
+
+Only the sheets that hold inputs are parsed, each in one pass. Reading never changes the
+file: writing is :mod:`driftsheet.workbook.writer`'s, on the package's parts.
 """
 from __future__ import annotations
 
 import datetime as _dt
-import io
-import warnings
+import re
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
-
-import openpyxl
+from typing import Any, Iterator
 
 from ..errors import DriftsheetError, FileProblem, cell_place
 from ..model.inputs import LEGACY_KEYS
 from . import layout as L
 from . import reader
 from .names import BadReference, reference
+from .ooxml import NS
+from .package import Package
 from .reader import FormulaWithoutValue, Locator
+from .xmltext import local, parse
+
+M = "{" + NS["m"] + "}"
+#: Excel's built-in number formats that are dates or times (ECMA-376 Part 1, 18.8.30).
+DATE_FORMAT_IDS = frozenset(range(14, 23)) | {45, 46, 47}
+_CELL_REF = re.compile(r"([A-Z]+)(\d+)$")
 
 
-class OpenpyxlSource:
-    """A :class:`~driftsheet.workbook.reader.CellSource` over a read-only openpyxl workbook.
-    The values of the sheets that defined names point into are read once, in one pass."""
+def is_date_format(code: str) -> bool:
+    """Is a custom number format a date or time? Its quoted text, escapes and [colour] or
+    [condition] brackets set aside, it shows a day, month, year, hour or second."""
+    bare = re.sub(r'"[^"]*"|\\.|\[(?![hms]+\])[^\]]*\]', "", code)
+    return bool(re.search(r"[dmyhsDMYHS]", bare)) and code.lower() != "general"
 
-    def __init__(self, wb, cached: dict[tuple[str, str], Any] | None = None):
-        self.wb, self.cached = wb, cached
+
+def excel_date(serial: float, date1904: bool = False) -> _dt.datetime:
+    """The date of an Excel serial number (1900 system, with its phantom 29 February 1900,
+    or the 1904 system)."""
+    if date1904:
+        base = _dt.datetime(1904, 1, 1)
+    else:
+        base = _dt.datetime(1899, 12, 31) if serial < 60 else _dt.datetime(1899, 12, 30)
+    return base + _dt.timedelta(days=serial)
+
+
+@dataclass(frozen=True)
+class CellValue:
+    """One cell: its value (a formula's saved one), and whether it holds a formula (and its text)."""
+
+    value: Any
+    formula: str | None = None
+
+
+class Sheet:
+    """A worksheet's cells by (row, column), parsed once."""
+
+    def __init__(self, book: "Book", name: str, part: str):
+        self.book, self.name = book, name
+        root = book.parsed(part)
+        self.cells: dict[tuple[int, int], CellValue] = {}
+        data = root.find(f"{M}sheetData")
+        row_no = 0
+        for row in (data if data is not None else ()):
+            row_no = int(row.get("r") or row_no + 1)
+            col = 0
+            for c in row:
+                if local(c.tag) != "c":
+                    continue
+                m = _CELL_REF.match(c.get("r") or "")
+                col = L.rc(c.get("r"))[1] if m else col + 1
+                cell = book.decode(c)
+                if cell is not None:
+                    self.cells[(row_no, col)] = cell
+        self.max_row = max((r for r, _ in self.cells), default=0)
+        self.max_column = max((c for _, c in self.cells), default=0)
+
+    def value(self, row: int, col: int, data_only: bool = True) -> Any:
+        c = self.cells.get((row, col))
+        if c is None:
+            return None
+        return c.value if data_only or c.formula is None else "=" + c.formula
+
+    def iter_rows(self, min_row: int = 1, max_row: int | None = None, min_col: int = 1, max_col: int | None = None,
+                  values_only: bool = True) -> Iterator[tuple]:
+        """Rows of values from ``min_row`` to ``max_row`` (default the last that holds a
+        value), each from ``min_col`` to ``max_col`` (default the last column that holds
+        one), blanks as None; a formula as its saved value."""
+        max_row = self.max_row if max_row is None else max_row
+        max_col = self.max_column if max_col is None else max_col
+        for r in range(min_row, max_row + 1):
+            yield tuple(self.value(r, c) for c in range(min_col, max_col + 1))
+
+
+class Book:
+    """A workbook read from its bytes: sheet names, workbook-scope defined names, sheets.
+    A part that declares entities or a DTD, or is not well-formed XML, is a
+    :class:`~driftsheet.errors.FileProblem` naming the file and the part."""
+
+    def __init__(self, data: bytes, path: Path | str = "the workbook"):
+        self.path = path
+        self.pkg = Package.from_bytes(data)
+        entries = [s for s in self.pkg.sheets() if s.part]
+        self._parts = {s.name: s.part for s in entries}
+        self.sheetnames = [s.name for s in entries]
+        self.defined_names = {d.name: d.text for d in self.pkg.defined_names() if d.local_sheet_id is None}
+        wb = self.parsed(self.pkg.workbook_part)
+        pr = wb.find(f"{M}workbookPr")
+        self.date1904 = pr is not None and pr.get("date1904") in ("1", "true")
+        self._sst: list[str] | None = None
+        self._dates: list[bool] | None = None
+        self._sheets: dict[str, Sheet] = {}
+
+    def parsed(self, part: str):
+        data = self.pkg.get(part)
+        if data is None:
+            raise FileProblem(f"{self.path}: is damaged: its part {part} is missing. Open it in Excel or LibreOffice "
+                              f"and save it again, or use a backup copy")
+        try:
+            return parse(data)
+        except Exception as e:  # noqa: BLE001  defusedxml refusing entity tricks, or XML that is not well-formed
+            if type(e).__module__.startswith("defusedxml"):
+                raise FileProblem(f"{self.path}: contains XML that declares entities or a DTD ({type(e).__name__}), "
+                                  f"the way an 'XML bomb' does; Excel never writes that, so driftsheet refuses to "
+                                  f"read it") from None
+            raise FileProblem(f"{self.path}: is damaged: its {part} is not well-formed XML ({e}). Open it in Excel "
+                              f"or LibreOffice and save it again, or use a backup copy") from None
+
+    def __getitem__(self, name: str) -> Sheet:
+        if name not in self._sheets:
+            self._sheets[name] = Sheet(self, name, self._parts[name])
+        return self._sheets[name]
+
+    def close(self) -> None:
+        self._sheets.clear()
+
+    # ------------------------------------------------------------------ values
+    def _related(self, kind: str) -> str | None:
+        wb = self.pkg.workbook_part
+        return next((r.target for r in self.pkg.rels(wb) if r.type.endswith("/" + kind) and not r.external), None)
+
+    def shared_strings(self) -> list[str]:
+        if self._sst is None:
+            part = self._related("sharedStrings")
+            root = self.parsed(part) if part and part in self.pkg else None
+            self._sst = [] if root is None else [_text(si) for si in root if local(si.tag) == "si"]
+        return self._sst
+
+    def date_styles(self) -> list[bool]:
+        """For each cell format (a cell's s="i"), whether it shows a date or a time."""
+        if self._dates is None:
+            part = self._related("styles")
+            root = self.parsed(part) if part and part in self.pkg else None
+            if root is None:
+                self._dates = []
+            else:
+                custom = {int(f.get("numFmtId")): f.get("formatCode") or ""
+                          for f in root.iter(f"{M}numFmt") if (f.get("numFmtId") or "").isdigit()}
+                xfs = root.find(f"{M}cellXfs")
+                ids = [int(x.get("numFmtId") or 0) for x in (xfs if xfs is not None else ())]
+                self._dates = [i in DATE_FORMAT_IDS or (i in custom and is_date_format(custom[i])) for i in ids]
+        return self._dates
+
+    def decode(self, c) -> CellValue | None:
+        """A ``<c>`` element's value, None for an empty cell."""
+        kind = c.get("t") or "n"
+        f = c.find(f"{M}f")
+        v = c.find(f"{M}v")
+        formula = None if f is None else (f.text or "")
+        if kind == "inlineStr":
+            is_ = c.find(f"{M}is")
+            return CellValue(_text(is_) if is_ is not None else "", formula)
+        if v is None or v.text is None:
+            return CellValue(None, formula) if formula is not None else None
+        text = v.text
+        if kind == "s":
+            sst = self.shared_strings()
+            return CellValue(sst[int(text)] if text.strip().isdigit() and int(text) < len(sst) else None, formula)
+        if kind in ("str", "e"):
+            return CellValue(text, formula)
+        if kind == "b":
+            return CellValue(text.strip() in ("1", "true"), formula)
+        if kind == "d":
+            try:
+                return CellValue(_dt.datetime.fromisoformat(text.strip().rstrip("Z")), formula)
+            except ValueError:
+                return CellValue(text, formula)
+        t = text.strip()
+        try:
+            number = float(t) if ("." in t or "e" in t or "E" in t) else int(t)
+        except ValueError:
+            return CellValue(text, formula)
+        style = int(c.get("s") or 0)
+        dates = self.date_styles()
+        if style < len(dates) and dates[style] and isinstance(number, (int, float)):
+            try:
+                return CellValue(excel_date(float(number), self.date1904), formula)
+            except (OverflowError, ValueError):
+                pass
+        return CellValue(number, formula)
+
+
+def _text(el) -> str:
+    """The text of a string item: its runs' ``<t>``, phonetic readings (``<rPh>``) left out."""
+    out = []
+    for node in el:
+        name = local(node.tag)
+        if name == "t":
+            out.append(node.text or "")
+        elif name == "r":
+            out += [t.text or "" for t in node if local(t.tag) == "t"]
+    return "".join(out)
+
+
+class BookSource:
+    """A :class:`~driftsheet.workbook.reader.CellSource` over a :class:`Book`: each cell by
+    sheet and reference; a formula cell gives its saved value, or raises
+    :class:`~driftsheet.workbook.reader.FormulaWithoutValue` where none was saved."""
+
+    def __init__(self, book: Book):
+        self.book = book
         self._names: dict[str, tuple[str, str]] = {}
         self._problems: dict[str, str] = {}
-        for name in wb.defined_names:
+        for name, text in book.defined_names.items():
             try:
-                dest = _destination(wb, name)
+                sheet, rng = reference(text or "")
+                if sheet not in book.sheetnames:
+                    raise BadReference(f"points to the sheet '{sheet}', which the book does not have")
             except BadReference as e:
                 self._problems[name] = str(e)
                 continue
-            if dest:
-                self._names[name] = dest
-        self._values: dict[str, dict[tuple[int, int], Any]] = {}
-        self._formulas: dict[str, set[tuple[int, int]]] = {}
+            self._names[name] = (sheet, rng)
 
     def destination(self, name: str) -> tuple[str, str] | None:
         return self._names.get(name)
@@ -49,68 +247,25 @@ class OpenpyxlSource:
         """Why the defined name ``name`` points at no usable cells, in words, or None."""
         return self._problems.get(name)
 
-    def _load(self, sheet: str) -> None:
-        spans = [L.span(rng) for s, rng in self._names.values() if s == sheet]
-        spans.append(L.span("A1"))
-        r0 = min(s[0] for s in spans)
-        r1 = max(s[2] for s in spans)
-        c1 = max(s[3] for s in spans)
-        values, formulas = {}, set()
-        for row in self.wb[sheet].iter_rows(min_row=r0, max_row=r1, min_col=1, max_col=c1):
-            for c in row:
-                if getattr(c, "value", None) is None:
-                    continue
-                key = (c.row, c.column)
-                v = c.value
-                if c.data_type == "f" or (isinstance(v, str) and v.startswith("=")) or \
-                        type(v).__name__ in ("ArrayFormula", "DataTableFormula"):
-                    formulas.add(key)
-                values[key] = v
-        self._values[sheet], self._formulas[sheet] = values, formulas
-
     def value(self, sheet: str, cell: str) -> Any:
-        if sheet not in self._values:
-            self._load(sheet)
-        key = L.rc(cell)
-        v = self._values[sheet].get(key)
-        if key in self._formulas[sheet]:
-            v = None if self.cached is None else self.cached.get((sheet, cell))
-            if v is None:
-                raise FormulaWithoutValue
+        c = self.book[sheet].cells.get(L.rc(cell))
+        if c is None:
+            return None
+        v = c.value
+        if c.formula is not None and v is None:
+            raise FormulaWithoutValue
         if isinstance(v, (_dt.datetime, _dt.date, _dt.time)):
             return f"the date/time {v}"
         return v
 
 
-def _destination(wb, name: str) -> tuple[str, str] | None:
-    """(sheet title, range) of a workbook-scope defined name; None where there is no such
-    name; :class:`BadReference` where it points at no usable block of cells."""
-    dn = wb.defined_names.get(name)
-    if dn is None:
-        return None
-    sheet, rng = reference(dn.attr_text or "")
-    if sheet not in wb.sheetnames:
-        raise BadReference(f"points to the sheet '{sheet}', which the book does not have")
-    return sheet, rng
-
-
-def open_book(path: Path, data: bytes, data_only: bool = False):
-    """A read-only openpyxl workbook of ``data`` (the checked bytes of ``path``)."""
+def open_book(path: Path, data: bytes) -> Book:
+    """The workbook of ``data`` (the checked bytes of ``path``), read-only."""
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # openpyxl's notes on extensions it does not read
-            return openpyxl.load_workbook(io.BytesIO(data), read_only=True, data_only=data_only, keep_links=False)
+        return Book(data, path)
     except DriftsheetError:
         raise
-    except Exception as e:  # anything openpyxl cannot parse  # noqa: BLE001
-        chain, x = [], e
-        while x is not None and len(chain) < 10:
-            chain.append(x)
-            x = x.__cause__ or x.__context__
-        if any(type(x).__module__.startswith("defusedxml") for x in chain):
-            raise FileProblem(f"{path}: contains XML that declares entities or a DTD ({type(e).__name__}), the "
-                              f"way an 'XML bomb' does; Excel never writes that, so driftsheet refuses to read "
-                              f"it") from None
+    except (zipfile.BadZipFile, KeyError, ValueError, AttributeError) as e:   # not a workbook's parts
         raise FileProblem(f"{path}: could not be read as a workbook ({type(e).__name__}: {e}). Open it in Excel "
                           f"or LibreOffice and save it again as .xlsx") from None
 
@@ -118,7 +273,7 @@ def open_book(path: Path, data: bytes, data_only: bool = False):
 class _Aliased:
     """A source that answers for each input key under its 0.1 name where the book has only that."""
 
-    def __init__(self, src: OpenpyxlSource, aliases: dict[str, str]):
+    def __init__(self, src: BookSource, aliases: dict[str, str]):
         self.src, self.aliases = src, aliases
 
     def destination(self, name: str):
@@ -151,32 +306,18 @@ def read_book_inputs(path: Path, data: bytes) -> BookInputs:
         if L.MAIN_SHEET not in wb.sheetnames:
             raise DriftsheetError(f"{path.name}: has no sheet '{L.MAIN_SHEET}'; this does not look like a driftsheet "
                                   f"workbook. Run `driftsheet new book.xlsx` for a template")
-        src = OpenpyxlSource(wb)
+        src = BookSource(wb)
         aliases = {new: old for old, new in LEGACY_KEYS.items()
                    if src.destination(new) is None and src.destination(old) is not None}
         notes = [f"{path.name} was written by driftsheet 0.1: its defined name '{old}' (which Excel takes for the "
                  f"cell {old.upper()} and removes) was read as '{new}'; a run that writes into this book renames it"
                  for new, old in aliases.items()]
-        source = _Aliased(src, aliases)
-        values, loc, formulas = reader.read_inputs(source, path.name)
+        values, loc, formulas = reader.read_inputs(_Aliased(src, aliases), path.name)
         anchor = reader.results_anchor(src, path.name)
     finally:
         wb.close()
     if formulas:
-        cached_wb = open_book(path, data, data_only=True)
-        try:
-            cached = {}
-            for s, c in formulas:
-                cached[(s, c)] = cached_wb[s][c].value
-        finally:
-            cached_wb.close()
-        missing = [cell_place(s, c) for (s, c), v in cached.items() if v is None]
-        if missing:
-            raise DriftsheetError(f"{path.name}: {missing[0]} holds a formula whose result was never saved. Open "
-                                  f"and save the workbook in Excel or LibreOffice first, so its value is stored")
-        wb = open_book(path, data)
-        try:
-            values, loc, _ = reader.read_inputs(_Aliased(OpenpyxlSource(wb, cached), aliases), path.name)
-        finally:
-            wb.close()
+        raise DriftsheetError(f"{path.name}: {cell_place(*formulas[0])} holds a formula whose result was never "
+                              f"saved. Open and save the workbook in Excel or LibreOffice first, so its value is "
+                              f"stored")
     return BookInputs(values, loc, anchor, notes)
