@@ -26,10 +26,17 @@ ROOT = Path(__file__).resolve().parent.parent
 SAMPLES = ROOT / "samples"
 
 
+#: The children run as a user's do: Python may cache the compiled modules (a pip install
+#: compiles them when it installs; an editable one on the first run), whatever this shell's
+#: PYTHONDONTWRITEBYTECODE says. The first of each command's runs warms that cache and is not
+#: counted.
+CHILD_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def run_once(argv: list[str], cwd: Path) -> tuple[float, float]:
     """(wall seconds, peak resident MB) of one run of ``argv`` as a new process."""
     t0 = time.perf_counter()
-    proc = subprocess.Popen(argv, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(argv, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=CHILD_ENV)
     _, status, usage = os.wait4(proc.pid, 0)
     wall = time.perf_counter() - t0
     if os.waitstatus_to_exitcode(status) != 0:
@@ -39,6 +46,9 @@ def run_once(argv: list[str], cwd: Path) -> tuple[float, float]:
 
 
 def measure(argv: list[str], cwd: Path, repeat: int, before=None) -> tuple[float, float]:
+    if before:
+        before()
+    run_once(argv, cwd)   # the warm-up: compiled modules cached, files in the page cache
     walls, peaks = [], []
     for _ in range(repeat):
         if before:

@@ -137,6 +137,8 @@ class Inputs:
                                        R.between(0.001, 100))
     auto_p_tol_pp: float = _spec("auto_p_tol_pp", "Auto points: SE of P(outside)", "percentage points", 0.2, R.between(0.0001, 100))
     auto_max_points: int = _spec("auto_max_points", "Auto points: at most", "passes", 2_000_000, R.COUNT)
+    compare_max_points: int = _spec("compare_max_points", "Comparison models: passes at most", "passes", 200_000,
+                                    R.COUNT, "the other error models' P(outside), each with its own interval")
     plot_halfwidth_m: float | None = _spec("plot_halfwidth_m", "Scatter plot half-width", "m (blank = fit)",
                                            None, R.HALF_WIDTH, "blank: the landings and the range boundary fill it")
     # Launch site and range (for the RSO)

@@ -406,8 +406,9 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
     Every failure mode gets its mean pass; those with a probability get as many randomised
     passes as the nominal descent, on their own streams. With a range boundary (and
     ``compare_models``), P(outside) is also found under the paper's model, ``profile`` and
-    the ensemble (``ensemble`` given); the advice follows the book's model, or the most
-    cautious with ``advice_rule`` cautious.
+    the ensemble (``ensemble`` given), with the same seed and at most ``compare_max_points``
+    passes each (their intervals are their own passes'); the advice follows the book's
+    model, or the most cautious with ``advice_rule`` cautious.
     """
     inp = inputs if isinstance(inputs, Inputs) else Inputs.from_dict(inputs)
     changes = dict(overrides)
@@ -500,7 +501,8 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
     weighted = [m for m in setup.modes if m.probability > 0]
     failing = [m for m in weighted if m is not nominal]
     others = error_models(inp, setup.has_ensemble)[1:] if compare_models and rso.outside else []
-    extra = _Extra(progress, n * (len(failing) + len(others) * len(weighted)))
+    n_cmp = min(n, inp.compare_max_points)   # the comparison models' passes, each with its own interval
+    extra = _Extra(progress, n * len(failing) + n_cmp * len(others) * len(weighted))
     outcomes = [setup.outcome(nominal, flight, rso)]
     for m in setup.modes[1:]:
         if m in failing:
@@ -525,16 +527,16 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
             terms = []
             radius = None
             for m in weighted:
-                f = setup.fly(m, model, n, extra.part())
-                extra.add(n)
+                f = setup.fly(m, model, n_cmp, extra.part())
+                extra.add(n_cmp)
                 terms.append((m.key, m.probability, *setup.share_outside(f)[2:]))
                 if m is nominal:
                     radius = containment_radii(f.east + setup.offset[0], f.north + setup.offset[1])[0.997]
             if radius is None:   # every flight fails: the nominal descent has no weight, but its radius is the table's
-                f = setup.fly(nominal, model, n)
+                f = setup.fly(nominal, model, n_cmp)
                 radius = containment_radii(f.east + setup.offset[0], f.north + setup.offset[1])[0.997]
             p, lo, hi = mixture_interval([t[1:] for t in terms])
-            risks.append(model_risk(model, p, lo, hi, threshold, n, False, failures, terms, radius))
+            risks.append(model_risk(model, p, lo, hi, threshold, n_cmp, False, failures, terms, radius))
     surface = surface_wind(inp, wind)
     decision = decide(risks, threshold, surface, inp.surface_wind_limit_mph, inp.advice_rule) if risks else None
     return Result(inp, wind, run_seed, error_model, convergence, outcomes, warnings, wind_source, combined, decision,

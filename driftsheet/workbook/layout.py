@@ -192,6 +192,7 @@ F214_AREA, *INPUT_AREAS, RANGE_AREA, LAUNCH_AREA = _stack(
                                             "sigma_boundary_ft", "sigma_dir_deg", "var_speed_factor", "var_dir_deg",
                                             "k_random", "k_variability", "correlation_ft",
                                             "auto_radius_tol_pct", "auto_p_tol_pp", "auto_max_points",
+                                            "compare_max_points",
                                             "plot_halfwidth_m")),
     lambda a: InputArea("Error model", a, ("error_model", "advice_rule", "sigma_deep_ms", "sigma_local_ms",
                                            "local_length_ft", "sigma_growth_ms_per_h", "forecast_age_h")),

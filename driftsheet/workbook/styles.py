@@ -94,13 +94,25 @@ class Styles:
         self.p = root_prefix(self.xml)
         self.changed = False
         self._cache: dict[tuple[str, str], int] = {}
+        self._kids: dict[str, tuple[bytes, list, list]] = {}
+        self._wanted: dict[str, tuple] = {}
 
     # -------------------------------------------------------------- one collection
     def _children(self, name: str) -> list:
+        return self._parsed(name)[0]
+
+    def _parsed(self, name: str) -> tuple[list, list]:
+        """The collection's children and their signatures, parsed again only once its bytes
+        change (a run asks for a few styles hundreds of times)."""
         span = element_span(self.xml, name)
         if not span:
-            return []
-        return list(parse(self._with_ns(self.xml[span[0]:span[1]])))
+            return [], []
+        frag = self.xml[span[0]:span[1]]
+        hit = self._kids.get(name)
+        if hit is None or hit[0] != frag:
+            kids = list(parse(self._with_ns(frag)))
+            hit = self._kids[name] = (frag, kids, [signature(k) for k in kids])
+        return hit[1], hit[2]
 
     def _with_ns(self, fragment: bytes) -> bytes:
         """A fragment of the stylesheet made parseable on its own (the root's namespaces)."""
@@ -111,10 +123,12 @@ class Styles:
 
     def _index(self, collection: str, snippet: str, before: tuple[str, ...] = ()) -> int:
         """The index of ``snippet`` in ``collection`` (fonts, fills, ...), appending it if absent."""
-        want = signature(parse(self._with_ns(snippet.encode())))
-        kids = self._children(collection)
-        for i, k in enumerate(kids):
-            if signature(k) == want:
+        want = self._wanted.get(snippet)
+        if want is None:
+            want = self._wanted[snippet] = signature(parse(self._with_ns(snippet.encode())))
+        kids, sigs = self._parsed(collection)
+        for i, sig in enumerate(sigs):
+            if sig == want:
                 return i
         self._append(collection, snippet, len(kids) + 1, before)
         return len(kids)

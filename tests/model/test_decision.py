@@ -141,3 +141,21 @@ def test_without_a_boundary_a_wind_over_the_limit_is_still_no_go():
     assert r.advice.startswith("Advice: NO-GO. The surface wind at the launch site, 23.0 mph")
     assert "99.7 % within" in r.advice   # the radii still follow
     assert simulate(steady(), points=500).verdict is None
+
+
+def test_the_comparison_models_fly_at_most_compare_max_points_each_with_its_own_interval():
+    """Issue 20: above compare_max_points the other models fly that many passes (same seed),
+    and each figure is exactly a run of that model at those passes, its interval their own."""
+    from driftsheet.model.rso import wilson_interval
+    d = touchdown_m()
+    r = simulate(steady(radius_m=d + 300.0, compare_max_points=1500))
+    risks = {x.model.key: x for x in r.decision.risks}
+    assert risks["forecast"].points == 4000 and risks["paper"].points == risks["profile"].points == 1500
+    alone = simulate(steady(radius_m=d + 300.0, error_model="paper", correlation_ft="profile"), points=1500,
+                     compare_models=False)
+    assert risks["profile"].p == alone.rso.outside.p
+    k = round(alone.rso.outside.p * 1500)
+    assert (risks["profile"].ci_low, risks["profile"].ci_high) == pytest.approx(wilson_interval(k, 1500), abs=1e-12)
+    # at or under the cap every model flies the run's passes
+    r = simulate(steady(radius_m=d + 300.0, compare_max_points=4000))
+    assert {x.points for x in r.decision.risks} == {4000}
