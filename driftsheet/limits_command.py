@@ -101,7 +101,7 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
                 run.notes.append("the best pad is not searched under the ensemble (its interval is the members', "
                                  "which a moved pad's Wilson interval would understate)")
             else:
-                best = best_pad(result, area)
+                best = replace(best_pad(result, area), winds=f"the winds of {hour}" if hour else "the book's winds")
                 if not best.here_in_area:
                     run.notes.append(f"today's pad is outside the launch area ({area.describe()}): the best pad is "
                                      f"inside it, and 'here' is today's pad")

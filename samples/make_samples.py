@@ -140,7 +140,8 @@ def main() -> None:
 
 def readme_pictures() -> None:
     """The README's pictures: the paper example's scatter and wind profile, its one-page RSO
-    report, and the same flight under the three wind-error models."""
+    report, the same flight under the three wind-error models, and the launch-window
+    sample's window and limits pages."""
     from driftsheet import simulate
     from driftsheet.outputs.figures import error_models_figure, overview_figure, plt
     from driftsheet.outputs.rso_page import report_figure
@@ -161,6 +162,13 @@ def readme_pictures() -> None:
     fig.savefig(HERE / "launch-window.png", format="png", dpi=80)
     plt.close(fig)
     print("wrote", HERE / "launch-window.png")
+    from driftsheet.limits_command import run_limits
+    from driftsheet.outputs.limits_page import limits_figure
+    o = run_limits(HERE / WINDOW_SAMPLE, hours=True, area_radius_m=500.0, write=False)
+    fig = limits_figure(o, o.about, WINDOW_SAMPLE)
+    fig.savefig(HERE / "limits.png", format="png", dpi=80)
+    plt.close(fig)
+    print("wrote", HERE / "limits.png")
 
 
 if __name__ == "__main__":

@@ -186,6 +186,7 @@ class BestPad:
     lon_deg: float | None = None
     area: str = ""                # the launch area, in words
     here_in_area: bool = True     # whether today's pad stands in the launch area
+    winds: str = "the book's winds"   # whose winds the landings flew: the book's, or an hour's
 
     def where(self) -> str:
         """The move in words: "270 m west and 420 m south of today's pad"."""
@@ -196,7 +197,7 @@ class BestPad:
     def describe(self) -> str:
         """The best pad, its P(outside) with its 95 % interval, and today's, in one line."""
         return (self.where() + (f" ({self.lat_deg:.5f}, {self.lon_deg:.5f})" if self.lat_deg is not None else "")
-                + f", in the launch area ({self.area}): P(outside) {self.p:.2%} ({self.ci_low:.2%} to "
+                + f", in the launch area ({self.area}), in {self.winds}: P(outside) {self.p:.2%} ({self.ci_low:.2%} to "
                   f"{self.ci_high:.2%}), against {self.here_p:.2%} at today's pad"
                 + ("" if self.here_in_area else " (which is outside the launch area)"))
 
