@@ -91,32 +91,55 @@ def number_field(x: np.ndarray, whole: bool, digits: int) -> np.ndarray:
     return out
 
 
-def numeric_rows(first_row: int, rows: int, cols, digits: int) -> Iterator[bytes]:
+def numeric_rows(first_row: int, rows: int, cols, digits: int, workers: int = 2) -> Iterator[bytes]:
     """The ``<row>`` elements of ``rows`` rows from ``first_row``, every cell a number, a block
-    of :data:`BLOCK_ROWS` rows at a time: ``cols`` are (column letter, or None where the
-    columns are A, B, C... without gaps; style index; values array; whole numbers?)."""
-    for a in range(0, rows, BLOCK_ROWS):
-        b = min(a + BLOCK_ROWS, rows)
-        r = np.arange(first_row + a, first_row + b, dtype=np.int64)
-        row_no = _digits(r, _width(r))
-        _drop_leading(row_no, r)
-        pieces: list = [b'<row r="', row_no, b'">']
-        for letter, style, values, whole in cols:
-            s = f' s="{style}"' if style else ""
-            if letter:
-                pieces += [f'<c r="{letter}'.encode(), row_no, f'"{s}><v>'.encode()]
-            else:
-                pieces.append(f"<c{s}><v>".encode())
-            pieces += [number_field(np.asarray(values[a:b]), whole, digits), b"</v></c>"]
-        pieces.append(b"</row>")
-        m = np.empty((b - a, sum(len(p) if isinstance(p, bytes) else p.shape[1] for p in pieces)), np.uint8)
-        at = 0
-        for p in pieces:
-            w = len(p) if isinstance(p, bytes) else p.shape[1]
-            m[:, at:at + w] = np.frombuffer(p, np.uint8) if isinstance(p, bytes) else p
-            at += w
-        flat = m.ravel()
-        yield flat[flat != SENTINEL].tobytes()
+    of :data:`BLOCK_ROWS` rows at a time, in order: ``cols`` are (column letter, or None where
+    the columns are A, B, C... without gaps; style index; values array; whole numbers?).
+    ``workers`` threads format the blocks, a few ahead of the reader (numpy releases the
+    GIL), so a million rows take about half the time on two cores."""
+    starts = range(0, rows, BLOCK_ROWS)
+    if len(starts) < 2 or workers < 2:
+        for a in starts:
+            yield _block(first_row, a, min(a + BLOCK_ROWS, rows), cols, digits)
+        return
+    from collections import deque
+    from concurrent.futures import ThreadPoolExecutor
+    with ThreadPoolExecutor(workers, thread_name_prefix="driftsheet-format") as pool:
+        pending: deque = deque()
+        try:
+            for a in starts:
+                pending.append(pool.submit(_block, first_row, a, min(a + BLOCK_ROWS, rows), cols, digits))
+                if len(pending) > workers:
+                    yield pending.popleft().result()
+            while pending:
+                yield pending.popleft().result()
+        finally:
+            for f in pending:
+                f.cancel()
+
+
+def _block(first_row: int, a: int, b: int, cols, digits: int) -> bytes:
+    """Rows ``first_row + a`` to ``first_row + b - 1`` (the values ``[a:b]`` of each column)."""
+    r = np.arange(first_row + a, first_row + b, dtype=np.int64)
+    row_no = _digits(r, _width(r))
+    _drop_leading(row_no, r)
+    pieces: list = [b'<row r="', row_no, b'">']
+    for letter, style, values, whole in cols:
+        s = f' s="{style}"' if style else ""
+        if letter:
+            pieces += [f'<c r="{letter}'.encode(), row_no, f'"{s}><v>'.encode()]
+        else:
+            pieces.append(f"<c{s}><v>".encode())
+        pieces += [number_field(np.asarray(values[a:b]), whole, digits), b"</v></c>"]
+    pieces.append(b"</row>")
+    m = np.empty((b - a, sum(len(p) if isinstance(p, bytes) else p.shape[1] for p in pieces)), np.uint8)
+    at = 0
+    for p in pieces:
+        w = len(p) if isinstance(p, bytes) else p.shape[1]
+        m[:, at:at + w] = np.frombuffer(p, np.uint8) if isinstance(p, bytes) else p
+        at += w
+    flat = m.ravel()
+    return flat[flat != SENTINEL].tobytes()
 
 
 def fits(values) -> bool:

@@ -58,3 +58,19 @@ def test_what_numpy_may_not_format_goes_the_slow_way():
     assert not fits(np.array([1.0, 3e-9]))        # ten digits of it need more than 18 decimals
     assert not fits([1.0, 2.0])
     assert fits(np.array([0.0, 1e-8, -2.5]))
+
+
+def test_blocks_formatted_in_parallel_come_out_in_order_and_the_same():
+    """numeric_rows's worker threads format blocks ahead of the reader: the bytes are those of
+    one thread, block by block in order; a reader that stops early stops the workers."""
+    n = 4 * BLOCK_ROWS + 11
+    rng = np.random.default_rng(2)
+    cols = [(None, 3, rng.normal(0, 1e3, n), False), (None, 0, np.arange(n), True)]
+    one = list(numeric_rows(5, n, cols, DATA_DIGITS, workers=1))
+    two = list(numeric_rows(5, n, cols, DATA_DIGITS, workers=2))
+    assert len(one) == 5 and two == one
+    gen = numeric_rows(5, n, cols, DATA_DIGITS, workers=2)
+    assert next(gen) == one[0]
+    gen.close()                               # leaving early: no error, nothing left running
+    import threading
+    assert not [t for t in threading.enumerate() if t.name.startswith("driftsheet-format")]
