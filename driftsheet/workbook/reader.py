@@ -48,11 +48,13 @@ class Locator:
         self.tables: dict[str, tuple[str, int, int]] = {}  # key -> sheet, first row, first col
 
     def place(self, key: str, row: int | None = None, col: int | None = None) -> str:
-        if key in self.tables and row is not None:
+        if key in self.tables:
             sheet, r0, c0 = self.tables[key]
             area = L.TABLE_AREAS[key]
-            heading = area.columns[col] if col is not None else "row"
             title = area.title.split(" (")[0]
+            if row is None:   # the table as a whole: its first cell, and its name
+                return str(Place(sheet, L.ref(r0, c0), f"{title}, the table from here"))
+            heading = area.columns[col] if col is not None else "row"
             return str(Place(sheet, L.ref(r0 + row, c0 + (col or 0)), f"{title} row {row + 1}, {heading}"))
         if key in self.cells:
             return str(self.cells[key])

@@ -372,3 +372,21 @@ def test_the_bundled_theme_is_the_one_openpyxl_writes():
 
     from driftsheet.workbook.package import THEME
     assert THEME.read_bytes() == theme_xml.encode()
+
+
+def test_a_whole_table_in_error_is_named_by_its_first_cell(tmp_path, capsys):
+    """A polygon in latitude/longitude without a launch site is an error of the whole table:
+    the line names the table's first cell and its title, not a defined name."""
+    from helpers import cli, new_book
+    book = new_book(tmp_path)
+    wb = openpyxl.load_workbook(book)
+    ws = wb[L.MAIN_SHEET]
+    r0, c0, _, _ = L.span(L.LAUNCH_AREA.data_range())
+    for i, (la, lo) in enumerate([(53.0, -1.0), (53.001, -1.0), (53.001, -1.001)]):
+        ws.cell(r0 + i, c0 + 2, la)
+        ws.cell(r0 + i, c0 + 3, lo)
+    wb.save(book)
+    rc, out, err = cli(book, "--points", 500, capsys=capsys)
+    assert rc == 1 and err.count("\n") == 1
+    assert (f"sheet '{L.MAIN_SHEET}' cell {L.ref(r0, c0)} (Launch area polygon, the table from here): has vertices "
+            f"in latitude/longitude but the launch site has none") in err
