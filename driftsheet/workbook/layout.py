@@ -499,10 +499,10 @@ class ResultsLayout:
 
 
 RESULTS = ResultsLayout()
-#: The input sheet prints its inputs and the Results area (columns A to the Results' last),
-#: landscape and one page wide: about 8.5 pt at Calibri 11, as many pages tall as the inputs
-#: take, the title rows on each. The scatter chart beside the Results is left out (the Report
-#: sheet prints it, and every text the Results columns cut, on one page).
+#: The input sheet prints its inputs and the Results area with the scatter chart below it
+#: (columns A to the Results' last), landscape and one page wide: about 8.4 pt at Calibri 11,
+#: as many pages tall as the inputs take, the title rows on each. A text the Results columns
+#: cut is whole on the Report sheet, which prints on one page.
 PRINT[MAIN_SHEET] = PrintSetup(True, 1, 0, f"A1:{ref(1, rc(RESULTS.anchor)[1] + ResultsLayout.WIDTH - 1)[:-1]}"
                                            f"{INPUTS_LAST_ROW + 2}", "1:2")
 CHART_SIZE_CM = (16.0, 16.0)  # the scatter chart, square so both axes share a scale
