@@ -9,9 +9,11 @@ from ..model.decision import VERDICT_WORDS
 from ..outputs.style import COLOURS
 from . import layout as L
 from .cells import Cell, Chart, Sheet, Table, series_of
-from .window_sheet import excel_time
+from .window_sheet import excel_time, hourly_axis
 
 TABLE_ROW = 12          # the hours' table header; the trials' table follows it
+#: The charts, right of the tables and below the facts (whose long lines run on to the right).
+CHARTS_AT = ("I12", "I34")
 HOUR_HEADER = ["Valid time (UTC)", "Apogee limit", "NO-GO from", "Undecided from", "Undecided to", "Note"]
 HOUR_UNITS = ["", "ft AGL", "ft AGL", "ft AGL", "ft AGL", ""]
 HOUR_FORMATS = ["yyyy-mm-dd hh:mm", "#,##0", "#,##0", "#,##0", "#,##0", "@"]
@@ -46,14 +48,15 @@ def limits_sheet(rows: list[tuple[str | None, object]], about: list[tuple[str, o
     tvals = [[t.apogee_ft, t.p, t.ci_low, t.ci_high, VERDICT_WORDS[t.verdict], t.points, t.model] for t in trials]
     trial_cols = [_column([v[j] for v in tvals], f) for j, f in enumerate(TRIAL_FORMATS)]
     trial_table = Table(first, 1, TRIAL_HEADER, TRIAL_UNITS, trial_cols, TRIAL_FORMATS)
-    charts = [Chart(s, "I2", "P(outside) against apogee", "Apogee (ft AGL)", "P(outside)",
+    charts = [Chart(s, CHARTS_AT[0], "P(outside) against apogee", "Apogee (ft AGL)", "P(outside)",
                     [series_of("P(outside)", s, trial_table, 0, 1, len(trials), "marker", COLOURS["mean_pass"]),
                      series_of("95 % high", s, trial_table, 0, 3, len(trials), "marker", COLOURS["ellipse2"])],
                     y_format="0.0%")]
     if len(rows) > 1 and all(t for t, _ in rows):
-        charts.append(Chart(s, "I24", "Apogee limit by hour", "Valid time (UTC)", "Apogee limit (ft AGL)",
+        x_lim, step, x_fmt = hourly_axis([t for t, _ in rows])
+        charts.append(Chart(s, CHARTS_AT[1], "Apogee limit by hour", "Valid time (UTC)", "Apogee limit (ft AGL)",
                             [series_of("Apogee limit", s, hour_table, 0, 1, len(rows), "marker", COLOURS["points"])],
-                            x_format="dd hh:mm"))
-    widths = {1: 22, 2: 13, 3: 12, 4: 13, 5: 12, 6: 30, 7: 12}
+                            x_lim=x_lim, x_format=x_fmt, x_major=step))
+    widths = {1: 22, 2: 13, 3: 12, 4: 16, 5: 14, 6: 30, 7: 12}
     return Sheet(s, cells, tables=[hour_table, trial_table], charts=charts, widths=widths, freeze_rows=0,
                  print_setup=L.PrintSetup(True, 1, 0))

@@ -25,6 +25,15 @@ def excel_time(text: str) -> float:
     return (parse_utc(text) - EXCEL_EPOCH).total_seconds() / 86400.0
 
 
+def hourly_axis(valid_times: list[str]) -> tuple[tuple[float, float] | None, float, str]:
+    """A time axis of hours for a native chart: (limits from the first hour to the last, as
+    Excel serials; the tick spacing, on whole hours: every hour up to 12 of them, then every
+    2, 3... so at most a dozen ticks; the tick labels' format)."""
+    n = len(valid_times)
+    serials = [excel_time(t) for t in valid_times]
+    return ((min(serials), max(serials)) if n > 1 else None), max(1, -(-n // 12)) / 24.0, "dd hh:mm"
+
+
 def window_sheet(win: Window, about: list[tuple[str, object]]) -> Sheet:
     """The sheet: ``about`` (label, value) rows under the title, the best hour and why,
     then the table of hours and the charts."""
@@ -57,12 +66,8 @@ def window_sheet(win: Window, about: list[tuple[str, object]]) -> Sheet:
     table = Table(L.WINDOW_TABLE_ROW, 1, HEADER, UNITS, arrays, FORMATS)
     n = len(win.hours)
     s = L.WINDOW_SHEET
-    x_fmt = "dd hh:mm"
-    # ticks on whole hours (every hour up to 12, then every 2, 3... so at most a dozen), the axis
-    # running from the first hour to the last; P(outside) zoomed to its own highest interval
-    serials = [excel_time(h.valid_time) for h in win.hours]
-    step = max(1, -(-n // 12)) / 24.0
-    x_lim = (min(serials), max(serials)) if n > 1 else None
+    x_lim, step, x_fmt = hourly_axis([h.valid_time for h in win.hours])
+    # P(outside) zoomed to its own highest interval
     highs = [h.risk.ci_high for h in win.hours if h.risk is not None]
     y_top = min(1.0, max(highs) * 1.1) if highs and max(highs) > 0 else None
     charts = [

@@ -99,6 +99,18 @@ def test_limits_on_the_launch_window_sample_by_hour(tmp_path, capsys):
     from driftsheet.workbook.limits_sheet import TABLE_ROW
     got = [ws.cell(TABLE_ROW + 2 + i, 2).value for i in range(len(d["limits"]))]
     assert got == [x["limit_ft"] for x in d["limits"]]
+    # the limit-by-hour chart ticks on whole hours, from the first hour to the last
+    import re
+    import zipfile
+    from driftsheet.workbook.window_sheet import excel_time
+    with zipfile.ZipFile(out) as z:
+        charts = [z.read(n).decode() for n in z.namelist() if n.startswith("xl/charts/chart")]
+    hourly = next(c for c in charts if "Apogee limit by hour" in c)
+    x_axis = hourly[:hourly.index("</c:valAx>")]
+    val = {k: float(v) for k, v in re.findall(r'<c:(min|max|majorUnit) val="([^"]*)"/>', x_axis)}
+    assert val == pytest.approx(dict(min=excel_time("2027-06-12T08:00Z"), max=excel_time("2027-06-12T12:00Z"),
+                                     majorUnit=1 / 24), abs=1e-9)
+    assert ws.column_dimensions["D"].width >= 15               # "Undecided from" shows whole
     rc, stdout, err = cli("limits", ROOT / "samples" / "launch-window.xlsx", "--from", "2027-06-12T19:00Z",
                           "--points", 2000, "-o", tmp_path / "l19.xlsx", capsys=capsys)
     assert rc == 0 and "is over the 20 mph limit: NO-GO at any apogee" in stdout
