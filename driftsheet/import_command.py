@@ -138,7 +138,7 @@ def import_design(design: Path, book: Path, out: Path | None = None, simulation:
         write_inputs(pkg, values)
         about = dict(file=design.name, digest=sha(design.read_bytes()), creator=d.creator, rocket=d.name,
                      simulation=imp.simulation, check=imp.check)
-        imp.notes += write_owned_sheets(pkg, [design_sheet(about, values, sources, imp.notes)], book.name)
+        imp.notes += write_owned_sheets(pkg, [design_sheet(about, values, sources, imp.notes, PLACES)], book.name)
         if book.suffix.lower() == ".xlsm" and not keep_vba:
             from .excel.xlsm import drop_macros
             drop_macros(pkg)

@@ -18,9 +18,11 @@ ABOUT = (("file", "File"), ("digest", "SHA-256"), ("creator", "Written by"), ("r
 LABEL = dict(ABOUT)
 
 
-def design_sheet(about: dict, values: dict, sources: dict, notes: list[str]) -> Sheet:
+def design_sheet(about: dict, values: dict, sources: dict, notes: list[str], places: dict | None = None) -> Sheet:
     """The sheet: ``about`` (keys of :data:`ABOUT`), then each imported input with its value
-    and the element it came from, then the notes."""
+    (shown to its ``places`` decimals, 3 where none is given: as the book's cell holds it) and
+    the element it came from, then the notes."""
+    places = places or {}
     cells = [Cell(1, 1, TITLE, style="title")]
     rows = [(label, about.get(key) or ("none used" if key == "simulation" else None)) for key, label in ABOUT]
     rows = [(k, v) for k, v in rows if v]
@@ -32,7 +34,8 @@ def design_sheet(about: dict, values: dict, sources: dict, notes: list[str]) -> 
         r += 1
         spec = SPEC_BY_KEY[key]
         cells += [Cell(r, 1, key, style="label"), Cell(r, 2, spec.label, style="label"),
-                  Cell(r, 3, value, "0.000", "label"), Cell(r, 4, spec.unit, style="label"),
+                  Cell(r, 3, value, "#,##0" + ("." + "0" * places.get(key, 3) if places.get(key, 3) else ""), "label"),
+                  Cell(r, 4, spec.unit, style="label"),
                   Cell(r, 5, sources.get(key, ""), style="label")]
     for note in notes:
         r += 1
