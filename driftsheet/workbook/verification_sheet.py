@@ -46,8 +46,6 @@ def verification_sheet(res: Verification) -> Sheet:
     series = [Series(c.model, L.VERIFICATION_SHEET, 1, 2 + i, first, last, "line", MODEL_COLOURS[i % len(MODEL_COLOURS)])
               for i, c in enumerate(res.coverage)]
     series.append(Series("ideal", L.VERIFICATION_SHEET, 1, ideal_col, first, last, "line", IDEAL_COLOUR))
-    chart = Chart(L.VERIFICATION_SHEET, "M3", "Real landings inside each ellipse", "Ellipse level",
-                  "Share of real landings", series, (0.0, 1.0), (0.0, 1.0), x_format="0%", y_format="0%")
     r = last + 2
     cells.append(Cell(r, 1, "Every flight under every model (the Gaussian with each model's exact mean and "
                             "covariance; along = along the predicted drift, + further; cross = + to its right)",
@@ -61,7 +59,12 @@ def verification_sheet(res: Verification) -> Sheet:
         row = (v.flight, v.model, v.drift_m, v.miss_m, v.miss_pct / 100.0, v.along_m, v.cross_m, v.z, v.ellipse95_km2)
         fmts = ("General", "General", "#,##0", "#,##0", "0.0%", "#,##0", "#,##0", "0.00", "#,##0.0")
         cells += [Cell(r, j, x, f, "label") for j, (x, f) in enumerate(zip(row, fmts), start=1)]
-    return Sheet(L.VERIFICATION_SHEET, cells, charts=[chart], widths={j: 15 for j in range(1, 12)}, freeze_rows=0,
+    # the chart below the tables: the models' descriptions (the last column) run on to the right
+    chart = Chart(L.VERIFICATION_SHEET, L.ref(r + 3, 1), "Real landings inside each ellipse", "Ellipse level",
+                  "Share of real landings", series, (0.0, 1.0), (0.0, 1.0), x_format="0%", y_format="0%")
+    widths = {j: 15 for j in range(1, 12)}
+    widths.update({3: 18, 5: 16, 9: 32, 10: 24})     # the headings that are longer than 15 show whole
+    return Sheet(L.VERIFICATION_SHEET, cells, charts=[chart], widths=widths, freeze_rows=0,
                  print_setup=L.PrintSetup(True, 1, 0))
 
 

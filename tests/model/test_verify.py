@@ -80,9 +80,16 @@ def test_flight_then_verify_on_the_shared_descents(tmp_path, capsys):
     for c in d["coverage"]:
         r = rows[c["model"]]
         assert ws.cell(r, 7).value == pytest.approx(c["share"]["0.95"]) and ws.cell(r, 2).value == 2
+    # every heading of the coverage table shows whole (its column at least as wide as its text)
+    from openpyxl.utils import get_column_letter
+    for c in range(1, 11):
+        head = ws.cell(3, c).value
+        assert ws.column_dimensions[get_column_letter(c)].width >= len(head), head
     import zipfile
     with zipfile.ZipFile(book) as z:
         assert any(n.startswith("xl/charts/chart") for n in z.namelist())
+        drawing = next(z.read(n).decode() for n in z.namelist() if n.startswith("xl/drawings/drawing"))
+    assert "<xdr:row>" in drawing and int(drawing.split("<xdr:row>")[1].split("<")[0]) > ws.max_row - 10
     # misses: the same mean pass under every model
     misses = {(f["flight"], f["model"]): f["miss_m"] for f in d["flights"]}
     for name in ("R3330518", "R3320833"):
