@@ -10,6 +10,12 @@ import numpy as np
 from . import layout as L
 
 
+#: The widest a column is made to show its heading whole (characters); a longer heading is
+#: cut where the next cell holds something.
+MAX_HEADING_WIDTH = 45
+DEFAULT_WIDTH = 8.43    # Excel's width of a column no one set (characters)
+
+
 @dataclass
 class Cell:
     """One value on a sheet; ``style`` is a tag the backend maps to its formatting:
@@ -109,6 +115,22 @@ class Sheet:
     validations: list[CellValidation] = field(default_factory=list)
     state: str | None = None     # None (visible), "hidden" or "veryHidden"
     code_name: str | None = None  # the sheet's VBA code name (.xlsm)
+
+    def column_widths(self) -> dict[int, float]:
+        """The declared widths, each column widened (up to :data:`MAX_HEADING_WIDTH`) so that
+        its headings show whole: a table's headings, and a heading cell with something on
+        its right (bold: two characters of room). The input sheet keeps its declared widths,
+        which its print on one page rests on."""
+        out = dict(self.widths)
+        if self.name == L.MAIN_SHEET:
+            return out
+        filled = {(c.row, c.col) for c in self.cells}
+        heads = [(t.col + j, h) for t in self.tables for j, h in enumerate(t.header)]
+        heads += [(c.col, c.value) for c in self.cells
+                  if c.style == "header" and isinstance(c.value, str) and (c.row, c.col + 1) in filled]
+        for col, text in heads:
+            out[col] = max(out.get(col, DEFAULT_WIDTH), min(len(str(text)) + 2, MAX_HEADING_WIDTH))
+        return out
 
 
 def series_of(title, sheet, table: Table, x_i, y_i, n, style, colour):

@@ -40,8 +40,9 @@ def flight_columns() -> list[tuple[str, str, str]]:
 
 def _keyed_sheet(name: str, columns, rows: list[list], width: float) -> Sheet:
     cells = []
-    for j, (key, label, unit) in enumerate(columns, start=1):
-        cells += [Cell(1, j, f"{label} ({unit})" if unit else label, style="header"), Cell(2, j, key, style="unit")]
+    heads = [f"{label} ({unit})" if unit else label for _, label, unit in columns]
+    for j, ((key, _, _), head) in enumerate(zip(columns, heads), start=1):
+        cells += [Cell(1, j, head, style="header"), Cell(2, j, key, style="unit")]
     for i, row in enumerate(rows):
         for j, v in enumerate(row, start=1):
             if v is not None:

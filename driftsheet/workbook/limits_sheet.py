@@ -57,6 +57,6 @@ def limits_sheet(rows: list[tuple[str | None, object]], about: list[tuple[str, o
         charts.append(Chart(s, CHARTS_AT[1], "Apogee limit by hour", "Valid time (UTC)", "Apogee limit (ft AGL)",
                             [series_of("Apogee limit", s, hour_table, 0, 1, len(rows), "marker", COLOURS["points"])],
                             x_lim=x_lim, x_format=x_fmt, x_major=step))
-    widths = {1: 22, 2: 13, 3: 12, 4: 16, 5: 14, 6: 30, 7: 12}
+    widths = {1: 22, 2: 13, 3: 12, 4: 13, 5: 12, 6: 30, 7: 12}   # widened to the headings as written
     return Sheet(s, cells, tables=[hour_table, trial_table], charts=charts, widths=widths, freeze_rows=0,
                  print_setup=L.PrintSetup(True, 1, 0))

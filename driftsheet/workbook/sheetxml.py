@@ -253,7 +253,7 @@ def worksheet_xml(sheet, style_of: StyleOf, drawing_rid: str | None = None,
         freeze = (f'<pane ySplit="{sheet.freeze_rows}" topLeftCell="{top}" activePane="bottomLeft" state="frozen"/>'
                   f'<selection pane="bottomLeft" activeCell="{top}" sqref="{top}"/>')
     view = f'<sheetViews><sheetView workbookViewId="0">{freeze}</sheetView></sheetViews>'
-    cols = "".join(f'<col min="{c}" max="{c}" width="{w:g}" customWidth="1"/>' for c, w in sorted(sheet.widths.items()))
+    cols = "".join(f'<col min="{c}" max="{c}" width="{w:g}" customWidth="1"/>' for c, w in sorted(sheet.column_widths().items()))
     head = (f'{XML_DECL.decode()}<worksheet xmlns="{MAIN_NS}" xmlns:r="{R_NS}">{pr}'
             f'<dimension ref="A1:{col_letter(last_col)}{last_row}"/>{view}<sheetFormatPr defaultRowHeight="15"/>'
             + (f"<cols>{cols}</cols>" if cols else "") + "<sheetData>")

@@ -62,8 +62,7 @@ def verification_sheet(res: Verification) -> Sheet:
     # the chart below the tables: the models' descriptions (the last column) run on to the right
     chart = Chart(L.VERIFICATION_SHEET, L.ref(r + 3, 1), "Real landings inside each ellipse", "Ellipse level",
                   "Share of real landings", series, (0.0, 1.0), (0.0, 1.0), x_format="0%", y_format="0%")
-    widths = {j: 15 for j in range(1, 12)}
-    widths.update({3: 18, 5: 16, 9: 32, 10: 24})     # the headings that are longer than 15 show whole
+    widths = {j: 15 for j in range(1, 12)}    # widened to the headings as written
     return Sheet(L.VERIFICATION_SHEET, cells, charts=[chart], widths=widths, freeze_rows=0,
                  print_setup=L.PrintSetup(True, 1, 0))
 
