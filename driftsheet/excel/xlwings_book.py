@@ -186,6 +186,10 @@ def _write_cells(ws, cells: list[tuple[int, int, Any]]) -> None:
         ws.range((run[0].row, run[0].col), (run[-1].row, run[-1].col)).value = [[c.value for c in run]]
 
 
+#: Rows of a table Excel fits its columns to (a million landings' column needs no more).
+AUTOFIT_ROWS = 200
+
+
 def write_plan(book, rep: WritePlan, native_charts: bool = False) -> list[str]:
     """Apply ``rep`` to an open xlwings book, changing only what driftsheet owns (the same
     decisions as the package writer: :mod:`driftsheet.workbook.ownership`). Returns notes on
@@ -227,6 +231,9 @@ def write_plan(book, rep: WritePlan, native_charts: bool = False) -> list[str]:
                     ws.range((t.first_data_row, t.col + j), (t.first_data_row + t.nrows - 1, t.col + j)).number_format = fmt
         for c in sheet.cells:
             ws.range((c.row, c.col)).value = c.value
+        for t in sheet.tables:   # headings and numbers whole: fitted to the heading and the first rows
+            bottom = t.first_data_row + min(t.nrows, AUTOFIT_ROWS) - 1 if t.nrows else t.row + 1
+            ws.range((t.row, t.col), (bottom, t.col + len(t.header) - 1)).columns.autofit()
         _charts(book, rep, ws, sheet.charts, native_charts)
         for i, (anchor, png) in enumerate(sheet.images):
             _picture(ws, png, f"driftsheet {sheet.name} {i + 1}", anchor)

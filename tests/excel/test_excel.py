@@ -115,6 +115,12 @@ def test_sheets_and_landing_points_are_written(tmp_path):
     pos = 3 + list(L.OUTPUT_SHEETS).index(L.POINTS_SHEET)
     east = np.array([grid_value(actions, pos, 3 + i, 2) for i in range(800)])
     np.testing.assert_allclose(east, r.east_m, rtol=1e-12)
+    # the columns of each table fitted to its headings and its first rows (not all 800)
+    from driftsheet.excel.xlwings_book import AUTOFIT_ROWS
+    fits = [a for a in actions if a["func"] == "setAutofit" and a["sheet_position"] == pos]
+    assert fits and all(a["args"] == ["columns"] for a in fits)
+    table = max(fits, key=lambda a: a["row_count"])
+    assert (table["start_row"], table["row_count"]) == (0, 2 + AUTOFIT_ROWS)
     # without native charts on this engine, the five charts arrive as pictures, and the
     # Report sheet holds the one-page RSO report
     assert sum(a["func"] in ("addPicture", "updatePicture") for a in actions) == 5 + 1
