@@ -53,7 +53,7 @@ def read_design(path: Path, data: bytes, owned: set[str]) -> tuple[dict, dict[st
     try:
         if L.DESIGN_SHEET not in wb.sheetnames:
             return None
-        rows = list(wb[L.DESIGN_SHEET].iter_rows(values_only=True))
+        rows = list(wb[L.DESIGN_SHEET].iter_rows())
     finally:
         wb.close()
     about, values, table = {}, {}, False

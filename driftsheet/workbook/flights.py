@@ -67,10 +67,10 @@ def flights_template_bytes(flights: list[dict] = (), levels: list[list] = ()) ->
 
 
 def _rows(ws) -> tuple[list[str], list[tuple[int, list]]]:
-    head = list(ws.iter_rows(min_row=2, max_row=2, values_only=True))
+    head = list(ws.iter_rows(min_row=2, max_row=2))
     keys = [v.strip() if isinstance(v, str) else v for v in (head[0] if head else ())]
     rows = []
-    for r, row in enumerate(ws.iter_rows(min_row=L.FLIGHT_FIRST_ROW, values_only=True), start=L.FLIGHT_FIRST_ROW):
+    for r, row in enumerate(ws.iter_rows(min_row=L.FLIGHT_FIRST_ROW), start=L.FLIGHT_FIRST_ROW):
         if any(v is not None and str(v).strip() != "" for v in row):
             rows.append((r, list(row)))
     return keys, rows

@@ -109,7 +109,7 @@ def read_stored(path: Path, data: bytes, sheet: str, owned: set[str] | None = No
         levels: dict[str, dict[int, list[Level]]] = {}
         surfaces: dict[tuple[str, int], Level] = {}
         order: list[str] = []
-        for r, row in enumerate(ws.iter_rows(values_only=True), start=1):
+        for r, row in enumerate(ws.iter_rows(), start=1):
             if 2 <= r < L.FORECAST_TABLE_ROW and row and row[0]:
                 prov.items.append((str(row[0]), row[1] if len(row) > 1 else None))
             elif r >= L.FORECAST_TABLE_ROW + 2 and row and any(v is not None for v in row[:7]):

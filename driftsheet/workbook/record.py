@@ -23,8 +23,7 @@ from . import layout as L
 from .names import BadReference, cell_block
 from .package import Package
 from .plan import Cell, Sheet, blank_results
-from .sheetxml import read_cells
-from .xmltext import parse, unesc
+from .xlsx_reader import part_values
 
 TITLE = "driftsheet owns these sheets and cells of this book; a run replaces exactly them. Do not edit."
 VERSION = 2
@@ -168,45 +167,10 @@ def _chunks(text: str, prints: dict, size: int = 30_000) -> list[tuple[str, str]
 
 
 # ---------------------------------------------------------------------- reading a sheet
-def shared_strings(pkg: Package) -> list[str]:
-    part = next((p for p in pkg.parts if p.lower().endswith("sharedstrings.xml")), None)
-    data = pkg.get(part) if part else None
-    if not data:
-        return []
-    root = parse(data)
-    out = []
-    for si in root:
-        out.append("".join(t.text or "" for t in si.iter() if t.tag.endswith("}t")))
-    return out
-
-
 def sheet_values(pkg: Package, part: str, rows: set[int] | None = None) -> dict[tuple[int, int], object]:
-    """The values of a sheet's cells (text, numbers, booleans), read straight from its XML."""
-    sst = None
-    out = {}
-    for (r, c), x in read_cells(pkg.get(part), rows).items():
-        t = re.search(rb'\bt="(\w+)"', x[:x.index(b">")])
-        kind = t.group(1).decode() if t else "n"
-        if kind == "inlineStr":
-            out[(r, c)] = unesc("".join(m.decode() for m in re.findall(rb"<(?:[\w.-]+:)?t\b[^>]*>(.*?)</", x, re.S)))
-            continue
-        v = re.search(rb"<(?:[\w.-]+:)?v>(.*?)</", x, re.S)
-        if not v:
-            continue
-        text = unesc(v.group(1).decode())
-        if kind == "s":
-            sst = shared_strings(pkg) if sst is None else sst
-            out[(r, c)] = sst[int(text)] if text.isdigit() and int(text) < len(sst) else None
-        elif kind in ("str", "e"):
-            out[(r, c)] = text
-        elif kind == "b":
-            out[(r, c)] = text == "1"
-        else:
-            try:
-                out[(r, c)] = float(text)
-            except ValueError:
-                out[(r, c)] = text
-    return out
+    """The values of a sheet's cells (text, numbers, booleans), read straight from its XML
+    by the book reader (:func:`driftsheet.workbook.xlsx_reader.part_values`)."""
+    return part_values(pkg, part, rows)
 
 
 # ---------------------------------------------------------------------- the record in a book

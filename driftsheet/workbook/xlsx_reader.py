@@ -14,6 +14,7 @@ file: writing is :mod:`driftsheet.workbook.writer`'s, on the package's parts.
 from __future__ import annotations
 
 import datetime as _dt
+import functools
 import re
 import zipfile
 from dataclasses import dataclass
@@ -24,11 +25,11 @@ from ..errors import DriftsheetError, FileProblem, cell_place
 from ..model.inputs import LEGACY_KEYS
 from . import layout as L
 from . import reader
-from .names import BadReference, reference
+from .names import BadReference, column_number, reference
 from .ooxml import NS
 from .package import Package
 from .reader import FormulaWithoutValue, Locator
-from .xmltext import local, parse
+from .xmltext import local
 
 M = "{" + NS["m"] + "}"
 #: Excel's built-in number formats that are dates or times (ECMA-376 Part 1, 18.8.30).
@@ -64,7 +65,7 @@ class CellValue:
 class Sheet:
     """A worksheet's cells by (row, column), parsed once."""
 
-    def __init__(self, book: "Book", name: str, part: str):
+    def __init__(self, book: "Book", name: str, part: str, dates: bool = True, rows: set[int] | None = None):
         self.book, self.name = book, name
         root = book.parsed(part)
         self.cells: dict[tuple[int, int], CellValue] = {}
@@ -72,26 +73,27 @@ class Sheet:
         row_no = 0
         for row in (data if data is not None else ()):
             row_no = int(row.get("r") or row_no + 1)
+            if rows is not None and row_no not in rows:
+                continue
             col = 0
             for c in row:
                 if local(c.tag) != "c":
                     continue
                 m = _CELL_REF.match(c.get("r") or "")
-                col = L.rc(c.get("r"))[1] if m else col + 1
-                cell = book.decode(c)
+                col = column_number(m.group(1)) if m else col + 1
+                cell = book.decode(c, dates)
                 if cell is not None:
                     self.cells[(row_no, col)] = cell
         self.max_row = max((r for r, _ in self.cells), default=0)
         self.max_column = max((c for _, c in self.cells), default=0)
 
-    def value(self, row: int, col: int, data_only: bool = True) -> Any:
+    def value(self, row: int, col: int) -> Any:
+        """The cell's value; a formula's, the value last saved (None where none was)."""
         c = self.cells.get((row, col))
-        if c is None:
-            return None
-        return c.value if data_only or c.formula is None else "=" + c.formula
+        return None if c is None else c.value
 
-    def iter_rows(self, min_row: int = 1, max_row: int | None = None, min_col: int = 1, max_col: int | None = None,
-                  values_only: bool = True) -> Iterator[tuple]:
+    def iter_rows(self, min_row: int = 1, max_row: int | None = None, min_col: int = 1,
+                  max_col: int | None = None) -> Iterator[tuple]:
         """Rows of values from ``min_row`` to ``max_row`` (default the last that holds a
         value), each from ``min_col`` to ``max_col`` (default the last column that holds
         one), blanks as None; a formula as its saved value."""
@@ -106,13 +108,12 @@ class Book:
     A part that declares entities or a DTD, or is not well-formed XML, is a
     :class:`~driftsheet.errors.FileProblem` naming the file and the part."""
 
-    def __init__(self, data: bytes, path: Path | str = "the workbook"):
+    def __init__(self, data: bytes | Package, path: Path | str = "the workbook"):
         self.path = path
-        self.pkg = Package.from_bytes(data)
+        self.pkg = data if isinstance(data, Package) else Package.from_bytes(data)
         entries = [s for s in self.pkg.sheets() if s.part]
         self._parts = {s.name: s.part for s in entries}
         self.sheetnames = [s.name for s in entries]
-        self.defined_names = {d.name: d.text for d in self.pkg.defined_names() if d.local_sheet_id is None}
         wb = self.parsed(self.pkg.workbook_part)
         pr = wb.find(f"{M}workbookPr")
         self.date1904 = pr is not None and pr.get("date1904") in ("1", "true")
@@ -120,13 +121,18 @@ class Book:
         self._dates: list[bool] | None = None
         self._sheets: dict[str, Sheet] = {}
 
+    @functools.cached_property
+    def defined_names(self) -> dict[str, str]:
+        """The workbook-scope defined names and their texts (read when first asked for)."""
+        return {d.name: d.text for d in self.pkg.defined_names() if d.local_sheet_id is None}
+
     def parsed(self, part: str):
         data = self.pkg.get(part)
         if data is None:
             raise FileProblem(f"{self.path}: is damaged: its part {part} is missing. Open it in Excel or LibreOffice "
                               f"and save it again, or use a backup copy")
         try:
-            return parse(data)
+            return self.pkg.tree(part)   # parsed once while the part's bytes stay the same
         except Exception as e:  # noqa: BLE001  defusedxml refusing entity tricks, or XML that is not well-formed
             if type(e).__module__.startswith("defusedxml"):
                 raise FileProblem(f"{self.path}: contains XML that declares entities or a DTD ({type(e).__name__}), "
@@ -170,8 +176,9 @@ class Book:
                 self._dates = [i in DATE_FORMAT_IDS or (i in custom and is_date_format(custom[i])) for i in ids]
         return self._dates
 
-    def decode(self, c) -> CellValue | None:
-        """A ``<c>`` element's value, None for an empty cell."""
+    def decode(self, c, dates: bool = True) -> CellValue | None:
+        """A ``<c>`` element's value, None for an empty cell; with ``dates``, a number in a
+        date format as its date (else as the serial the file holds)."""
         kind = c.get("t") or "n"
         f = c.find(f"{M}f")
         v = c.find(f"{M}v")
@@ -200,8 +207,8 @@ class Book:
         except ValueError:
             return CellValue(text, formula)
         style = int(c.get("s") or 0)
-        dates = self.date_styles()
-        if style < len(dates) and dates[style] and isinstance(number, (int, float)):
+        styles = self.date_styles() if dates else []
+        if style < len(styles) and styles[style]:
             try:
                 return CellValue(excel_date(float(number), self.date1904), formula)
             except (OverflowError, ValueError):
@@ -219,6 +226,13 @@ def _text(el) -> str:
         elif name == "r":
             out += [t.text or "" for t in node if local(t.tag) == "t"]
     return "".join(out)
+
+
+def part_values(pkg: Package, part: str, rows: set[int] | None = None) -> dict[tuple[int, int], Any]:
+    """The values of a worksheet part's cells (of ``rows`` only, if given) as the file holds
+    them, a date as its serial number: what driftsheet's record compares with what it wrote."""
+    cells = Sheet(Book(pkg), "", part, dates=False, rows=rows).cells
+    return {k: c.value for k, c in cells.items() if c.value is not None}
 
 
 class BookSource:
