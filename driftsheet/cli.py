@@ -106,8 +106,8 @@ def _new(argv: list[str]) -> int:
         data = template_bytes(_site_inputs(site))
     if a.design is not None and a.flights:
         raise DriftsheetError("option --from fills a new book's rocket; a flights layout has one rocket a row")
-    if a.design is not None and not a.design.is_file():
-        raise DriftsheetError(f"{a.design}: no such file; expected an OpenRocket (.ork) or RockSim (.rkt) design")
+    if a.design is not None:
+        _design_exists(a.design)
     save_atomic(data, a.path)
     if a.design is not None:
         from .import_command import import_design
@@ -425,6 +425,11 @@ def _verify(argv: list[str]) -> int:
     return _flights_command(a, "verified.xlsx", verify, save_verification, verification_summary, "Verification")
 
 
+def _design_exists(design: Path) -> None:
+    if not design.is_file():
+        raise DriftsheetError(f"{design}: no such file; expected an OpenRocket (.ork) or RockSim (.rkt) design")
+
+
 def _import(argv: list[str]) -> int:
     p = argparse.ArgumentParser(prog="driftsheet import",
                                 description="Fill the book's rocket and descent inputs from an OpenRocket (.ork) or "
@@ -441,13 +446,9 @@ def _import(argv: list[str]) -> int:
     except SystemExit as e:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
     from .import_command import PLACES, import_design
-    from .workbook.targets import Target, check_targets
-    targets = [Target("the design", a.design, written=False)]
-    targets += ([Target("the book", a.book, written=False), Target("-o", a.output, "book")] if a.output
-                else [Target("the book", a.book, "book", elsewhere="write a copy with -o")])
-    check_targets(targets)
-    if not a.design.is_file():
-        raise DriftsheetError(f"{a.design}: no such file; expected an OpenRocket (.ork) or RockSim (.rkt) design")
+    from .workbook.targets import Target, book_targets, check_targets
+    check_targets([Target("the design", a.design, written=False)] + book_targets(a.book, a.output))
+    _design_exists(a.design)
     imp = import_design(a.design, a.book, a.output, a.simulation)
     for n in imp.notes:
         print(f"driftsheet: warning: {n}", file=sys.stderr)
