@@ -101,7 +101,11 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
                 run.notes.append("the best pad is not searched under the ensemble (its interval is the members', "
                                  "which a moved pad's Wilson interval would understate)")
             else:
-                best = replace(best_pad(result, area), winds=f"the winds of {hour}" if hour else "the book's winds")
+                try:
+                    best = best_pad(result, area)
+                except InputError as e:
+                    raise run.error(e) from None
+                best = replace(best, winds=f"the winds of {hour}" if hour else "the book's winds")
                 if not best.here_in_area:
                     run.notes.append(f"today's pad is outside the launch area ({area.describe()}): the best pad is "
                                      f"inside it, and 'here' is today's pad")

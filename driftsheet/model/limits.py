@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .failures import mixture_interval
+from ..errors import InputError
 from .inputs import Inputs
 from .rso import Boundary, verdict_of, wilson_interval
 from .simulate import Result
@@ -232,7 +233,8 @@ def best_pad(result: Result, area: Boundary, grid: int = 21) -> BestPad:
     if area.kind == "polygon":   # a sliver the grid misses still has its vertices' mean to try
         search(*(np.array([c]) for c in area.polygon_m.mean(axis=0)))
     if not tried:
-        raise ValueError("the launch area holds no pad position on its grid")
+        raise InputError("launch_area_polygon", f"holds no pad position on a {grid} x {grid} grid over it, nor "
+                         f"its vertices' mean", "a launch area a pad fits in (its vertices in order round it, metres apart)")
     e0, n0 = min(tried.items(), key=lambda kv: kv[1][0])[0]
     offsets = np.arange(-spacing, spacing + 1e-9, fine)
     search(e0 + offsets, n0 + offsets)

@@ -155,3 +155,12 @@ def test_a_polygon_launch_area_keeps_the_best_pad_inside_it():
             assert risk_of(r, e, n)[0] >= best.p - 3 * se
     # the wind carries the landings east: the best of an eastern strip is its western edge
     assert best.east_m < 200
+
+
+def test_a_launch_area_no_pad_fits_in_is_an_input_error_naming_the_table():
+    from driftsheet.errors import InputError
+    r = fly(flight(points=2000))
+    line = Boundary("polygon", polygon_m=np.array([[0.0, 0.0], [100.0, 0.0], [200.0, 0.0]]))   # no area at all
+    with pytest.raises(InputError) as e:
+        best_pad(r, line)
+    assert e.value.key == "launch_area_polygon" and "holds no pad position on a 21 x 21 grid" in e.value.problem
