@@ -2,8 +2,9 @@
 
 Each command runs ``--repeat`` times as a new process (``python -m driftsheet ...``); the
 median wall time and the largest peak memory (the child's maximum resident set) are
-reported, beside the baseline ``python -c "import numpy, openpyxl"`` timed the same way in
-the same run. The targets (issue 20) are printed with each line; nothing here fails: a
+reported, beside the baseline ``python -c "import numpy, openpyxl"``, which runs just before
+each of a command's runs: the ratio is the median of those pairs' ratios, so a machine whose
+load changes over the minutes of the benchmark does not skew it. The targets (issue 20) are printed with each line; nothing here fails: a
 benchmark reports, the tests check behaviour.
 
     python benchmarks/bench_commands.py [--repeat 5] [--skip-big]
@@ -20,6 +21,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -45,18 +47,36 @@ def run_once(argv: list[str], cwd: Path) -> tuple[float, float]:
     return wall, usage.ru_maxrss * scale / 1e6
 
 
-def measure(argv: list[str], cwd: Path, repeat: int, before=None) -> tuple[float, float]:
-    if before:
-        before()
-    run_once(argv, cwd)   # the warm-up: compiled modules cached, files in the page cache
-    walls, peaks = [], []
+@dataclass
+class Timing:
+    """One command's runs: median wall (s), largest peak (MB), and the median over rounds of
+    its wall against the baseline run just before it (the machine's load changes; a ratio
+    of two runs seconds apart is the fair one)."""
+
+    wall: float
+    peak: float
+    ratio: float
+    base_walls: list
+
+
+def measure(argv: list[str], cwd: Path, repeat: int, before=None, baseline: list[str] | None = None) -> Timing:
+    """``repeat`` rounds of (the baseline, then ``argv``), after one warm-up run of each."""
+    for cmd in ([baseline] if baseline else []) + [argv]:
+        if before and cmd is argv:
+            before()
+        run_once(cmd, cwd)   # the warm-up: compiled modules cached, files in the page cache
+    walls, peaks, ratios, base_walls = [], [], [], []
     for _ in range(repeat):
+        b = run_once(baseline, cwd)[0] if baseline else None
         if before:
             before()
         w, m = run_once(argv, cwd)
         walls.append(w)
         peaks.append(m)
-    return statistics.median(walls), max(peaks)
+        if b:
+            base_walls.append(b)
+            ratios.append(w / b)
+    return Timing(statistics.median(walls), max(peaks), statistics.median(ratios) if ratios else 1.0, base_walls)
 
 
 def main() -> None:
@@ -75,15 +95,21 @@ def main() -> None:
         from driftsheet.model.inputs import paper_example
         inputs = dict(paper_example(), points=10_000, seed=1)
         (d / "flight.json").write_text(json.dumps(inputs))
-        base, base_mb = measure(py + ["-c", "import numpy, openpyxl"], d, a.repeat)
-        rows = [("baseline: python -c 'import numpy, openpyxl'", base, base_mb, "")]
+        baseline = py + ["-c", "import numpy, openpyxl"]
+        rows = []
+        base_walls: list[float] = []
+        base_peak = 0.0
 
         def add(what, argv, target_s=None, ratio=None, mb=None, before=None, repeat=a.repeat):
-            wall, peak = measure(argv, d, repeat, before)
+            nonlocal base_peak
+            t = measure(argv, d, repeat, before, baseline)
+            base_walls.extend(t.base_walls)
+            if not base_peak:
+                base_peak = run_once(baseline, d)[1]
             goal = ", ".join(x for x in (f"<= {target_s:g} s" if target_s else "",
                                          f"<= {ratio:g}x baseline" if ratio else "",
                                          f"<= {mb:g} MB" if mb else "") if x)
-            rows.append((what, wall, peak, goal))
+            rows.append((what, t.wall, t.ratio, t.peak, goal))
 
         add("driftsheet --version", ds + ["--version"], 0.2)
         add("driftsheet new book.xlsx", ds + ["new", "new.xlsx", "--force"], 0.5)
@@ -97,10 +123,14 @@ def main() -> None:
                                                                            "1", "-o", "big.xlsx", "-q"], 5.0, None,
                 500, repeat=max(1, a.repeat // 2))
     print(f"driftsheet commands, median of {a.repeat} runs each (fewer for the long ones), on "
-          f"{platform.machine()} {platform.system()} with {os.cpu_count()} cores, Python {platform.python_version()}")
-    for what, wall, peak, goal in rows:
-        print(f"  {what:<55} {wall:7.3f} s {wall / base:5.2f}x  peak {peak:6.0f} MB   {goal}")
-
+          f"{platform.machine()} {platform.system()} with {os.cpu_count()} cores, Python {platform.python_version()}; "
+          f"each run follows a run of the baseline, and x baseline is the median of those pairs' ratios")
+    base = statistics.median(base_walls)
+    label = "baseline: python -c 'import numpy, openpyxl'"
+    print(f"  {label:<55} {base:7.3f} s {1:5.2f}x  peak {base_peak:6.0f} MB   "
+          f"(range {min(base_walls):.2f} to {max(base_walls):.2f} s)")
+    for what, wall, ratio, peak, goal in rows:
+        print(f"  {what:<55} {wall:7.3f} s {ratio:5.2f}x  peak {peak:6.0f} MB   {goal}")
 
 if __name__ == "__main__":
     main()

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .inputs import Inputs
-from .stats import Z95, ScatterStats, range_bearing, summarize
+from .stats import Z95, ScatterStats, quantiles, range_bearing, summarize
 
 CONTAINMENT = (0.5, 0.95, 0.99, 0.997)
 
@@ -73,7 +73,7 @@ def member_interval(outside: np.ndarray, picks: np.ndarray, members: int, seed: 
     idx = rng.integers(0, len(n_m), size=(MEMBER_RESAMPLES, len(n_m)))
     ps = k_m[idx].sum(axis=1) / n_m[idx].sum(axis=1)
     tail = (1.0 - math.erf(z / math.sqrt(2.0))) / 2.0
-    b_lo, b_hi = np.quantile(ps, [tail, 1.0 - tail])
+    b_lo, b_hi = quantiles(ps, [tail, 1.0 - tail])
     return p, min(lo, m_lo, float(b_lo)), max(hi, m_hi, float(b_hi))
 
 
@@ -203,8 +203,7 @@ def advise(k: int, n: int, threshold: float, interval: tuple[float, float] | Non
 
 def containment_radii(east: np.ndarray, north: np.ndarray, probs=CONTAINMENT) -> dict[float, float]:
     """Radius (m) around the pad that holds each share of the landings."""
-    d = np.hypot(east, north)
-    return {p: float(np.quantile(d, p)) for p in probs}
+    return dict(zip(probs, quantiles(np.hypot(east, north), probs).tolist()))
 
 
 @dataclass(frozen=True)

@@ -25,6 +25,22 @@ def range_bearing(east, north):
     return np.hypot(east, north), np.degrees(np.arctan2(east, north)) % 360.0
 
 
+def quantiles(x, probs) -> np.ndarray:
+    """The ``probs`` quantiles of ``x`` by linear interpolation between order statistics
+    (numpy's default, Hyndman and Fan's type 7): the value at rank (n - 1) p. One partial
+    sort serves every probability (np.quantile sorts once per call and, in numpy 2, loads
+    numpy.ma on the way: a tenth of a small run)."""
+    x = np.asarray(x, dtype=float).ravel()
+    probs = np.asarray(probs, dtype=float)
+    if x.size == 0:
+        raise ValueError("quantiles of no values")
+    h = (x.size - 1) * probs
+    lo = np.floor(h).astype(np.intp)
+    hi = np.minimum(lo + 1, x.size - 1)
+    part = np.partition(x, sorted({*lo.tolist(), *hi.tolist()}))
+    return part[lo] + (h - lo) * (part[hi] - part[lo])
+
+
 def wrap180(deg):
     """Angles folded into [-180, 180)."""
     return (np.asarray(deg) + 180.0) % 360.0 - 180.0

@@ -32,6 +32,7 @@ from .descent import air_density, mean_pass
 from ..errors import InputError
 from .geo import to_east_north
 from .inputs import Inputs
+from .stats import quantiles
 from ..units import FT, KNOT
 
 MAX_HORIZONTAL_MS = 150.0   # no balloon or parachute moves faster across the ground (a jet stream is ~100 m/s)
@@ -168,7 +169,7 @@ def recorded_flight(name: str, track: Track, top_ft: float = TOP_FT) -> Recorded
         drogue_cd=FLIGHT_CD, main_diameter_in=36.0, main_cd=FLIGHT_CD, launch_alt_ft=ground_m / FT))
     rate, i = _rates(t, alt)
     eq = rate * np.sqrt(air_density(base, alt[i] / FT) / base.density0)
-    p5, p50, p95 = (float(x) for x in np.percentile(eq, [5, 50, 95]))
+    p5, p50, p95 = (float(x) for x in quantiles(eq, [0.05, 0.5, 0.95]))
     if not p50 > 0 or (p95 - p5) / p50 > STEADY_SPREAD:
         raise InputError("track", f"is not a steady parachute descent: its rate × √(ρ/ρ0) runs from {p5:.1f} to "
                          f"{p95:.1f} m/s (5 to 95 %), a spread of {(p95 - p5) / p50:.0%} of its median",

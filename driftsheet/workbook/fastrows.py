@@ -21,7 +21,8 @@ BLOCK_ROWS = 1 << 16
 #: The byte that marks an unused place; dropped when a block is joined.
 SENTINEL = 0
 _POW10 = 10 ** np.arange(19, dtype=np.int64)
-_QUADS = np.frombuffer("".join(f"{i:04d}" for i in range(10_000)).encode(), np.uint8).reshape(10_000, 4)
+#: The four ASCII digits of 0000 to 9999, one row each.
+_QUADS = (48 + (np.arange(10_000)[:, None] // np.array([1000, 100, 10, 1]) % 10)).astype(np.uint8)
 _MINUS, _DOT = 45, 46
 #: Decimals at most (a number's decimals times 10 must stay inside an int64); columns with
 #: smaller non-zero numbers go the slow way (:func:`fits`).

@@ -60,8 +60,28 @@ def write_zip(parts: Iterable[Part], f) -> None:
                 continue
             _level(zi, FAST_LEVEL)   # a streamed part is a big sheet
             with z.open(zi, "w") as out:
-                for chunk in ahead(p.body):
+                for chunk in ahead_when_big(p.body):
                     out.write(chunk)
+
+
+#: A streamed part's first bytes are made in the writing thread; only past this many does
+#: a second thread make the rest ahead (:func:`ahead`). Below it the thread's start and its
+#: hand-overs cost more than the overlap gains: a third of the saving of a 10,000-point run.
+AHEAD_AFTER = 8 * 1024 * 1024
+
+
+def ahead_when_big(chunks: Iterable[bytes], after: int | None = None) -> Iterator[bytes]:
+    """``chunks`` as they come, until they pass ``after`` bytes (:data:`AHEAD_AFTER`); the
+    rest through :func:`ahead`."""
+    after = AHEAD_AFTER if after is None else after
+    it = iter(chunks)
+    size = 0
+    for c in it:
+        yield c
+        size += len(c)
+        if size > after:
+            yield from ahead(it)
+            return
 
 
 def ahead(chunks: Iterable[bytes], depth: int = 2) -> Iterator[bytes]:

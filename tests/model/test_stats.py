@@ -73,3 +73,19 @@ def test_the_maritz_jarrett_weights_match_the_incomplete_beta_function():
         got = beta_weights(m, n, i)
         bound = 0.0 if m * (n - m) / n < 10 else 1.5 / (24 * m * (n - m) / n)
         assert np.abs(got - exact).max() <= bound * exact.max() + 1e-15, n
+
+
+def test_quantiles_are_the_linear_order_statistic_interpolation():
+    """Type 7: rank (n - 1) p, interpolated; on 0..10 the 0.25 quantile is 2.5 exactly, and on
+    random samples every probability equals numpy's default quantile."""
+    from driftsheet.model.stats import quantiles
+    assert quantiles(np.arange(11.0), [0.25, 0.0, 1.0]).tolist() == [2.5, 0.0, 10.0]
+    assert quantiles([3.0, 1.0], [0.5]).tolist() == [2.0]
+    assert quantiles([7.0], [0.0, 0.997, 1.0]).tolist() == [7.0, 7.0, 7.0]
+    rng = np.random.default_rng(5)
+    probs = [0.0, 0.025, 0.5, 0.682, 0.954, 0.997, 1.0]
+    for n in (2, 3, 10, 999, 10_000):
+        x = rng.exponential(1000.0, n)
+        np.testing.assert_allclose(quantiles(x, probs), np.quantile(x, probs), rtol=1e-15, atol=0)
+    with pytest.raises(ValueError):
+        quantiles([], [0.5])

@@ -74,3 +74,24 @@ def test_blocks_formatted_in_parallel_come_out_in_order_and_the_same():
     gen.close()                               # leaving early: no error, nothing left running
     import threading
     assert not [t for t in threading.enumerate() if t.name.startswith("driftsheet-format")]
+
+
+def test_a_streamed_part_is_made_in_the_writing_thread_until_it_is_big():
+    """The zip writer takes a streamed part's chunks itself up to ``after`` bytes (no thread
+    for a small sheet); past that, a second thread makes the rest ahead. Every chunk comes
+    once, in order, either way."""
+    import threading
+    from driftsheet.workbook.ooxml import ahead_when_big
+    made_in = []
+
+    def chunks(n):
+        for i in range(n):
+            made_in.append(threading.current_thread().name)
+            yield bytes([65 + i]) * 4
+
+    assert b"".join(ahead_when_big(chunks(10), after=10)) == b"".join(bytes([65 + i]) * 4 for i in range(10))
+    assert made_in[:3] == [threading.current_thread().name] * 3          # 4, 8, 12 bytes: past 10 at the third
+    assert set(made_in[3:]) == {"driftsheet-rows"}
+    made_in.clear()
+    assert len(list(ahead_when_big(chunks(10), after=1000))) == 10
+    assert set(made_in) == {threading.current_thread().name}
