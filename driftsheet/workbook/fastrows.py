@@ -23,6 +23,8 @@ SENTINEL = 0
 _POW10 = 10 ** np.arange(19, dtype=np.int64)
 #: The four ASCII digits of 0000 to 9999, one row each.
 _QUADS = (48 + (np.arange(10_000)[:, None] // np.array([1000, 100, 10, 1]) % 10)).astype(np.uint8)
+#: The same four bytes of each as one 32-bit word (the memory is the same whatever the byte order).
+_QUAD_WORDS = _QUADS.view(np.uint32).ravel()
 _MINUS, _DOT = 45, 46
 #: Decimals at most (a number's decimals times 10 must stay inside an int64); columns with
 #: smaller non-zero numbers go the slow way (:func:`fits`).
@@ -39,16 +41,15 @@ def _width(v: np.ndarray) -> int:
 
 def _digits(v: np.ndarray, width: int) -> np.ndarray:
     """The decimal digits of non-negative integers ``v`` as ASCII in ``width`` places, with
-    leading zeros (all but the last place of 0) left as :data:`SENTINEL` when ``lead`` is
-    dropped."""
-    out = np.empty((v.size, width), np.uint8)
-    rem, pos = v, width
-    while pos > 0:
-        take = min(4, pos)
+    leading zeros (blanked by :func:`_drop_leading` where wanted). Four digits are looked up
+    and stored at a time, as one 32-bit word of the table's four bytes."""
+    quads = -(-width // 4)
+    out = np.empty((v.size, quads), np.uint32)
+    rem = v
+    for j in range(quads - 1, -1, -1):
         rem, r = np.divmod(rem, 10_000)
-        out[:, pos - take:pos] = _QUADS[r][:, 4 - take:]
-        pos -= take
-    return out
+        out[:, j] = _QUAD_WORDS[r]
+    return out.view(np.uint8).reshape(v.size, 4 * quads)[:, 4 * quads - width:]
 
 
 def _drop_leading(d: np.ndarray, v: np.ndarray) -> None:
