@@ -293,7 +293,7 @@ def summary(result, output) -> str:
     if rso.outside is None:
         lines.append("            no range boundary: P(outside) not computed")
     sw, limit = result.surface, result.inputs.surface_wind_limit_mph
-    wind = (f"surface wind {sw.describe()}, limit {limit:g} mph" if sw.known else
+    wind = (f"surface wind {sw.describe()}; limit {limit:g} mph" if sw.known else
             f"surface wind not known ({sw.source}): the {limit:g} mph limit was not checked")
     energy = rso.energy
     lines.append(f"For the RSO {wind}")

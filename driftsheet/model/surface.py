@@ -46,7 +46,7 @@ class SurfaceWind:
         if not self.known:
             return f"not known: {self.source}"
         where = f" from {self.from_deg:03.0f}°" if self.from_deg is not None else ""
-        return f"{self.mph:.1f} mph ({self.speed_kt:.1f} kt{where}), {self.source}"
+        return f"{self.mph:.1f} mph ({self.speed_kt:.1f} kt{where}) from {self.source}"
 
     def to_dict(self) -> dict:
         return dict(mph=self.mph, kt=self.speed_kt, from_deg=self.from_deg, source=self.source, known=self.known)
@@ -55,12 +55,13 @@ class SurfaceWind:
 def surface_wind(inp: Inputs, wind: WindProfile) -> SurfaceWind:
     """The surface wind at the pad for the limit (see the module's docstring)."""
     if inp.surface_wind_kt is not None:
-        return SurfaceWind(inp.surface_wind_kt, inp.surface_wind_from_deg, "typed as measured or forecast at the pad")
+        return SurfaceWind(inp.surface_wind_kt, inp.surface_wind_from_deg, "the typed value, measured or forecast at the pad")
     lowest = float(wind.alt_ft[0])
     if lowest <= inp.launch_alt_ft + SURFACE_ROW_TOLERANCE_FT:
         what = "the F214's surface row" if lowest < inp.launch_alt_ft - SURFACE_ROW_TOLERANCE_FT else \
-            "the wind row at the launch site"
-        return SurfaceWind(float(wind.speed_kt[0]), float(wind.heading_deg[0]), f"{what} ({lowest:,.0f} ft AMSL)")
+            "the wind row at the launch site's height"
+        # no brackets of its own: every message puts the source in brackets
+        return SurfaceWind(float(wind.speed_kt[0]), float(wind.heading_deg[0]), f"{what}, {lowest:,.0f} ft AMSL")
     return SurfaceWind(None, None, f"the lowest wind row is {lowest:,.0f} ft AMSL, {lowest - inp.launch_alt_ft:,.0f} "
                                    f"ft above the launch site, and no surface wind is typed (surface_wind_kt)")
 

@@ -105,9 +105,9 @@ def test_a_surface_wind_over_the_limit_is_no_go_whatever_the_scatter():
     go = model_risk(m, 0.0, 0.0, 0.001, 0.01, 4000, True, False)
     from driftsheet.model.surface import SurfaceWind
     from driftsheet.units import KNOT, MPH
-    at_pad = lambda mph: SurfaceWind(mph * MPH / KNOT, 90.0, "typed as measured or forecast at the pad")
+    at_pad = lambda mph: SurfaceWind(mph * MPH / KNOT, 90.0, "the typed value, measured or forecast at the pad")
     d = decide([go], 0.01, at_pad(23.0), 20.0)
-    assert d.verdict == "no-go" and "23.0 mph (typed as measured or forecast at the pad), is above the safety " \
+    assert d.verdict == "no-go" and "23.0 mph (the typed value, measured or forecast at the pad), is above the safety " \
                                    "code's 20 mph limit" in d.advice
     assert decide([go], 0.01, at_pad(19.0), 20.0).verdict == "go"
     assert decide([go], 0.01, at_pad(20.04), 20.0).verdict == "no-go"   # 20.0 mph shown, and over it

@@ -14,7 +14,7 @@ def test_the_paper_examples_surface_row_is_its_surface_wind(paper):
     750 ft, interpolated toward the 1,000 ft row's 10 kt."""
     r = simulate(paper, points=300, seed=1)
     assert r.surface.speed_kt == 4 and r.surface_wind_mph == pytest.approx(4 * KNOT / MPH)
-    assert r.surface.source == "the F214's surface row (0 ft AMSL)"
+    assert r.surface.source == "the F214's surface row, 0 ft AMSL"
     assert r.surface_wind_mph == pytest.approx(4.603, abs=1e-3)
 
 
@@ -22,8 +22,8 @@ def test_a_wind_typed_at_the_pad_comes_first(paper):
     r = simulate(dict(paper, surface_wind_kt=18.0, surface_wind_from_deg=95.0, range_radius_m=50_000.0),
                  points=300, seed=1)
     assert r.surface_wind_mph == pytest.approx(18 * KNOT / MPH) and r.surface_wind_mph == pytest.approx(20.71, abs=0.01)
-    assert r.surface.source == "typed as measured or forecast at the pad" and r.surface.from_deg == 95.0
-    assert r.verdict == "no-go" and "20.7 mph (typed as measured or forecast at the pad)" in r.advice
+    assert r.surface.source == "the typed value, measured or forecast at the pad" and r.surface.from_deg == 95.0
+    assert r.verdict == "no-go" and "20.7 mph (the typed value, measured or forecast at the pad)" in r.advice
 
 
 def test_with_no_row_near_the_site_no_surface_wind_is_known(paper):
@@ -42,9 +42,9 @@ def test_the_results_area_says_where_the_surface_wind_came_from(tmp_path, capsys
     assert cli(book, "--points", 300, "-q", capsys=capsys)[0] == 0
     wb = openpyxl.load_workbook(book)
     assert named_value(wb, "result_surface_wind_mph") == pytest.approx(4 * KNOT / MPH)
-    assert named_value(wb, "result_surface_wind_source") == "the F214's surface row (0 ft AMSL)"
+    assert named_value(wb, "result_surface_wind_source") == "the F214's surface row, 0 ft AMSL"
     set_cell(book, "surface_wind_kt", 12)
     rc, out, err = cli(book, "--points", 300, capsys=capsys)
-    assert rc == 0 and "surface wind 13.8 mph (12.0 kt), typed as measured or forecast at the pad" in out
+    assert rc == 0 and "surface wind 13.8 mph (12.0 kt) from the typed value, measured or forecast at the pad" in out
     wb = openpyxl.load_workbook(book)
-    assert named_value(wb, "result_surface_wind_source") == "typed as measured or forecast at the pad"
+    assert named_value(wb, "result_surface_wind_source") == "the typed value, measured or forecast at the pad"
