@@ -18,6 +18,7 @@ from typing import Callable
 
 from . import __version__
 from .errors import DriftsheetError
+from .model.wording import pct_band as band, threshold_pct
 from .progress import Throttle
 from .workbook.safe_io import Signals, Terminated
 
@@ -243,13 +244,6 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def pct(x: float) -> str:
-    """A probability as the console writes it, to two decimal places of a per cent."""
-    return f"{100 * x:.2f} %"
-
-
-def band(p: float, lo: float, hi: float) -> str:
-    return f"{pct(p)} ({pct(lo)} to {pct(hi)})"
 
 
 def advice_line(result) -> str | None:
@@ -264,7 +258,7 @@ def advice_line(result) -> str | None:
             else "the book's error model")
     what = "of all descents, weighted by their chances," if r.combined else "of landings"
     figure = (f"{band(r.p, r.ci_low, r.ci_high)} {what} outside under {r.model.short} ({rule}), threshold "
-              f"{d.threshold * 100:g} %")
+              f"{threshold_pct(d.threshold)}")
     if d.wind_over_limit:
         return (f"Advice      NO-GO: the surface wind, {d.surface_wind_mph:.1f} mph, is over the "
                 f"{d.surface_wind_limit_mph:g} mph limit (and {figure}); advice, not a guarantee")
@@ -611,19 +605,19 @@ def window_summary(o) -> str:
     from .workbook.layout import WINDOW_SHEET
     lines = [f"driftsheet {__version__}: launch window of {len(o.window.hours)} hour(s), {o.points:,} passes an hour, "
              f"seed {o.seed}",
-             f"{'Valid time (UTC)':<18} {'wind mph':>8} {'touchdown m':>11} {'99.7% m':>8} {'P(outside) (95 %)':>26} "
+             f"{'Valid time (UTC)':<18} {'wind mph':>8} {'touchdown m':>11} {'99.7 % m':>9} {'P(outside) (95 % interval)':>31} "
              f"{'model':>8}  advice"]
     for h in o.window.hours:
         if not h.ok:
             lines.append(f"{h.valid_time:<18} missing: {h.missing}")
             continue
         r = h.risk
-        p = f"{r.p:.2%} ({r.ci_low:.2%}-{r.ci_high:.2%})" if r else "—"
+        p = band(r.p, r.ci_low, r.ci_high) if r else "—"
         mark = "  <- best" if h is o.window.best else ("  <- least bad, not GO" if h is o.window.least_bad else "")
         wind = f"{h.surface_wind_mph:>8.1f}" if h.surface_wind_mph is not None else f"{'?':>8}"
         star = "*" if h in o.window.beyond_radius else " "
         lines.append(f"{h.valid_time:<18} {wind} {h.touchdown_range_m:>11,.0f} "
-                     f"{h.radius_997_m:>7,.0f}{star} {p:>26} {h.model:>8}  "
+                     f"{h.radius_997_m:>8,.0f}{star} {p:>31} {h.model:>8}  "
                      f"{VERDICT_WORDS[h.verdict] if h.verdict else '—'}{mark}")
     if not any(h.risk for h in o.window.hours if h.ok):
         lines.append("(no range boundary: no P(outside) in any hour; the 99.7 % radius is round the pad)")

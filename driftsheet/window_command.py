@@ -160,7 +160,9 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
         about = [("Book", name), ("Winds", f"{forecast.provenance.get('Source') or 'forecast'} "
                                            f"{forecast.provenance.get('Model') or ''}".strip()),
                  ("Fetched (UTC)", forecast.provenance.get("Fetched (UTC)") or ""),
-                 ("Passes an hour, seed", f"{inp.points} passes, seed {run_seed} (the same every hour)"),
+                 ("Passes an hour, seed", (f"{inp.points:,} passes" if isinstance(inp.points, int) else
+                                           f"{inp.points} (as many passes as the tolerances need)")
+                  + f", seed {run_seed} (the same every hour)"),
                  ("Error model", next((h.result.model for h in hours if h.ok), "")),
                  ("Failure modes", "set: P(outside) is combined over them" if any_failure(inp) else "none set")]
         if run.notes:

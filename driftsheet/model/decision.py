@@ -17,6 +17,7 @@ from .inputs import Inputs
 from .montecarlo import model_name
 from .rso import TAIL, verdict_of
 from .surface import SurfaceWind
+from .wording import pct, threshold_pct
 
 #: Most cautious first: NO-GO outranks undecided outranks GO.
 RANK = {"go": 0, "undecided": 1, "no-go": 2}
@@ -109,7 +110,7 @@ class ModelRisk:
     radius_997_m: float | None = None   # round the pad, holding 99.7 % of the nominal descent's landings
 
     def band(self) -> str:
-        return f"{self.p:.2%} (95 % interval {self.ci_low:.2%} to {self.ci_high:.2%})"
+        return f"{pct(self.p)} (95 % interval {pct(self.ci_low)} to {pct(self.ci_high)})"
 
     def to_dict(self, driver: bool = False) -> dict:
         v = self.model.vector
@@ -176,9 +177,9 @@ def decide(risks: list[ModelRisk], threshold: float, surface: SurfaceWind, limit
     verdict = "no-go" if over else driver.verdict
     share = (f"{driver.band()} of landings fall outside the range"
              + (", all descents weighted by their chances" if driver.combined else ""))
-    against = {"go": f"below the {threshold:.1%} threshold",
-               "no-go": f"above the {threshold:.1%} threshold",
-               "undecided": f"an interval that includes the {threshold:.1%} threshold (run more points, or treat it "
+    against = {"go": f"below the {threshold_pct(threshold)} threshold",
+               "no-go": f"above the {threshold_pct(threshold)} threshold",
+               "undecided": f"an interval that includes the {threshold_pct(threshold)} threshold (run more points, or treat it "
                             f"as NO-GO)"}[driver.verdict]
     head = VERDICT_HEADS[verdict]
     parts = [f"Advice: {head}."]

@@ -28,6 +28,7 @@ from ..errors import InputError
 from .inputs import Inputs
 from .rso import Boundary, verdict_of, wilson_interval
 from .simulate import Result
+from .wording import pct, pct_band
 
 STEP_FT = 500.0
 RESOLUTION_FT = 100.0
@@ -198,8 +199,8 @@ class BestPad:
     def describe(self) -> str:
         """The best pad, its P(outside) with its 95 % interval, and today's, in one line."""
         return (self.where() + (f" ({self.lat_deg:.5f}, {self.lon_deg:.5f})" if self.lat_deg is not None else "")
-                + f", in the launch area ({self.area}), in {self.winds}: P(outside) {self.p:.2%} ({self.ci_low:.2%} to "
-                  f"{self.ci_high:.2%}), against {self.here_p:.2%} at today's pad"
+                + f", in the launch area ({self.area}), in {self.winds}: P(outside) {pct_band(self.p, self.ci_low, self.ci_high)}, "
+                  f"against {pct(self.here_p)} at today's pad"
                 + ("" if self.here_in_area else " (which is outside the launch area)"))
 
     def to_dict(self) -> dict:

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from .decision import RANK
 from .decision import VERDICT_WORDS as WORDS
 from .simulate import Result
+from .wording import pct
 
 #: The verdict words of a window's table; an hour without a boundary has no verdict.
 VERDICT_WORDS = {**WORDS, None: "no boundary"}
@@ -178,7 +179,7 @@ def safest(hours: list[Hour]) -> tuple[Hour | None, Hour | None, str]:
     if go:
         best = min(go, key=lambda h: h.rank_key())
         risk = best.risk
-        bound = f"{risk.ci_high:.2%} ({risk.model.short} model)"
+        bound = f"{pct(risk.ci_high)} ({risk.model.short} model)"
         ties = [h for h in go if abs(h.risk.ci_high - risk.ci_high) <= 1e-12]
         lead = f"GO, with the lowest upper bound of P(outside), {bound}, of the {len(go)} GO hour(s)"
         if len(ties) > 1:
@@ -195,7 +196,7 @@ def safest(hours: list[Hour]) -> tuple[Hour | None, Hour | None, str]:
     else:
         risk = first.risk
         why = (f"no hour is GO. The least bad is {first.valid_time}: {VERDICT_WORDS[first.verdict]}, with the lowest "
-               f"upper bound of P(outside), {risk.ci_high:.2%} ({risk.model.short} model)"
+               f"upper bound of P(outside), {pct(risk.ci_high)} ({risk.model.short} model)"
                + ("" if first.wind_within_limit else (", and no surface wind known" if first.wind_within_limit is None
                                                       else f", over the {limit:g} mph surface-wind limit")))
     return None, first, f"{why}. {_detail(first)[0].upper()}{_detail(first)[1:]}"

@@ -18,6 +18,7 @@ import numpy as np
 
 from ..errors import DriftsheetError
 from ..model.geo import to_latlon
+from ..model.wording import pct, pct_band
 from .style import COLOURS
 
 MAP_MAX_POINTS = 5000
@@ -53,8 +54,8 @@ def _features(result, best=None, area=None):
     if area is not None and area.kind != "none":
         polygons.append((f"Launch area ({area.describe()})", "launch_area", ll(*area.outline(73))))
     if best is not None:
-        points.append((f"Best pad: P(outside) {best.p:.2%} ({best.ci_low:.2%} to {best.ci_high:.2%}), against "
-                       f"{best.here_p:.2%} at the pad", "best_pad", ll([best.east_m], [best.north_m])[0]))
+        points.append((f"Best pad: P(outside) {pct_band(best.p, best.ci_low, best.ci_high)}, against "
+                       f"{pct(best.here_p)} at the pad", "best_pad", ll([best.east_m], [best.north_m])[0]))
     n = min(result.points, MAP_MAX_POINTS)
     landings = [("Landings", "landings", ll(rso.pad_east_m[:n], rso.pad_north_m[:n]))]
     for o in result.modes[1:]:  # each failure mode: its touchdown, and its ellipses and landings where flown

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from .. import __version__
 from ..model.decision import VERDICT_WORDS
 from ..model.failures import SPEC_OF
+from ..model.wording import pct
 
 #: The report's headline, by verdict.
 HEADLINES = {"go": "GO is supported by the model", "no-go": "NO-GO advised by the model",
@@ -66,7 +67,7 @@ class Report:
 
 
 def _pct(p) -> str:
-    return f"{p:.2%}"
+    return pct(p)
 
 
 def _band(p, lo, hi) -> str:

@@ -67,6 +67,9 @@ def test_each_hour_is_the_flight_in_that_hours_winds_with_the_same_seed(tmp_path
     o = run_window(path)
     stored = read_stored(path, path.read_bytes(), L.FORECAST_SHEET)
     inp = Inputs.from_dict(book_values(path))
+    said = dict(o.about)["Passes an hour, seed"]
+    assert said.endswith(" passes, seed 4 (the same every hour)") and inp.points >= 1000
+    assert said.split(" ")[0] == ",".join(f"{inp.points:d}"[::-1][i:i + 3] for i in range(0, len(str(inp.points)), 3))[::-1]
     for h in o.window.hours:
         rows = f214_rows(stored.profiles[h.valid_time][0], inp.launch_alt_ft, L.F214_AREA.rows).rows
         alone = simulate(inp.replace(f214_input=rows[::-1]))

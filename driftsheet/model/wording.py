@@ -1,0 +1,23 @@
+"""How a probability is written in driftsheet's words: one style for the console, the
+Results area's texts, the sheets and the pages.
+
+A per cent to two decimals with a space before the sign ("15.57 %", as in "95 % interval"):
+a typed 0.04 % shows as typed, not as 0.0 %. A threshold is written as typed ("1 %").
+Excel's own number format ("0.00%") stays on the cells that hold a probability as a number.
+"""
+from __future__ import annotations
+
+
+def pct(p: float, places: int = 2) -> str:
+    """The probability ``p`` (0 to 1) as a per cent to ``places`` decimals: 0.1557 -> '15.57 %'."""
+    return f"{100 * p:.{places}f} %"
+
+
+def pct_band(p: float, lo: float, hi: float) -> str:
+    """A probability and its 95 % interval: '15.57 % (14.87 % to 16.29 %)'."""
+    return f"{pct(p)} ({pct(lo)} to {pct(hi)})"
+
+
+def threshold_pct(p: float) -> str:
+    """A threshold (0 to 1) as typed in per cent: 0.01 -> '1 %', 0.005 -> '0.5 %'."""
+    return f"{100 * p:g} %"
