@@ -18,7 +18,7 @@ from typing import Callable
 
 from . import __version__
 from .errors import DriftsheetError
-from .model.wording import pct_band as band, threshold_pct
+from .model.wording import pct_band as band, level_pct
 from .progress import Throttle
 from .workbook.safe_io import Signals, Terminated
 
@@ -258,7 +258,7 @@ def advice_line(result) -> str | None:
             else "the book's error model")
     what = "of all descents, weighted by their chances," if r.combined else "of landings"
     figure = (f"{band(r.p, r.ci_low, r.ci_high)} {what} outside under {r.model.short} ({rule}), threshold "
-              f"{threshold_pct(d.threshold)}")
+              f"{level_pct(d.threshold)}")
     if d.wind_over_limit:
         return (f"Advice      NO-GO: the surface wind, {d.surface_wind_mph:.1f} mph, is over the "
                 f"{d.surface_wind_limit_mph:g} mph limit (and {figure}); advice, not a guarantee")

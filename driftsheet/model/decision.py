@@ -17,7 +17,7 @@ from .inputs import Inputs
 from .montecarlo import model_name
 from .rso import TAIL, verdict_of
 from .surface import SurfaceWind
-from .wording import pct, threshold_pct
+from .wording import pct, level_pct
 
 #: Most cautious first: NO-GO outranks undecided outranks GO.
 RANK = {"go": 0, "undecided": 1, "no-go": 2}
@@ -177,9 +177,9 @@ def decide(risks: list[ModelRisk], threshold: float, surface: SurfaceWind, limit
     verdict = "no-go" if over else driver.verdict
     share = (f"{driver.band()} of landings fall outside the range"
              + (", all descents weighted by their chances" if driver.combined else ""))
-    against = {"go": f"below the {threshold_pct(threshold)} threshold",
-               "no-go": f"above the {threshold_pct(threshold)} threshold",
-               "undecided": f"an interval that includes the {threshold_pct(threshold)} threshold (run more points, or treat it "
+    against = {"go": f"below the {level_pct(threshold)} threshold",
+               "no-go": f"above the {level_pct(threshold)} threshold",
+               "undecided": f"an interval that includes the {level_pct(threshold)} threshold (run more points, or treat it "
                             f"as NO-GO)"}[driver.verdict]
     head = VERDICT_HEADS[verdict]
     parts = [f"Advice: {head}."]

@@ -16,7 +16,7 @@ import numpy as np
 
 from .inputs import Inputs
 from .stats import Z95, ScatterStats, quantiles, range_bearing, summarize
-from .wording import pct, threshold_pct
+from .wording import pct, level_pct
 
 CONTAINMENT = (0.5, 0.95, 0.99, 0.997)
 
@@ -193,11 +193,11 @@ def advise(k: int, n: int, threshold: float, interval: tuple[float, float] | Non
     band = f"{pct(p)} of landings fall outside the range (95 % interval {pct(lo)} to {pct(hi)})"
     verdict = verdict_of(lo, hi, threshold)
     if verdict == "go":
-        text = f"Advice: GO is supported. {band}, below the {threshold_pct(threshold)} threshold. {tail}"
+        text = f"Advice: GO is supported. {band}, below the {level_pct(threshold)} threshold. {tail}"
     elif verdict == "no-go":
-        text = f"Advice: NO-GO. {band}, above the {threshold_pct(threshold)} threshold. {tail}"
+        text = f"Advice: NO-GO. {band}, above the {level_pct(threshold)} threshold. {tail}"
     else:
-        text = (f"Advice: undecided. {band}; the interval includes the {threshold_pct(threshold)} threshold. Run more points "
+        text = (f"Advice: undecided. {band}; the interval includes the {level_pct(threshold)} threshold. Run more points "
                 f"(now {n:,}) or treat it as NO-GO. {tail}")
     return Outside(k, n, p, lo, hi, threshold, verdict, text)
 

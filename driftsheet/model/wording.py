@@ -2,7 +2,8 @@
 Results area's texts, the sheets and the pages.
 
 A per cent to two decimals with a space before the sign ("15.57 %", as in "95 % interval"):
-a typed 0.04 % shows as typed, not as 0.0 %. A threshold is written as typed ("1 %").
+a typed 0.04 % shows as typed, not as 0.0 %. A threshold, or the level of an ellipse or a
+radius, is written in its fewest digits ("1 %", "99.7 %").
 Excel's own number format ("0.00%") stays on the cells that hold a probability as a number.
 """
 from __future__ import annotations
@@ -18,6 +19,7 @@ def pct_band(p: float, lo: float, hi: float) -> str:
     return f"{pct(p)} ({pct(lo)} to {pct(hi)})"
 
 
-def threshold_pct(p: float) -> str:
-    """A threshold (0 to 1) as typed in per cent: 0.01 -> '1 %', 0.005 -> '0.5 %'."""
+def level_pct(p: float) -> str:
+    """A threshold or a probability level (0 to 1) in its fewest digits, as typed: 0.01 ->
+    '1 %', 0.005 -> '0.5 %', 0.682 -> '68.2 %' (the 68.2 % ellipse)."""
     return f"{100 * p:g} %"

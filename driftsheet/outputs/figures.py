@@ -9,6 +9,7 @@ import numpy as np  # noqa: E402
 
 from ..model.descent import wind_table  # noqa: E402
 from ..model.simulate import Result, simulate  # noqa: E402
+from ..model.wording import level_pct, pct  # noqa: E402
 from .style import (DIRECTION_LIMITS, LINE_WIDTH_PT, MARKER_SIZE, PLOT_MAX_POINTS, fit_limits,  # noqa: E402
                     hex_colour, scatter_limits)
 
@@ -23,7 +24,7 @@ def scatter_axes(ax, result: Result, halfwidth: float | None = None) -> None:
     for i, el in enumerate(sc.ellipses):
         oe, on = el.outline(sc.mean_east_m, sc.mean_north_m, 181)
         ax.plot(oe, on, color=hex_colour(f"ellipse{i + 1}"), lw=LINE_WIDTH_PT,
-                label=f"{el.probability:.1%} ellipse ({el.inside_fraction:.1%} inside)")
+                label=f"{level_pct(el.probability)} ellipse ({pct(el.inside_fraction, 1)} inside)")
     mp = result.mean_pass
     ax.plot(0, 0, "k+", ms=12, mew=2, label="sub-apogee point")
     ax.plot(mp.landing_east_m, mp.landing_north_m, "D", color=hex_colour("mean_pass"), ms=MARKER_SIZE["marker"],

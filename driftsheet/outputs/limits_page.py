@@ -12,6 +12,7 @@ from matplotlib.ticker import MaxNLocator, PercentFormatter
 
 from .. import __version__
 from ..model.rso import TAIL
+from ..model.wording import level_pct
 from ..utc import parse_utc
 from .figures import plt
 from .style import PLOT_MAX_POINTS, VERDICT_COLOURS, fit_limits, hex_colour as _c
@@ -49,7 +50,7 @@ def _trials_axes(ax, lim, hour) -> None:
     err = [p - np.array([t.ci_low for t in trials]), np.array([t.ci_high for t in trials]) - p]
     ax.errorbar(a, p, yerr=err, fmt="o-", color=_c("mean_pass"), ms=3, lw=0.8, capsize=2,
                 label="P(outside), 95 % interval (each a direct run, the book's seed)")
-    ax.axhline(lim.threshold, color="0.3", ls="--", lw=0.8, label=f"threshold {lim.threshold:.1%}")
+    ax.axhline(lim.threshold, color="0.3", ls="--", lw=0.8, label=f"threshold {level_pct(lim.threshold)}")
     if lim.limit_ft is not None:
         ax.axvline(lim.limit_ft, color=_c("ellipse1"), lw=1.2, label=f"limit {lim.limit_ft:,.0f} ft")
     ax.set_yscale("symlog", linthresh=lim.threshold / 10, linscale=0.5)

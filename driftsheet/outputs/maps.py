@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import DriftsheetError
 from ..model.geo import to_latlon
-from ..model.wording import pct, pct_band
+from ..model.wording import level_pct, pct, pct_band
 from .style import COLOURS
 
 MAP_MAX_POINTS = 5000
@@ -44,10 +44,10 @@ def _features(result, best=None, area=None):
     st = rso.pad_stats
     for el in st.ellipses:
         oe, on = el.outline(st.mean_east_m, st.mean_north_m, 73)
-        polygons.append((f"{el.probability:.1%} ellipse", "ellipse", ll(oe, on)))
+        polygons.append((f"{level_pct(el.probability)} ellipse", "ellipse", ll(oe, on)))
     t = np.linspace(0, 2 * math.pi, 73)
     for p, r in rso.radii.items():
-        polygons.append((f"{p:.1%} containment circle ({r:,.0f} m)", "circle", ll(r * np.sin(t), r * np.cos(t))))
+        polygons.append((f"{level_pct(p)} containment circle ({r:,.0f} m)", "circle", ll(r * np.sin(t), r * np.cos(t))))
     be, bn = rso.boundary.outline(73)
     if be.size:
         polygons.append((f"Range boundary ({rso.boundary.describe()})", "boundary", ll(be, bn)))
@@ -65,7 +65,7 @@ def _features(result, best=None, area=None):
             st = o.rso.pad_stats
             for el in st.ellipses:
                 oe, on = el.outline(st.mean_east_m, st.mean_north_m, 73)
-                polygons.append((f"{label}: {el.probability:.1%} ellipse", o.key, ll(oe, on)))
+                polygons.append((f"{label}: {level_pct(el.probability)} ellipse", o.key, ll(oe, on)))
             landings.append((f"{label}: landings", o.key, ll(o.rso.pad_east_m[:n], o.rso.pad_north_m[:n])))
     return points, polygons, landings, n
 

@@ -11,6 +11,7 @@ import textwrap
 
 import numpy as np
 
+from ..model.wording import level_pct
 from .figures import plt, wind_axes
 from .report import report
 from .style import PLOT_MAX_POINTS, VERDICT_COLOURS, hex_colour as _c
@@ -51,7 +52,7 @@ def _scatter_pad(ax, result) -> None:
     for i, el in enumerate(st.ellipses):
         oe, on = el.outline(st.mean_east_m, st.mean_north_m, 181)
         outlines.append((oe, on, i))
-        ax.plot(oe, on, color=_c(f"ellipse{i + 1}"), lw=1.1, label=f"{el.probability:.1%} ellipse")
+        ax.plot(oe, on, color=_c(f"ellipse{i + 1}"), lw=1.1, label=f"{level_pct(el.probability)} ellipse")
     extent = [float(np.abs(all_e).max()), float(np.abs(all_n).max())]
     be, bn = rso.boundary.outline()
     if be.size:
@@ -64,7 +65,7 @@ def _scatter_pad(ax, result) -> None:
             if p in (0.5, 0.997):
                 ax.plot(r * np.sin(t), r * np.cos(t), ls="--", lw=0.8, color="0.45")
                 top = p == 0.997  # labels at opposite ends, so close circles stay readable
-                ax.annotate(f"{p:.1%}: {r:,.0f} m", (0, r if top else -r), fontsize=6, color="0.35", ha="center",
+                ax.annotate(f"{level_pct(p)}: {r:,.0f} m", (0, r if top else -r), fontsize=6, color="0.35", ha="center",
                             va="bottom" if top else "top")
                 extent.append(r)
         title = "Where it lands, around the pad (dashed: 50 % and 99.7 % circles round the pad)"

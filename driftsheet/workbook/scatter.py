@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..model.simulate import Result
+from ..model.wording import level_pct
 from ..outputs.style import COLOURS, scatter_limits
 from . import layout as L
 from .cells import Chart, Series, Table, series_of
@@ -26,7 +27,7 @@ def scatter_chart(result: Result, shown: int, sheet: str, chart_col: int, chart_
     be, bn = rso.boundary.outline()
     be, bn = be - rso.offset_e + de, bn - rso.offset_n + dn
     heads = ["Plotted east", "Plotted north"] + sum(
-        ([f"{e.probability:.1%} east", f"{e.probability:.1%} north"] for e in result.scatter.ellipses), [])
+        ([f"{level_pct(e.probability)} east", f"{level_pct(e.probability)} north"] for e in result.scatter.ellipses), [])
     cols = [result.east_m[:shown] + de, result.north_m[:shown] + dn] + outlines
     if be.size:
         heads += ["Boundary east", "Boundary north"]
@@ -46,7 +47,7 @@ def scatter_chart(result: Result, shown: int, sheet: str, chart_col: int, chart_
     label = f"Landings ({shown:,})" if not failed else f"Nominal landings ({shown:,})"
     series = [series_of(label, sheet, chart_tab, 0, 1, shown, "markers", COLOURS["points"])]
     for i, e in enumerate(result.scatter.ellipses):
-        series.append(series_of(f"{e.probability:.1%} ellipse", sheet, chart_tab, 2 + 2 * i, 3 + 2 * i,
+        series.append(series_of(f"{level_pct(e.probability)} ellipse", sheet, chart_tab, 2 + 2 * i, 3 + 2 * i,
                                 len(outlines[2 * i]), "line", COLOURS[f"ellipse{i + 1}"]))
     if be.size:
         series.append(series_of("Range boundary", sheet, chart_tab, 8, 9, be.size, "line", COLOURS["boundary"]))

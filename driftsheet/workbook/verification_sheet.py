@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..model.verify import LEVELS, Verification
+from ..model.wording import level_pct
 from ..outputs.style import IDEAL_COLOUR, MODEL_COLOURS
 from . import layout as L
 from .cells import Cell, Chart, Series, Sheet
@@ -20,8 +21,8 @@ COVERAGE_ROW = 3        # the coverage table's header
 def verification_sheet(res: Verification) -> Sheet:
     cells = [Cell(1, 1, "Verification on recorded descents: the share of real landings inside each model's ellipses "
                         "(right for a model whose spread is right: 50 %, 95 %, 99.7 %)", style="title")]
-    heads = ["Error model", "Flights", *(f"Inside {p:.1%}".replace(".0%", "%") for p in LEVELS),
-             *(f"Share in {p:.1%}".replace(".0%", "%") for p in LEVELS), "95 % interval of the 95 % share",
+    heads = ["Error model", "Flights", *(f"Inside {level_pct(p)}" for p in LEVELS),
+             *(f"Share in {level_pct(p)}" for p in LEVELS), "95 % interval of the 95 % share",
              "Median 95 % ellipse km²", "Model"]
     r = COVERAGE_ROW
     cells += [Cell(r, j, h, style="header") for j, h in enumerate(heads, start=1)]

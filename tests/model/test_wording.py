@@ -2,7 +2,7 @@
 import math
 
 from driftsheet.model.rso import advise
-from driftsheet.model.wording import pct, pct_band, threshold_pct
+from driftsheet.model.wording import pct, pct_band, level_pct
 
 
 def test_a_probability_is_a_per_cent_to_two_decimals_with_a_space():
@@ -11,7 +11,7 @@ def test_a_probability_is_a_per_cent_to_two_decimals_with_a_space():
     assert pct(1.0) == "100.00 %" and pct(0.0) == "0.00 %"
     assert pct(0.99737, 1) == "99.7 %"
     assert pct_band(0.1557, 0.1487, 0.1629) == "15.57 % (14.87 % to 16.29 %)"
-    assert threshold_pct(0.01) == "1 %" and threshold_pct(0.005) == "0.5 %"
+    assert level_pct(0.01) == "1 %" and level_pct(0.005) == "0.5 %"
 
 
 def test_the_advice_text_writes_its_figure_and_threshold_the_same_way():

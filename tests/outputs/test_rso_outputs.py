@@ -205,7 +205,7 @@ def test_each_modes_ellipses_are_on_the_maps(tmp_path, capsys):
                                                                                                 rel=1e-2)
     names = [pm.find("{http://www.opengis.net/kml/2.2}name").text
              for pm in ET.parse(kml).getroot().iter("{http://www.opengis.net/kml/2.2}Placemark")]
-    assert "Both fail (nothing opens): 99.7% ellipse" in names
+    assert "Both fail (nothing opens): 99.7 % ellipse" in names
     assert "Main only fails (drogue works): mean-pass touchdown" in names
 
 
