@@ -280,7 +280,7 @@ def summary(result, output) -> str:
     lines += [
         f"From pad    touchdown {rso.touchdown_range_m:,.0f} m at {rso.touchdown_bearing_deg:.0f}° true (mean pass); "
         f"landings {ps.range_m.mean:,.0f} m, σ {ps.range_m.sd:,.0f} m; 99.7 % ellipse {el.semi_major_m:,.0f} × "
-        f"{el.semi_minor_m:,.0f} m (semi-axes), major axis {el.orientation_deg:.0f}° true",
+        f"{el.semi_minor_m:,.0f} m (semi-axes), {el.axis_words()}",
         f"            99.7 % of landings within {rso.radii[0.997]:,.0f} m of the pad; descent {td.descent_time_s:.0f} s; "
         f"landing {td.landing_speed_ms:.2f} m/s",
     ]

@@ -419,14 +419,14 @@ def test_the_results_say_where_the_points_and_seed_came_from(tmp_path, capsys):
     typed = wb[L.MAIN_SHEET][points_cell].value
     assert named_value(wb, "result_points") == 700 and named_value(wb, "result_seed") == 3
     assert named_value(wb, "result_passes_source") == (
-        f"--points 700 on the command line (sheet '{L.MAIN_SHEET}' cell {points_cell} (Number of points) holds "
-        f"{typed:,}); --seed 3 on the command line (sheet '{L.MAIN_SHEET}' cell {seed_cell} (Random seed) is blank)")
+        f"--points 700 on the command line, where sheet '{L.MAIN_SHEET}' cell {points_cell} (Number of points) holds "
+        f"{typed:,}; --seed 3 on the command line, where sheet '{L.MAIN_SHEET}' cell {seed_cell} (Random seed) is blank")
     set_cell(book, "seed", 5)
     rc, out, err = cli(book, "--json", "--no-save", capsys=capsys)
     assert json.loads(out)["passes_source"] == "the inputs as typed"
     set_cell(book, "seed", None)
     rc, out, err = cli(book, "--json", "--no-save", capsys=capsys)
-    assert json.loads(out)["passes_source"].startswith(f"seed drawn for this run (sheet '{L.MAIN_SHEET}' cell "
+    assert json.loads(out)["passes_source"].startswith(f"seed drawn for this run, as sheet '{L.MAIN_SHEET}' cell "
                                                       f"{seed_cell} (Random seed) is blank")
 
 

@@ -92,20 +92,44 @@ def bearing_summary(deg) -> Summary:
                    float((mean + dev.min()) % 360.0), float((mean + dev.max()) % 360.0))
 
 
+#: The major axis' bearing is given as a direction only where its standard error is at most
+#: this (deg): a nearly round scatter's axis is the sampling noise of its two spreads.
+AXIS_SE_MAX_DEG = 10.0
+
+
 @dataclass(frozen=True)
 class Ellipse:
     """A containment ellipse around the scatter mean: semi-axes (m), the bearing of the
-    major axis (deg true, 0-180) and the fraction of the points actually inside."""
+    major axis (deg true, 0-180) with its standard error (deg; None where the spreads are
+    equal, so that any bearing is the axis), and the fraction of the points actually inside."""
 
     probability: float
     semi_major_m: float
     semi_minor_m: float
     orientation_deg: float
     inside_fraction: float
+    orientation_se_deg: float | None = None
+
+    @property
+    def axis_determined(self) -> bool:
+        """Is the major axis' bearing a direction, not noise (:data:`AXIS_SE_MAX_DEG`)."""
+        return self.orientation_se_deg is not None and self.orientation_se_deg <= AXIS_SE_MAX_DEG
+
+    def axis_words(self) -> str:
+        """'major axis 171° true', or why there is none to speak of."""
+        if self.axis_determined:
+            return f"major axis {self.orientation_deg:.0f}° true"
+        if self.semi_major_m == 0.0:
+            return "no spread: every landing in one place"
+        if self.orientation_se_deg is None:
+            return "round: no major axis (any bearing fits)"
+        return (f"nearly round: no major axis to speak of ({self.orientation_deg:.0f}° true "
+                f"± {self.orientation_se_deg:.0f}°)")
 
     def to_dict(self) -> dict:
         return dict(probability=self.probability, semi_major_m=self.semi_major_m,
                     semi_minor_m=self.semi_minor_m, orientation_deg=self.orientation_deg,
+                    orientation_se_deg=self.orientation_se_deg, axis_determined=self.axis_determined,
                     inside_fraction=self.inside_fraction)
 
     def outline(self, centre_e: float, centre_n: float, n: int = 73):
@@ -137,12 +161,24 @@ def ellipses(east, north, probabilities=PROBABILITIES) -> list[Ellipse]:
     proj = vecs.T @ d
     with np.errstate(divide="ignore", invalid="ignore"):
         m2 = np.where(vals[:, None] > 0, proj ** 2 / vals[:, None], np.where(proj == 0, 0.0, np.inf)).sum(0)
+    se = axis_se_deg(float(vals[1]), float(vals[0]), east.size)
     out = []
     for p in probabilities:
         k = ellipse_scale(p)
         out.append(Ellipse(p, k * math.sqrt(vals[1]), k * math.sqrt(vals[0]), orient,
-                           float(np.mean(m2 <= k * k)) if east.size else 0.0))
+                           float(np.mean(m2 <= k * k)) if east.size else 0.0, se))
     return out
+
+
+def axis_se_deg(major_var: float, minor_var: float, n: int) -> float | None:
+    """Standard error (deg) of the major axis' bearing from ``n`` points whose covariance has
+    the eigenvalues ``major_var`` >= ``minor_var`` (m²): sqrt(λ1 λ2 / (n (λ1 − λ2)²)) rad, the
+    normal-theory asymptotic variance of a principal axis (Anderson 1963); None where the two
+    are equal (any direction is the axis) or there are fewer than two points."""
+    gap = major_var - minor_var
+    if n < 2 or gap <= 0.0:
+        return None
+    return math.degrees(math.sqrt(major_var * minor_var / (n * gap * gap)))
 
 
 @dataclass(frozen=True)

@@ -128,7 +128,7 @@ def report(result, run_at: str, book: str = "") -> Report:
         Fact("Range from pad ± 3σ", f"{pad_range.mean:,.0f} ± {3 * pad_range.sd:,.0f} m"),
         Fact("Radii 50 / 95 / 99.7 %", f"{radii[0.5]:,.0f} / {radii[0.95]:,.0f} / {radii[0.997]:,.0f} m"),
         Fact("99.7 % ellipse", f"{el.semi_major_m:,.0f} × {el.semi_minor_m:,.0f} m, "
-                                           f"{el.orientation_deg:.0f}°"),
+                               + (f"axis {el.orientation_deg:.0f}°" if el.axis_determined else "nearly round")),
         Fact("Descent time", f"{td.descent_time_s:,.0f} s"),
         Fact("Landing speed", f"{td.landing_speed_ms:.1f} m/s"),
         Fact("Landing energy", f"{rso.energy.mean_pass_j:,.0f} J ({'ABOVE' if rso.energy.above else 'below'} "

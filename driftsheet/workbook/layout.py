@@ -348,7 +348,7 @@ SCATTER_LINES = (
 )
 RSO_LINES = (
     ResultLine("result_advice", "Go/no-go advice", "", lambda r, run: r.advice, "@"),
-    ResultLine("result_p_outside", "P(landing outside the range)", "", _outside("p"), "0.00%"),
+    ResultLine("result_p_outside", "P(outside), nominal descent", "", _outside("p"), "0.00%"),
     ResultLine("result_p_outside_ci_low", "  95 % interval, low", "", _outside("ci_low"), "0.00%"),
     ResultLine("result_p_outside_ci_high", "  95 % interval, high", "", _outside("ci_high"), "0.00%"),
     ResultLine("result_boundary", "Range boundary", "", lambda r, run: r.rso.boundary.describe(), "@"),
@@ -367,7 +367,7 @@ RSO_LINES = (
 #: The containment ellipses' table: (Ellipse attribute, header, number format).
 ELLIPSE_COLUMNS = (("probability", "Holds", "0.0%"), ("semi_major_m", "Semi-major m", "0.0"),
                    ("semi_minor_m", "Semi-minor m", "0.0"), ("orientation_deg", "Major axis ° true", "0.0"),
-                   ("inside_fraction", "Share inside", "0.0%"))
+                   ("inside_fraction", "Share inside", "0.0%"), ("orientation_se_deg", "Axis ± °", "0.0"))
 RUN_LINES = (
     ResultLine("result_points", "Points (randomised passes)", "", lambda r, run: r.scatter.points, "#,##0"),
     ResultLine("result_points_mode", "Number of points", "", lambda r, run: r.convergence.mode, "@"),
@@ -405,6 +405,7 @@ MODE_ROWS = (
     ("ellipse_major_m", "99.7 % ellipse: semi-major", "m", "#,##0"),
     ("ellipse_minor_m", "  semi-minor", "m", "#,##0"),
     ("ellipse_orientation_deg", "  major axis", "° true", "0"),
+    ("ellipse_orientation_se_deg", "  major axis ± (1 σ)", "°", "0"),
 )
 #: Rows of the failure-mode table that the combined column fills.
 COMBINED_ROWS = ("probability", "p_outside", "p_outside_ci_low", "p_outside_ci_high")

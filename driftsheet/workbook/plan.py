@@ -104,7 +104,7 @@ def _results_cells(lay: L.ResultsLayout, result: Result | None, run: L.RunInfo |
         r, c = lay.ellipse_cell(i, 0)
         cells.append(Cell(r, c0, f"Ellipse {i + 1}", style="label"))
         for j, (col, _, fmt) in enumerate(L.ELLIPSE_COLUMNS):
-            cells.append(Cell(r, c + j, getattr(el, col) if el else None, fmt))
+            cells.append(Cell(r, c + j, _ellipse_value(el, col), fmt))
 
     cells += _mode_cells(lay, result)
     cells += _model_cells(lay, result)
@@ -150,8 +150,18 @@ def mode_values(result: Result, key: str) -> dict[str, Any]:
         out["p_outside"] = "no boundary"
     el = o.rso.pad_stats.ellipses[-1]
     out.update(radius_997_m=o.rso.radii[0.997], ellipse_major_m=el.semi_major_m, ellipse_minor_m=el.semi_minor_m,
-               ellipse_orientation_deg=el.orientation_deg)
+               ellipse_orientation_deg=el.orientation_deg,
+               ellipse_orientation_se_deg=_ellipse_value(el, "orientation_se_deg") if el.axis_determined else
+               "round: " + (f"± {el.orientation_se_deg:.0f}°" if el.orientation_se_deg is not None else "any"))
     return out
+
+
+def _ellipse_value(el, col: str):
+    """An ellipse's figure for its cell; an axis whose bearing any direction fits says so."""
+    if el is None:
+        return None
+    v = getattr(el, col)
+    return "any" if col == "orientation_se_deg" and v is None else v
 
 
 def _mode_cells(lay: L.ResultsLayout, result: Result | None) -> list[Cell]:

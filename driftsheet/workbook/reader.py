@@ -74,11 +74,12 @@ def passes_source(overrides: dict, typed: dict, locator: Locator) -> str:
         held = typed.get(key)
         blank = held is None or (isinstance(held, str) and not held.strip())
         shown = f"{held:,}" if isinstance(held, int) and key == "points" else f"{held}"
+        # the cell's place has brackets of its own ("cell C62 (Number of points)"): none around it
         if key in overrides:
-            parts.append(f"{flag} {overrides[key]} on the command line ({cell} " + ("is blank)" if blank else
-                                                                                     f"holds {shown})"))
+            parts.append(f"{flag} {overrides[key]} on the command line, where {cell} " + ("is blank" if blank else
+                                                                                           f"holds {shown}"))
         elif key == "seed" and blank:
-            parts.append(f"seed drawn for this run ({cell} is blank: type the seed used there to repeat the run)")
+            parts.append(f"seed drawn for this run, as {cell} is blank: type the seed used there to repeat the run")
     return "; ".join(parts) if parts else "the inputs as typed"
 
 

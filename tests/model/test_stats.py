@@ -89,3 +89,48 @@ def test_quantiles_are_the_linear_order_statistic_interpolation():
         np.testing.assert_allclose(quantiles(x, probs), np.quantile(x, probs), rtol=1e-15, atol=0)
     with pytest.raises(ValueError):
         quantiles([], [0.5])
+
+
+def test_the_major_axis_bearing_has_the_standard_error_of_a_principal_axis():
+    """sqrt(λ1 λ2 / (n (λ1 − λ2)²)) against the spread of the bearing over many samples of a
+    2-D normal with variances 2 and 1 (n = 2,000: 1.81°), within 10 %; equal spreads have
+    no axis (inf), and a scatter that round is said to be round."""
+    from driftsheet.model.stats import axis_se_deg
+    rng = np.random.default_rng(11)
+    n, reps = 2000, 400
+    law = axis_se_deg(2.0, 1.0, n)
+    assert law == pytest.approx(math.degrees(math.sqrt(2.0 / n)), rel=1e-12)
+    bearings, estimates = [], []
+    for _ in range(reps):
+        el = ellipses(rng.normal(0, math.sqrt(2.0), n), rng.normal(0, 1.0, n))[0]
+        bearings.append(el.orientation_deg - 90.0)     # the major axis is east, 90° (a few degrees out)
+        estimates.append(el.orientation_se_deg)
+    assert float(np.std(bearings)) == pytest.approx(law, rel=0.10)
+    assert float(np.median(estimates)) == pytest.approx(law, rel=0.10)   # each run's own estimate of it
+    assert axis_se_deg(1.0, 1.0, n) is None and axis_se_deg(2.0, 1.0, 1) is None
+    round_el = ellipses(rng.normal(0, 1.0, 20_000), rng.normal(0, 1.0, 20_000))[-1]
+    assert not round_el.axis_determined and round_el.axis_words().startswith("nearly round: no major axis")
+
+
+def test_a_round_scatter_is_said_to_be_round_in_the_book_and_the_console(tmp_path, capsys):
+    """The paper's flight under the forecast model lands in a circular Gaussian: its axis is
+    noise, and the failure-mode table and the console say round with the run's own ± in
+    degrees; the ellipse table holds each ellipse's standard error as a number."""
+    import json
+    import shutil
+
+    import openpyxl
+    from helpers import ROOT, cli, named_value
+    book = tmp_path / "paper.xlsx"
+    shutil.copy(ROOT / "samples" / "paper-example.xlsx", book)
+    rc, out, err = cli(book, "--points", 5000, "--seed", 2, "--json", capsys=capsys)
+    assert rc == 0, err
+    el = json.loads(out)["pad_frame"]["scatter"]["ellipses"][-1]
+    assert el["orientation_se_deg"] > 10 and not el["axis_determined"]
+    wb = openpyxl.load_workbook(book)
+    assert named_value(wb, "result_nominal_ellipse_orientation_se_deg") == f"round: ± {el['orientation_se_deg']:.0f}°"
+    sub = json.loads(out)["scatter"]["ellipses"][0]
+    assert named_value(wb, "result_ellipse1_orientation_se_deg") == pytest.approx(sub["orientation_se_deg"])
+    rc, out, err = cli(book, "--points", 5000, "--seed", 2, "--no-save", capsys=capsys)
+    assert f"nearly round: no major axis to speak of ({el['orientation_deg']:.0f}° true ± " \
+           f"{el['orientation_se_deg']:.0f}°)" in out
