@@ -441,6 +441,9 @@ def _import(argv: list[str]) -> int:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
     from .import_command import PLACES, import_design
     from .workbook.targets import Target, book_targets, check_targets
+    if a.book.suffix.lower() in (".ork", ".rkt") and a.design.suffix.lower() in (".xlsx", ".xlsm"):
+        raise DriftsheetError(f"{a.book.name} is the design and {a.design.name} the book: give the design first, "
+                              f"`driftsheet import {a.book} {a.design}`; nothing was changed")
     check_targets([Target("the design", a.design, written=False)] + book_targets(a.book, a.output))
     _design_exists(a.design)
     imp = import_design(a.design, a.book, a.output, a.simulation)

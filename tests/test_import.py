@@ -12,7 +12,7 @@ from driftsheet import Inputs
 from driftsheet.units import FT, INCH
 from driftsheet.workbook import layout as L
 from driftsheet.workbook.xlsx_reader import read_book_inputs
-from helpers import cli, digest, new_book
+from helpers import ROOT, cli, digest, new_book
 
 
 def chute(name, diameter, cd="1.2", event="altitude", altitude=200.0):
@@ -357,3 +357,17 @@ def test_no_drogue_falls_free_to_the_main_and_a_streamer_is_reported_with_its_dr
     assert inp.drogue_diameter_in == 0 and inp.main_ft == round(300.0 / FT) and inp.main_cd == 1.8
     assert "no parachute opens at apogee" in out
     assert "Tracer (drag area 0.120 m²)" in err                  # 0.6 x 2.0 m x 0.1 m
+
+
+def test_the_book_given_first_is_said_so_in_one_line(tmp_path, capsys):
+    """`driftsheet import book.xlsx design.rkt`: the design goes first; nothing is read or
+    changed, and the line gives the command the right way round."""
+    import shutil
+    book = tmp_path / "b.xlsx"
+    assert cli("new", book, capsys=capsys)[0] == 0
+    before = book.read_bytes()
+    rkt = tmp_path / "d.rkt"
+    shutil.copy(ROOT / "samples" / "dual-deploy.rkt", rkt)
+    rc, out, err = cli("import", book, rkt, capsys=capsys)
+    assert rc == 1 and err.count("\n") == 1 and "give the design first" in err
+    assert f"`driftsheet import {rkt} {book}`" in err and book.read_bytes() == before
