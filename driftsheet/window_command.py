@@ -15,7 +15,7 @@ from typing import Callable
 
 from .errors import DriftsheetError, InputError
 from .model.failures import any_failure
-from .model.inputs import Inputs
+from .model.inputs import SPEC_BY_KEY, Inputs
 from .model.montecarlo import new_seed
 from .model.profiles import MIN_ROWS, Ensemble, WindSource, f214_rows
 from .model.simulate import simulate
@@ -83,12 +83,33 @@ class PlannedHour:
     missing: str = ""
 
 
+#: The forecast age's input (its rule's upper bound stops the window's later hours too).
+AGE_SPEC = SPEC_BY_KEY["forecast_age_h"]
+
+
+def book_forecast_hour(forecast: Stored) -> str:
+    """The hour of the book's own F214 rows (``driftsheet wind`` fills them with the first hour
+    it stores): the hour the book's ``forecast_age_h`` is typed for."""
+    try:
+        return hour_text(parse_utc(str(forecast.provenance.get("Valid time (UTC)") or forecast.times[0])))
+    except ValueError:
+        return hour_text(parse_utc(forecast.times[0]))
+
+
+def hour_age(book_age_h: float, book_hour: str, hour: str) -> float:
+    """The forecast's age (h) at a launch in ``hour``: the book's age at its own hour, and the
+    hours from that hour to this one (a later launch is further from the forecast's issue;
+    an earlier one nearer, down to 0)."""
+    return max(0.0, book_age_h + (parse_utc(hour) - parse_utc(book_hour)).total_seconds() / 3600.0)
+
+
 def plan_hours(inp: Inputs, forecast: Stored, ensemble: Stored | None, asked: list[str]) -> list[PlannedHour]:
     """Each hour asked, with the inputs that fly it (the hour's F214 rows) or why it is missing."""
     fc, ens = _by_hour(forecast), _by_hour(ensemble)
     model = forecast.provenance.get("Model")
     kind = str(forecast.provenance.get("Source") or "forecast")
     fetched = forecast.provenance.get("Fetched (UTC)")
+    book_hour = book_forecast_hour(forecast)
     out = []
     for h in asked:
         if h not in fc:
@@ -112,8 +133,14 @@ def plan_hours(inp: Inputs, forecast: Stored, ensemble: Stored | None, asked: li
             out.append(PlannedHour(h, missing=f"error_model is ensemble, but the '{L.ENSEMBLE_SHEET}' sheet has no "
                                               f"members for this hour"))
             continue
+        age = hour_age(inp.forecast_age_h, book_hour, h)
+        if age > AGE_SPEC.rule.hi:
+            out.append(PlannedHour(h, missing=f"its forecast age, {age:g} h ({inp.forecast_age_h:g} h at {book_hour}, "
+                                              f"the book's hour, and the hours since), is over {AGE_SPEC.rule.hi:g} h"))
+            continue
         try:  # a wind typed at the pad is of the book's own hour, not of this one's
-            hour_inp = inp.replace(f214_input=made.rows[::-1], surface_wind_kt=None, surface_wind_from_deg=None)
+            hour_inp = inp.replace(f214_input=made.rows[::-1], surface_wind_kt=None, surface_wind_from_deg=None,
+                                   forecast_age_h=age)
         except InputError as e:
             out.append(PlannedHour(h, missing=f"its profile does not make valid F214 rows ({e})"))
             continue
@@ -164,6 +191,8 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
                                            f"{inp.points} (as many passes as the tolerances need)")
                   + f", seed {run_seed} (the same every hour)"),
                  ("Error model", next((h.result.model for h in hours if h.ok), "")),
+                 ("Forecast age", f"{inp.forecast_age_h:g} h at {book_forecast_hour(forecast)} (the book's hour), "
+                                  f"an hour more for each hour after it"),
                  ("Failure modes", "set: P(outside) is combined over them" if any_failure(inp) else "none set")]
         if run.notes:
             about.append(("Notes", "; ".join(run.notes)))

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..utc import parse_utc
 from .descent import DescentProfile
 from .inputs import Inputs
 from .moments import LandingMoments
@@ -48,6 +49,32 @@ def vector_error(inp: Inputs) -> VectorError:
     return VectorError(inp.sigma_deep_ms + inp.sigma_growth_ms_per_h * inp.forecast_age_h, inp.sigma_local_ms,
                        inp.local_length_ft)
 
+
+def lead_hours(valid_time: str | None, fetched: str | None) -> float | None:
+    """Hours from when a forecast was fetched to the time it is valid for (None where either
+    is not a time): the least its age at launch can be, as it was issued before it was fetched."""
+    if not valid_time or not fetched:
+        return None
+    try:
+        return (parse_utc(str(valid_time)) - parse_utc(str(fetched))).total_seconds() / 3600.0
+    except ValueError:
+        return None
+
+
+def age_note(inp: Inputs, valid_time: str | None, fetched: str | None) -> str | None:
+    """Why the forecast error is too small, where the winds were fetched more hours ahead of
+    their valid time than ``forecast_age_h`` says (its deep σ grows with the age), else None."""
+    lead = lead_hours(valid_time, fetched)
+    if lead is None or lead <= inp.forecast_age_h + AGE_SLACK_H:
+        return None
+    return (f"The winds are a forecast for {valid_time}, fetched {fetched}: {lead:,.1f} h ahead, but the forecast age "
+            f"(forecast_age_h) is {inp.forecast_age_h:g} h. The forecast error's deep σ grows "
+            f"{inp.sigma_growth_ms_per_h:g} m/s an hour with the age, so the scatter is too narrow: type the age from "
+            f"the forecast's issue to the launch, at least {math.ceil(lead):,.0f} h")
+
+
+#: An age typed up to this much (h) under the fetch's lead is a rounding, not a mistake.
+AGE_SLACK_H = 0.5
 
 VECTOR_KEYS = ("sigma_deep_ms", "sigma_local_ms", "local_length_ft", "sigma_growth_ms_per_h")
 

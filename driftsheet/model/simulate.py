@@ -16,7 +16,7 @@ from .descent import DescentProfile, mean_pass
 from ..errors import InputError
 from .failures import Mode, any_failure, failure_modes, mixture_interval
 from .inputs import MAX_POINTS, Inputs
-from .forecast_error import forecast_points, vector_source
+from .forecast_error import age_note, forecast_points, vector_source
 from .montecarlo import BLOCK, Members, SliceNoise, block_size, landing_points, new_seed, slice_sigmas
 from .profiles import TYPED, Ensemble, WindSource
 from .rso import (Boundary, LandingEnergy, Outside, RsoResult, advise, apogee_offset_en, boundary_from_inputs,
@@ -445,6 +445,10 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
     if inp.error_model == "ensemble" and not setup.has_ensemble:
         setup.members(nominal.key)   # says what to do
     configured = configured_model(inp, setup.has_ensemble)
+    if inp.error_model == "forecast" or inp.advice_rule == "cautious":   # the models whose σ grows with the age
+        late = age_note(inp, wind_source.valid_time, wind_source.fetched)
+        if late:
+            warnings.append(late)
     error_model = configured.name
     if configured.vector is not None:
         error_model += f" at a forecast age of {inp.forecast_age_h:g} h; {vector_source(inp)}"

@@ -165,7 +165,7 @@ def limits_figure(outcome, about: list[tuple[str, object]], book: str = ""):
         ax.text(0, -0.03, f"... and {len(rows) - TABLE_ROWS} more hours on the 'Limits' sheet", fontsize=6,
                 transform=ax.transAxes)
     info = "  ".join(f"{k}: {v}" for k, v in about if k in ("Error model", "Threshold", "Passes, seed",
-                                                              "Held as typed"))
+                                                              "Held as typed", "Forecast age"))
     fig.text(0.05, 0.045, "\n".join(textwrap.wrap(info, 170)), fontsize=6, color="0.3", va="top")
     fig.text(0.05, 0.022, "\n".join(textwrap.wrap(f"driftsheet {__version__}. {TAIL}", 160)), fontsize=6,
              color="0.3", va="top")

@@ -108,8 +108,10 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
     if note:
         ax.text(0, 1.0 - (len(rows) + 1.3) * step, "\n".join(textwrap.wrap(note, 175)), fontsize=5.8, va="top",
                 transform=ax.transAxes)
-    info = "  ".join(f"{k}: {v}" for k, v in about if k in ("Winds", "Passes an hour, seed", "Failure modes"))
-    fig.text(0.05, 0.035, "\n".join(textwrap.wrap(info, 160)), fontsize=6.5, color="0.3", va="top")
+    info = "  ".join(f"{k}: {v}" for k, v in about if k in ("Winds", "Passes an hour, seed", "Forecast age",
+                                                                "Failure modes"))
+    info_lines = textwrap.wrap(info, 160)
+    fig.text(0.05, 0.022 + 0.012 * len(info_lines), "\n".join(info_lines), fontsize=6.5, color="0.3", va="top")
     fig.text(0.05, 0.022, "\n".join(textwrap.wrap(f"driftsheet {__version__}. {TAIL}", 160)), fontsize=6,
              color="0.3", va="top")
     return fig

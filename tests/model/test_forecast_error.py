@@ -83,3 +83,25 @@ def test_a_seed_gives_the_same_landings_on_any_thread_count():
     d = dict(paper_example(), points=5000, seed=4)
     a, b = simulate(d, workers=1), simulate(d, workers=2)
     assert np.array_equal(a.east_m, b.east_m) and np.array_equal(a.north_m, b.north_m)
+
+
+def test_a_forecast_fetched_further_ahead_than_its_typed_age_is_said_to_be_too_narrow():
+    """Fetched 2027-06-11T09:30Z for 2027-06-12T19:00Z is 33.5 h ahead: an age of 6 h (the
+    default) is at least 27.5 h short, which the run says with the age to type (34 h); an age
+    of 34 h, or the paper's model (whose σ does not grow with age), says nothing."""
+    from driftsheet.model.forecast_error import age_note, lead_hours
+    from driftsheet.model.inputs import paper_example
+    from driftsheet.model.profiles import WindSource
+    from driftsheet import simulate
+    assert lead_hours("2027-06-12T19:00Z", "2027-06-11T09:30Z") == 33.5
+    assert lead_hours("2027-06-12T19:00Z", None) is None and lead_hours("2027-06-12T19:00Z", "soon") is None
+    src = WindSource("Open-Meteo forecast", "best_match", "2027-06-12T19:00Z", "2027-06-11T09:30Z")
+    r = simulate(paper_example(), points=500, seed=1, wind_source=src)
+    note = [w for w in r.warnings if "fetched 2027-06-11T09:30Z" in w]
+    assert len(note) == 1 and "33.5 h ahead" in note[0] and "is 6 h" in note[0] and "at least 34 h" in note[0]
+    assert not [w for w in simulate(paper_example(), points=500, seed=1, wind_source=src, forecast_age_h=34).warnings
+                if "fetched" in w]
+    assert not [w for w in simulate(paper_example(), points=500, seed=1, wind_source=src, error_model="paper").warnings
+                if "fetched" in w]
+    assert age_note(Inputs.from_dict(paper_example()), "2027-06-12T19:00Z", "2027-06-12T12:00Z") is not None   # 7 h
+    assert age_note(Inputs.from_dict(paper_example()), "2027-06-12T19:00Z", "2027-06-12T13:30Z") is None      # 5.5 h

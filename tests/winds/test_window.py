@@ -192,3 +192,21 @@ def test_without_a_boundary_the_table_says_so_once(tmp_path, open_meteo, capsys)
     rc, out, err = cli("window", path, "--points", 500, "-o", tmp_path / "w.xlsx", capsys=capsys)
     assert rc == 0, err
     assert out.count("no range boundary") == 1 and "no boundary" not in out.replace("no range boundary", "")
+
+
+def test_each_hour_is_as_old_a_forecast_as_its_launch_would_be(tmp_path, open_meteo):
+    """The book's forecast_age_h is the age at its own hour (the first stored); a launch an
+    hour later flies a forecast an hour older, whose deep σ is 0.1 m/s larger: each hour is
+    the direct run at its own age."""
+    path = window_book(tmp_path, open_meteo, error_model="forecast", forecast_age_h=3.0, points=2000)
+    o = run_window(path)
+    stored = read_stored(path, path.read_bytes(), L.FORECAST_SHEET)
+    inp = Inputs.from_dict(book_values(path))
+    assert dict(o.about)["Forecast age"].startswith(f"3 h at {HOURS[0]} (the book's hour), an hour more")
+    for i, h in enumerate(o.window.hours):
+        assert h.result.inputs.forecast_age_h == 3.0 + i and f"forecast age of {3 + i:g} h" in h.result.model
+        rows = f214_rows(stored.profiles[h.valid_time][0], inp.launch_alt_ft, L.F214_AREA.rows).rows
+        alone = simulate(inp.replace(f214_input=rows[::-1], forecast_age_h=3.0 + i))
+        assert h.risk.p == alone.decision.driver.p and h.radius_997_m == alone.decision.driver.radius_997_m
+    first, last = o.window.hours[0].result, o.window.hours[-1].result
+    assert "σ deep 1.80 m/s" in first.model and "σ deep 2.30 m/s" in last.model    # 1.5 + 0.1 × 3, 1.5 + 0.1 × 8
