@@ -254,7 +254,7 @@ def advice_line(result) -> str | None:
     if not d:
         return None
     r = d.driver
-    rule = (f"the most cautious of {len(d.risks)} models (advice_rule cautious)" if d.rule == "cautious"
+    rule = (f"the most cautious of {len(d.risks)} models, as advice_rule is cautious" if d.rule == "cautious"
             else "the book's error model")
     what = "of all descents, weighted by their chances," if r.combined else "of landings"
     figure = (f"{band(r.p, r.ci_low, r.ci_high)} {what} outside under {r.model.short} ({rule}), threshold "

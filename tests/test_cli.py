@@ -70,6 +70,28 @@ def test_the_console_leads_with_the_deciding_figure_and_reads_every_distance_fro
     # the combined figure says what it weights, and the energy line what it means for the advice
     assert any(x.startswith("Combined    P(outside) of all descents, weighted by their chances") for x in lines)
     assert any("above the 20 J threshold" in x and "does not change the advice" in x for x in lines)
+    # no line of the RSO's nests one bracket in another
+    assert not [x for x in lines if "((" in x or "))" in x or _nested(x)]
+
+
+def _nested(text: str) -> bool:
+    depth = 0
+    for ch in text:
+        depth += (ch == "(") - (ch == ")")
+        if depth > 1:
+            return True
+    return False
+
+
+def test_the_cautious_rule_is_said_without_nested_brackets(tmp_path, capsys):
+    from helpers import ROOT, set_cell
+    import shutil
+    book = tmp_path / "c.xlsx"
+    shutil.copy(ROOT / "samples" / "paper-example.xlsx", book)
+    set_cell(book, "advice_rule", "cautious")
+    rc, out, err = cli(book, "--points", 2000, "--seed", 1, "--no-save", capsys=capsys)
+    advice = next(x for x in out.splitlines() if x.startswith("Advice"))
+    assert "the most cautious of 3 models, as advice_rule is cautious" in advice and not _nested(advice)
 
 
 def test_a_typed_chance_is_shown_as_typed(tmp_path, capsys):
