@@ -67,3 +67,32 @@ def test_the_readmes_window_run_is_what_the_sample_gives(tmp_path, capsys):
     assert {h["valid_time"]: words[h["verdict"]] for h in d["window"]} == table
     best = next(line for line in shown if "<- best" in line).split()[0]
     assert d["best_hour"] == best
+
+
+def test_the_readmes_recorded_descents_and_their_verification_are_what_the_samples_give(tmp_path, capsys,
+                                                                                         monkeypatch):
+    """Both are exact (the recorded tracks, and each model's Gaussian with its exact moments):
+    every line the README shows under the two commands is printed, and nothing else."""
+    import shutil
+
+    from helpers import cli
+    lines = README.splitlines()
+    i = next(k for k, line in enumerate(lines) if line.strip() == "driftsheet verify real.xlsx")
+    shown, blanks = [], 0
+    for line in lines[i + 2:]:
+        if not line.strip():
+            blanks += 1
+            if blanks == 2:
+                break
+            continue
+        shown.append(line.strip())
+    shutil.copytree(ROOT / "samples" / "real-descents", tmp_path / "samples" / "real-descents")
+    monkeypatch.chdir(tmp_path)
+    csvs = sorted(str(p.relative_to(tmp_path)) for p in (tmp_path / "samples" / "real-descents").glob("*.csv"))
+    rc, out1, err1 = cli("flight", *csvs, "-o", "real.xlsx", capsys=capsys)
+    assert rc == 0, err1
+    rc, out2, err2 = cli("verify", "real.xlsx", capsys=capsys)
+    assert rc == 0, err2
+    printed = [x.strip() for x in (out1 + err1 + out2 + err2).splitlines()
+               if x.strip() and not x.startswith("Written to")]
+    assert sorted(shown) == sorted(printed)

@@ -33,6 +33,7 @@ from ..errors import InputError
 from .geo import to_east_north
 from .inputs import Inputs
 from .stats import quantiles
+from .wording import level_pct, pct
 from ..units import FT, KNOT
 
 MAX_HORIZONTAL_MS = 150.0   # no balloon or parachute moves faster across the ground (a jet stream is ~100 m/s)
@@ -172,8 +173,8 @@ def recorded_flight(name: str, track: Track, top_ft: float = TOP_FT) -> Recorded
     p5, p50, p95 = (float(x) for x in quantiles(eq, [0.05, 0.5, 0.95]))
     if not p50 > 0 or (p95 - p5) / p50 > STEADY_SPREAD:
         raise InputError("track", f"is not a steady parachute descent: its rate × √(ρ/ρ0) runs from {p5:.1f} to "
-                         f"{p95:.1f} m/s (5 to 95 %), a spread of {(p95 - p5) / p50:.0%} of its median",
-                         f"a spread under {STEADY_SPREAD:.0%} (a parachute at its equilibrium speed)")
+                         f"{p95:.1f} m/s (5 to 95 %), a spread of {pct((p95 - p5) / p50, 0)} of its median",
+                         f"a spread under {level_pct(STEADY_SPREAD)} (a parachute at its equilibrium speed)")
     descent_s = float(t[-1] - t[0])
     diameter = fit_main_diameter_in(base, descent_s)
     f214 = ascent_winds(track, top_index, float(alt[0]) + WIND_BIN_FT * FT)

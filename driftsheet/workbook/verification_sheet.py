@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..model.verify import LEVELS, Verification
-from ..model.wording import level_pct
+from ..model.wording import level_pct, pct
 from ..outputs.style import IDEAL_COLOUR, MODEL_COLOURS
 from . import layout as L
 from .cells import Cell, Chart, Series, Sheet
@@ -30,7 +30,7 @@ def verification_sheet(res: Verification) -> Sheet:
         r += 1
         lo, hi = c.intervals[0.95]
         row = [c.model, c.flights, *(c.inside[p] for p in LEVELS), *(c.share(p) for p in LEVELS),
-               f"{lo:.0%} to {hi:.0%}", c.median_ellipse95_km2, c.name]
+               f"{pct(lo, 0)} to {pct(hi, 0)}", c.median_ellipse95_km2, c.name]
         fmts = ["General", "0", "0", "0", "0", "0.0%", "0.0%", "0.0%", "General", "#,##0.0", "General"]
         cells += [Cell(r, j, v, f, "label") for j, (v, f) in enumerate(zip(row, fmts), start=1)]
     # the chart's data: nominal level against each model's share, and the ideal line
@@ -79,9 +79,9 @@ def save_verification(res: Verification, source: Path | None, target: Path) -> N
 def verification_summary(res: Verification) -> str:
     lines = [f"Verification on {res.coverage[0].flights} recorded flight(s); each model's landing distribution the "
              f"Gaussian with its exact mean and covariance:",
-             "  flight        model         drift m   miss m  miss %   along m   cross m      z"]
+             "  flight        model        predicted drift m   miss m  miss % of it   along m   cross m      z"]
     for v in res.verdicts:
-        lines.append(f"  {v.flight:<12} {v.model:<12} {v.drift_m:8,.0f} {v.miss_m:8,.0f} {v.miss_pct:6.1f}% "
+        lines.append(f"  {v.flight:<12} {v.model:<12} {v.drift_m:17,.0f} {v.miss_m:8,.0f} {v.miss_pct:11.1f} % "
                      f"{v.along_m:9,.0f} {v.cross_m:9,.0f} {v.z:6.2f}")
     lines.append("  model         inside 50 %   inside 95 %   inside 99.7 %   (95 % interval of the 95 % share)  "
                  "median 95 % ellipse")
@@ -89,7 +89,7 @@ def verification_summary(res: Verification) -> str:
         lo, hi = c.intervals[0.95]
         n = c.flights
         lines.append(f"  {c.model:<12} {c.inside[0.5]:>5} of {n:<4} {c.inside[0.95]:>5} of {n:<4} "
-                     f"{c.inside[0.997]:>5} of {n:<6}  ({lo:.0%} to {hi:.0%})                   "
+                     f"{c.inside[0.997]:>5} of {n:<6}  {'(' + pct(lo, 0) + ' to ' + pct(hi, 0) + ')':<35}"
                      f"{c.median_ellipse95_km2:,.1f} km²")
     lines += [f"  {c.model}: {c.name}" for c in res.coverage]
     return "\n".join(lines)
