@@ -190,7 +190,7 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
                  ("Passes an hour, seed", (f"{inp.points:,} passes" if isinstance(inp.points, int) else
                                            f"{inp.points} (as many passes as the tolerances need)")
                   + f", seed {run_seed} (the same every hour)"),
-                 ("Error model", next((h.result.model for h in hours if h.ok), "")),
+                 ("Error model (the first hour's)", next((h.result.model for h in hours if h.ok), "")),
                  ("Forecast age", f"{inp.forecast_age_h:g} h at {book_forecast_hour(forecast)} (the book's hour), "
                                   f"an hour more for each hour after it"),
                  ("Failure modes", "set: P(outside) is combined over them" if any_failure(inp) else "none set")]
