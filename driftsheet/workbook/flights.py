@@ -9,6 +9,7 @@ the flight's name. ``driftsheet new --flights`` writes the layout.
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 from ..errors import DriftsheetError, FileProblem, InputError, cell_place
@@ -171,7 +172,8 @@ def calibration_sheet(res: FitResult) -> Sheet:
     r = 3
     for key, value in res.model_tuning().items():
         fitted = key in res.estimates
-        row = [key, SPEC_BY_KEY[key].label, value, res.standard_errors.get(key),
+        se = res.standard_errors.get(key)
+        row = [key, SPEC_BY_KEY[key].label, value, se if se is None or math.isfinite(se) else "not determined",
                *(res.intervals.get(key) or (None, None)), "fitted" if fitted else "fixed"]
         cells += [Cell(r, j, v, "0.000" if isinstance(v, float) else "General", "label")
                   for j, v in enumerate(row, start=1) if v is not None]
@@ -208,7 +210,9 @@ def summary(res: FitResult) -> str:
     lines = ["Calibration (maximum likelihood over %d flights, %d evaluations):" % (len(res.flights), res.evaluations)]
     for key, value in res.estimates.items():
         lo, hi = res.intervals[key]
-        lines.append(f"  {key:<22} {value:10.3f}  ± {res.standard_errors[key]:.3f}  (95 %: {lo:.3f} to {hi:.3f})")
+        se = res.standard_errors[key]
+        se_text = f"± {se:.3f}" if math.isfinite(se) else "± not determined"
+        lines.append(f"  {key:<22} {value:10.3f}  {se_text}  (95 %: {lo:.3f} to {hi:.3f})")
     for key, value in res.fixed.items():
         lines.append(f"  {key:<22} {value!s:>10}  (fixed)")
     lines += [f"  note: {n}" for n in res.notes]

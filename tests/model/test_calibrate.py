@@ -145,3 +145,20 @@ def test_a_missing_rocket_column_is_an_error_not_a_default(tmp_path, capsys):
     book, _ = one_flight_book(tmp_path, capsys, drop_column="body_diameter_in")
     rc, out, err = cli("calibrate", book, capsys=capsys)
     assert rc == 1 and "flight 'A'" in err and "body_diameter_in" in err and "missing" in err
+
+
+def test_a_standard_error_the_likelihood_cannot_give_is_said_not_determined(tmp_path, capsys):
+    """The synthetic flights were made with the paper's model: under the forecast model the
+    likelihood's curvature cannot be inverted, and the console and the Calibration sheet say
+    'not determined' where an infinite standard error would stand (Excel has no inf)."""
+    import openpyxl
+    from helpers import ROOT, cli
+    rc, out, err = cli("calibrate", ROOT / "samples" / "flights-synthetic.xlsx", "-o", tmp_path / "cal.xlsx",
+                       capsys=capsys)
+    assert rc == 0, err
+    assert "The likelihood's curvature could not be inverted" in out
+    line = next(x for x in out.splitlines() if x.strip().startswith("sigma_deep_ms"))
+    assert "± not determined" in line and "inf" not in line
+    ws = openpyxl.load_workbook(tmp_path / "cal.xlsx")["Calibration"]
+    row = next(r for r in ws.iter_rows(values_only=True) if r[0] == "sigma_deep_ms")
+    assert row[3] == "not determined"
