@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any, Callable
 import datetime as _dt
 import math
 import re
+from functools import lru_cache
 
 from ..model.failures import MODE_SPECS
 from .names import column_letters, column_number
@@ -78,8 +79,10 @@ BUTTON_CELLS = "Q1:S2"       # the .xlsm's "Press to Run" button covers these ce
 _CELL = re.compile(r"^([A-Za-z]{1,3})(\d+)$")
 
 
+@lru_cache(maxsize=4096)
 def rc(ref: str) -> tuple[int, int]:
-    """'C5' -> (5, 3), 1-based row and column."""
+    """'C5' -> (5, 3), 1-based row and column (cached: every result cell is placed from its
+    area's anchor)."""
     m = _CELL.match(ref.replace("$", "").strip())
     if not m or int(m.group(2)) < 1:
         raise ValueError(f"{ref!r} is not a cell reference")

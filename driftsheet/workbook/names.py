@@ -7,6 +7,7 @@ was such a name. Every name driftsheet writes is checked here where the template
 from __future__ import annotations
 
 import re
+from functools import lru_cache
 
 MAX_COLUMNS, MAX_ROWS = 16_384, 1_048_576   # XFD, the last row
 MAX_LENGTH = 255
@@ -15,8 +16,9 @@ _R1C1 = re.compile(r"^[Rr](\[?-?\d*\]?)?[Cc](\[?-?\d*\]?)?$|^[Rr]\d*$|^[Cc]\d*$"
 _CHARS = re.compile(r"^[A-Za-z_\\][A-Za-z0-9_.\\]*$")
 
 
+@lru_cache(maxsize=4096)
 def column_number(letters: str) -> int:
-    """'A' -> 1, 'XFD' -> 16384."""
+    """'A' -> 1, 'XFD' -> 16384 (cached: a run reads every defined name's cells)."""
     n = 0
     for ch in letters.upper():
         n = n * 26 + ord(ch) - 64

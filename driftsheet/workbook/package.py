@@ -94,7 +94,7 @@ class Package:
     def __init__(self, parts: Iterable[Part]):
         self.parts: dict[str, Part] = {p.name: p for p in parts}
         self.changed: set[str] = set()
-        self._trees: dict[str, tuple[bytes, object]] = {}
+        self._trees: dict[object, tuple[bytes, object]] = {}   # a part name, or ("names", part)
 
     def tree(self, name: str):
         """The parsed XML of part ``name``, parsed once while its bytes stay the same."""
@@ -362,8 +362,12 @@ class Package:
             self.set(wb, new)
 
     def defined_names(self) -> list[DefinedName]:
+        """The workbook's defined names, read once while its bytes stay the same."""
         xml = self.get(self.workbook_part)
-        return [d for d, _raw in _names(xml)]
+        cached = self._trees.get(("names", self.workbook_part))
+        if cached is None or cached[0] is not xml:
+            cached = self._trees[("names", self.workbook_part)] = (xml, [d for d, _raw in _names(xml)])
+        return list(cached[1])
 
     def set_defined_names(self, new: dict[tuple[str, int | None], DefinedName | None]) -> None:
         """Replace, add (where the value is a name) or remove (where it is None) the defined
