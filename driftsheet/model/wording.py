@@ -19,6 +19,12 @@ def pct_band(p: float, lo: float, hi: float) -> str:
     return f"{pct(p)} ({pct(lo)} to {pct(hi)})"
 
 
+def pct_band_short(p: float, lo: float, hi: float) -> str:
+    """The same in a table's cell, under a heading that says it is the 95 % interval:
+    '15.57 % (14.87–16.29 %)'."""
+    return f"{pct(p)} ({100 * lo:.2f}–{pct(hi)})"
+
+
 def level_pct(p: float) -> str:
     """A threshold or a probability level (0 to 1) in its fewest digits, as typed: 0.01 ->
     '1 %', 0.005 -> '0.5 %', 0.682 -> '68.2 %' (the 68.2 % ellipse)."""

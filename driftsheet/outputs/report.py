@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from .. import __version__
 from ..model.decision import VERDICT_WORDS
 from ..model.failures import SPEC_OF
-from ..model.wording import pct_band
+from ..model.wording import pct_band, pct_band_short
 
 #: The report's headline, by verdict.
 HEADLINES = {"go": "GO is supported by the model", "no-go": "NO-GO advised by the model",
@@ -71,13 +71,13 @@ def mode_table(result) -> FactTable:
     rows = []
     for o in result.modes:
         po = o.outside
-        risk = pct_band(po.p, po.ci_low, po.ci_high) if po else ("not flown" if not o.flown else "—")
+        risk = pct_band_short(po.p, po.ci_low, po.ci_high) if po else ("not flown" if not o.flown else "—")
         rows.append([o.mode.label + (" +" if o.mode.same_as else ""), f"{o.mode.probability * 100:.6g} %",
                      f"{o.pad_range_m:,.0f} m at {o.pad_bearing_deg:.0f}°", f"{o.touchdown.descent_time_s:,.0f} s",
                      f"{o.touchdown.landing_speed_ms:.1f} m/s", f"{o.energy.mean_pass_j:,.0f} J", risk])
     if result.combined:
         c = result.combined
-        rows.append(["All descents, weighted", "100 %", "", "", "", "", pct_band(c.p, c.ci_low, c.ci_high)])
+        rows.append(["All descents, weighted", "100 %", "", "", "", "", pct_band_short(c.p, c.ci_low, c.ci_high)])
     return FactTable("Failure modes (the same winds and error model; chances as typed, excluding each other)",
                      ["Mode", "Chance", "From pad", "Descent", "Landing", "Energy", "P(outside), 95 %"], rows,
                      [0.25, 0.08, 0.17, 0.08, 0.08, 0.09, 0.25])
@@ -90,7 +90,7 @@ def model_table(result) -> FactTable:
         return FactTable("P(outside) by error model", ["Model", "P(outside), 95 %", "Verdict"],
                          [["no range boundary: nothing to compare", "", ""]], [1.0, 0.0, 0.0])
     return FactTable("P(outside) by error model", ["Model", "P(outside), 95 %", "Verdict"],
-                     [[r.model.short, pct_band(r.p, r.ci_low, r.ci_high),
+                     [[r.model.short, pct_band_short(r.p, r.ci_low, r.ci_high),
                        VERDICT_WORDS[r.verdict] + (" ◀ the advice" if r is d.driver else "")] for r in d.risks],
                      [0.3, 0.4, 0.3])
 

@@ -142,6 +142,11 @@ def _rows(ax, title: str, rows: list[tuple[str, str]], size: float = 7.5) -> Non
         y -= step
 
 
+#: The share of a table's width its measured columns may fill: text rendered at another
+#: dpi (a PNG at 110, the PDF) comes out a few per cent wider than measured.
+FIT_SLACK = 0.95
+
+
 def _table(ax, title: str, header: list[str], rows: list[list[str]], size: float = 6.5, gap: float = 0.025) -> None:
     """A small table of text: the first column left-aligned, the others right-aligned, each
     column as wide as its widest text (measured, so no two touch) and the spare width shared
@@ -157,12 +162,12 @@ def _table(ax, title: str, header: list[str], rows: list[list[str]], size: float
     while True:
         widths = [max(c[j].get_window_extent(renderer).width for c in cells) / width_px for j in range(len(header))]
         need = sum(widths) + gap * (len(widths) - 1)
-        if need <= 1.0 or size <= 5.0:
+        if need <= FIT_SLACK or size <= 5.0:   # slack: a page saved at another dpi renders a little wider
             break
         size = max(5.0, size * 0.95)
         for t in (t for c in cells for t in c):
             t.set_fontsize(size)
-    spare = (1.0 - need) / max(len(widths) - 1, 1) if need < 1.0 else 0.0
+    spare = (1.0 - need) / max(len(widths) - 1, 1) if need < 1.0 else 0.0   # the slack goes between the columns
     x = 0.0
     for j, w in enumerate(widths):
         right = x + w if j else x
