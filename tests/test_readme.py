@@ -96,3 +96,9 @@ def test_the_readmes_recorded_descents_and_their_verification_are_what_the_sampl
     printed = [x.strip() for x in (out1 + err1 + out2 + err2).splitlines()
                if x.strip() and not x.startswith("Written to")]
     assert sorted(shown) == sorted(printed)
+
+
+def test_the_readme_counts_the_error_model_rows_there_are():
+    assert f"`result_error_model1` to `{L.ERROR_MODEL_ROWS}`" in README
+    assert f"result_error_model{L.ERROR_MODEL_ROWS}" in L.RESULTS.names()
+    assert f"result_error_model{L.ERROR_MODEL_ROWS + 1}" not in L.RESULTS.names()
