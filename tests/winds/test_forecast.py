@@ -2,6 +2,7 @@
 the forecast error, soundings and CSV tables, and failures that explain themselves."""
 import datetime as _dt
 import json
+import math
 import urllib.parse
 
 import numpy as np
@@ -418,3 +419,34 @@ def test_the_readmes_everyday_use_runs_as_written(tmp_path, open_meteo, capsys, 
         rc, out, err = cli(*c[1:], capsys=capsys)
         assert rc == 0, (c, err)
     assert "launch window of 6 hour(s)" in out
+
+
+def test_winds_fetched_a_day_ahead_make_the_run_say_the_age_is_too_short(tmp_path, open_meteo, capsys):
+    """Fetched now for 30 h from now: the book's default forecast_age_h of 6 h is at least a day
+    short, and the run's warnings (console and Results area) say so with the age to type;
+    typing 31 h silences it."""
+    book = tmp_path / "b.xlsx"
+    assert cli("new", book, "--lat", "53.0", "--lon", "-1.0", "--alt-ft", "300", "-q", capsys=capsys)[0] == 0
+    later = (_dt.datetime.now(_dt.timezone.utc).replace(minute=0, second=0, microsecond=0)
+             + _dt.timedelta(hours=31)).strftime("%Y-%m-%dT%H:00Z")
+    assert cli("wind", book, "--time", later, "-q", capsys=capsys)[0] == 0
+    rc, out, err = cli(book, "--points", 500, "--seed", 1, capsys=capsys)
+    assert rc == 0, err
+    note = [x for x in err.splitlines() if f"a forecast for {later}, fetched" in x]
+    assert len(note) == 1 and "but the forecast age (forecast_age_h) is 6 h" in note[0]
+    import re
+    lead = float(re.search(r"([\d.]+) h ahead", note[0]).group(1))
+    least = int(re.search(r"at least (\d+) h", note[0]).group(1))
+    assert 29.9 <= lead <= 31.0 and least in (math.ceil(lead), math.ceil(lead) + 1)   # the lead is shown to 0.1 h
+    wb = openpyxl.load_workbook(book)
+    assert any(f"a forecast for {later}" in str(v) for v in _warning_cells(wb))
+    set_cell(book, "forecast_age_h", 31)
+    rc, out, err = cli(book, "--points", 500, "--seed", 1, capsys=capsys)
+    assert rc == 0 and "fetched" not in err
+
+
+def _warning_cells(wb):
+    r, c = L.rc(L.RESULTS.anchor)
+    ws = wb[L.MAIN_SHEET]
+    w0 = r + L.ResultsLayout.WARN_AT + 1
+    return [ws.cell(w0 + i, c).value for i in range(L.WARNING_ROWS)]
