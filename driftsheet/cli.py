@@ -244,8 +244,6 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-
-
 def advice_line(result) -> str | None:
     """The advice with the figure that decides it: the model, P(outside) with its interval,
     and the threshold (or the surface wind over its limit)."""

@@ -18,7 +18,7 @@ from .model.rso import Boundary, launch_area_from_inputs
 from .model.simulate import simulate
 from .model.surface import over_limit_wind
 from .runner import open_run
-from .window_command import book_forecast_hour, hours_asked, plan_hours
+from .window_command import age_words, hours_asked, plan_hours
 from .workbook import layout as L
 from .workbook.forecast_sheets import read_stored, stale_note, winds_of_book
 from .workbook.limits_sheet import limits_sheet
@@ -120,8 +120,7 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
                                                                           if inp.motor_ejection else "")
                   + ", the chutes, the winds; steps of " f"{step_ft:,.0f} ft, then bisected to 100 ft")]
         if hours or start or end:
-            about.append(("Forecast age", f"{inp.forecast_age_h:g} h at {book_forecast_hour(forecast)} (the book's "
-                                          f"hour), an hour more for each hour after it"))
+            about.append(("Forecast age", age_words(inp, forecast)))
         if best_limit is not None:
             about.append(("Limit at the best pad", best_limit.describe()))
         if run.notes:

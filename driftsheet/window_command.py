@@ -96,6 +96,12 @@ def book_forecast_hour(forecast: Stored) -> str:
         return hour_text(parse_utc(forecast.times[0]))
 
 
+def age_words(inp: Inputs, forecast: Stored) -> str:
+    """How old each hour's forecast is taken to be, for a window's or the limits' facts."""
+    return (f"{inp.forecast_age_h:g} h at {book_forecast_hour(forecast)} (the book's hour), an hour more for each hour "
+            f"after it")
+
+
 def hour_age(book_age_h: float, book_hour: str, hour: str) -> float:
     """The forecast's age (h) at a launch in ``hour``: the book's age at its own hour, and the
     hours from that hour to this one (a later launch is further from the forecast's issue;
@@ -191,8 +197,7 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
                                            f"{inp.points} (as many passes as the tolerances need)")
                   + f", seed {run_seed} (the same every hour)"),
                  ("Error model (the first hour's)", next((h.result.model for h in hours if h.ok), "")),
-                 ("Forecast age", f"{inp.forecast_age_h:g} h at {book_forecast_hour(forecast)} (the book's hour), "
-                                  f"an hour more for each hour after it"),
+                 ("Forecast age", age_words(inp, forecast)),
                  ("Failure modes", "set: P(outside) is combined over them" if any_failure(inp) else "none set")]
         if run.notes:
             about.append(("Notes", "; ".join(run.notes)))

@@ -17,7 +17,7 @@ from .inputs import Inputs
 from .montecarlo import model_name
 from .rso import TAIL, verdict_of
 from .surface import SurfaceWind
-from .wording import pct, level_pct
+from .wording import level_pct, pct, pct_interval
 
 #: Most cautious first: NO-GO outranks undecided outranks GO.
 RANK = {"go": 0, "undecided": 1, "no-go": 2}
@@ -110,7 +110,7 @@ class ModelRisk:
     radius_997_m: float | None = None   # round the pad, holding 99.7 % of the nominal descent's landings
 
     def band(self) -> str:
-        return f"{pct(self.p)} (95 % interval {pct(self.ci_low)} to {pct(self.ci_high)})"
+        return f"{pct(self.p)} (95 % interval {pct_interval(self.ci_low, self.ci_high)})"
 
     def to_dict(self, driver: bool = False) -> dict:
         v = self.model.vector

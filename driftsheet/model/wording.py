@@ -14,9 +14,14 @@ def pct(p: float, places: int = 2) -> str:
     return f"{100 * p:.{places}f} %"
 
 
+def pct_interval(lo: float, hi: float, places: int = 2) -> str:
+    """An interval of probabilities: '14.87 % to 16.29 %'."""
+    return f"{pct(lo, places)} to {pct(hi, places)}"
+
+
 def pct_band(p: float, lo: float, hi: float) -> str:
     """A probability and its 95 % interval: '15.57 % (14.87 % to 16.29 %)'."""
-    return f"{pct(p)} ({pct(lo)} to {pct(hi)})"
+    return f"{pct(p)} ({pct_interval(lo, hi)})"
 
 
 def pct_band_short(p: float, lo: float, hi: float) -> str:

@@ -36,7 +36,7 @@ class Fact:
 @dataclass(frozen=True)
 class FactTable:
     """A small table: its title, header and rows of text, and the share of the width each
-    column takes on the page."""
+    column takes on the Report sheet (the page measures its columns from their text)."""
 
     title: str
     header: list[str]

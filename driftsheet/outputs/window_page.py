@@ -12,7 +12,7 @@ from matplotlib.ticker import PercentFormatter
 from .. import __version__
 from ..model.rso import TAIL
 from ..model.window import VERDICT_WORDS, Window
-from ..model.wording import pct
+from ..model.wording import pct, pct_interval
 from ..utc import parse_utc
 from .figures import plt
 from .style import VERDICT_COLOURS, hex_colour as _c
@@ -95,7 +95,7 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
                      f"{h.surface_wind_mph:.1f}" if h.surface_wind_mph is not None else "?",
                      f"{h.touchdown_range_m:,.0f}",
                      f"{h.radius_997_m:,.0f}" + ("*" if h in win.beyond_radius else ""), pct(r.p) if r else "—",
-                     f"{pct(r.ci_low)} to {pct(r.ci_high)}" if r else "—", h.model, VERDICT_WORDS[h.verdict]])
+                     pct_interval(r.ci_low, r.ci_high) if r else "—", h.model, VERDICT_WORDS[h.verdict]])
     note = win.beyond_radius_note()
     step = 1.0 / (max(len(rows), 12) + 1.5 + (3.0 if note else 0.0))   # room below the rows for the note
     for i, row in enumerate([header] + rows):

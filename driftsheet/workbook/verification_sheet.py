@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..model.verify import LEVELS, Verification
-from ..model.wording import level_pct, pct
+from ..model.wording import level_pct, pct_interval
 from ..outputs.style import IDEAL_COLOUR, MODEL_COLOURS
 from . import layout as L
 from .cells import Cell, Chart, Series, Sheet
@@ -30,7 +30,7 @@ def verification_sheet(res: Verification) -> Sheet:
         r += 1
         lo, hi = c.intervals[0.95]
         row = [c.model, c.flights, *(c.inside[p] for p in LEVELS), *(c.share(p) for p in LEVELS),
-               f"{pct(lo, 0)} to {pct(hi, 0)}", c.median_ellipse95_km2, c.name]
+               pct_interval(lo, hi, 0), c.median_ellipse95_km2, c.name]
         fmts = ["General", "0", "0", "0", "0", "0.0%", "0.0%", "0.0%", "General", "#,##0.0", "General"]
         cells += [Cell(r, j, v, f, "label") for j, (v, f) in enumerate(zip(row, fmts), start=1)]
     # the chart's data: nominal level against each model's share, and the ideal line
@@ -89,7 +89,7 @@ def verification_summary(res: Verification) -> str:
         lo, hi = c.intervals[0.95]
         n = c.flights
         lines.append(f"  {c.model:<12} {c.inside[0.5]:>5} of {n:<4} {c.inside[0.95]:>5} of {n:<4} "
-                     f"{c.inside[0.997]:>5} of {n:<6}  {'(' + pct(lo, 0) + ' to ' + pct(hi, 0) + ')':<35}"
+                     f"{c.inside[0.997]:>5} of {n:<6}  {'(' + pct_interval(lo, hi, 0) + ')':<35}"
                      f"{c.median_ellipse95_km2:,.1f} km²")
     lines += [f"  {c.model}: {c.name}" for c in res.coverage]
     return "\n".join(lines)

@@ -2,7 +2,7 @@
 import math
 
 from driftsheet.model.rso import advise
-from driftsheet.model.wording import level_pct, pct, pct_band, pct_band_short
+from driftsheet.model.wording import level_pct, pct, pct_band, pct_band_short, pct_interval
 
 
 def test_a_probability_is_a_per_cent_to_two_decimals_with_a_space():
@@ -12,6 +12,7 @@ def test_a_probability_is_a_per_cent_to_two_decimals_with_a_space():
     assert pct(0.99737, 1) == "99.7 %"
     assert pct_band(0.1557, 0.1487, 0.1629) == "15.57 % (14.87 % to 16.29 %)"
     assert pct_band_short(0.1557, 0.1487, 0.1629) == "15.57 % (14.87–16.29 %)"   # a table's cell
+    assert pct_interval(0.342, 1.0, 0) == "34 % to 100 %"
     assert level_pct(0.01) == "1 %" and level_pct(0.005) == "0.5 %"
 
 
