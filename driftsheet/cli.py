@@ -657,7 +657,7 @@ def window_summary(o) -> str:
         lines.append(f"{h.valid_time:<18} {wind} {h.touchdown_range_m:>11,.0f} "
                      f"{h.radius_997_m:>8,.0f}{star} {p:>31} {h.model:>8}  "
                      f"{VERDICT_WORDS[h.verdict] if h.verdict else '—'}{mark}")
-    if not any(h.risk for h in o.window.hours if h.ok):
+    if any(h.ok for h in o.window.hours) and not any(h.risk for h in o.window.hours if h.ok):
         lines.append("(no range boundary: no P(outside) in any hour; the 99.7 % radius is round the pad)")
     if o.window.beyond_radius_note():
         lines.append(o.window.beyond_radius_note())

@@ -72,7 +72,7 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
             ensemble = read_stored(run.path, run.data, L.ENSEMBLE_SHEET, run.owned_sheets)
             if stale_note(ensemble):
                 ensemble = None
-            asked = hours_asked(forecast, start, end, now)
+            asked = hours_asked(forecast, start, end, now, name)
             past = past_note(asked, now or utc.now())
             if past:
                 run.notes.append(past)

@@ -50,19 +50,27 @@ class WindowOutcome:
         return d
 
 
-def hours_asked(stored: Stored, start: str | None, end: str | None, now=None) -> list[str]:
+def hours_asked(stored: Stored, start: str | None, end: str | None, now=None, name: str = "BOOK") -> list[str]:
     """Every whole hour from ``start`` (default: the first stored) to ``end`` (default: the
-    last stored), as stored valid times."""
+    last stored), as stored valid times. A window that runs backwards, or that holds none of
+    the stored hours (nothing could be flown), is refused, naming the hours the sheet holds."""
     have = sorted(parse_utc(t) for t in stored.times)
     first = parse_time(start, now, "--from") if start else have[0]
     last = parse_time(end, now, "--to") if end else have[-1]
+    held = (f"{name}'s '{L.FORECAST_SHEET}' sheet holds {hour_text(have[0])} to {hour_text(have[-1])}" if len(have) > 1
+            else f"{name}'s '{L.FORECAST_SHEET}' sheet holds {hour_text(have[0])} only")
     if last < first:
-        raise DriftsheetError(f"--to {hour_text(last)} is before --from {hour_text(first)}; expected a window that "
-                              f"runs forward in time")
+        to = f"--to {hour_text(last)}" if end else f"the last stored hour, {hour_text(last)},"
+        fro = f"--from {hour_text(first)}" if start else f"the first stored hour, {hour_text(first)}"
+        raise DriftsheetError(f"{to} is before {fro}; expected a window that runs forward in time ({held})")
     count = int((last - first) / HOUR) + 1
     if count > MAX_WINDOW_HOURS:
         raise DriftsheetError(f"the window {hour_text(first)} to {hour_text(last)} is {count} hours; expected at "
                               f"most {MAX_WINDOW_HOURS} (narrow it with --from and --to)")
+    if not any(first <= t <= last for t in have):
+        raise DriftsheetError(f"no hour from {hour_text(first)} to {hour_text(last)} is stored: {held}; choose hours "
+                              f"among them, or store these with `driftsheet wind {name} --time {hour_text(first)} "
+                              f"--hours {count}`")
     return [hour_text(first + i * HOUR) for i in range(count)]
 
 
@@ -193,7 +201,7 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
             ensemble = None
         run_seed = run.inp.seed if run.inp.seed is not None else new_seed()
         inp = run.inp.replace(seed=run_seed)
-        planned = plan_hours(inp, forecast, ensemble, hours_asked(forecast, start, end, now))
+        planned = plan_hours(inp, forecast, ensemble, hours_asked(forecast, start, end, now, name))
         past = past_note([p.hour for p in planned], now or utc.now())
         if past:
             run.notes.append(past)

@@ -160,6 +160,16 @@ def test_bad_windows_are_refused_and_the_book_is_untouched(tmp_path, open_meteo,
     before = digest(path)
     rc, _, err = cli("window", path, "--from", "2026-12-15T12:00Z", "--to", "2026-12-15T10:00Z", capsys=capsys)
     assert rc == 1 and "before --from" in err
+    held = "window.xlsx's 'Forecast' sheet holds 2026-12-15T09:00Z to 2026-12-15T14:00Z"
+    # --from alone, after the last stored hour: the default --to is named as what it is
+    rc, _, err = cli("window", path, "--from", "2026-12-16T00:00Z", capsys=capsys)
+    assert rc == 1 and "the last stored hour, 2026-12-15T14:00Z, is before --from 2026-12-16T00:00Z" in err
+    assert held in err
+    # a window that holds none of the stored hours has nothing to fly: refused, for the limits too
+    for command in ("window", "limits"):
+        rc, _, err = cli(command, path, "--from", "2026-12-15T03:00Z", "--to", "2026-12-15T05:00Z", capsys=capsys)
+        assert rc == 1 and "no hour from 2026-12-15T03:00Z to 2026-12-15T05:00Z is stored: " + held in err, err
+        assert "driftsheet wind window.xlsx --time 2026-12-15T03:00Z --hours 3" in err
     rc, _, err = cli("window", path, "--from", "tomorrow", capsys=capsys)
     assert rc == 1 and "--from is 'tomorrow'; expected an ISO 8601 time" in err
     plain = tmp_path / "plain.xlsx"
