@@ -37,10 +37,32 @@ def _cell_of(pkg: Package, name: str) -> tuple[str, int, int] | None:
     return sheet, row, col
 
 
+#: How a mark's reasons are joined, oldest first.
+AND_BEFORE = ", and before "
+_TITLE_END = ". Run driftsheet on this book again before relying on them"
+
+
 def title_words(run_at: str, why: str) -> str:
-    """The Results area's title while its results are stale."""
-    return (f"Results ±3σ — {STALE}: of the run at {run_at} UTC, before {why}. Run driftsheet on this book "
-            f"again before relying on them")
+    """The Results area's title while its results are stale (``why``: every change since)."""
+    return f"Results ±3σ — {STALE}: of the run at {run_at} UTC, before {why}{_TITLE_END}"
+
+
+def _subject(why: str) -> str:
+    """What a reason says changed ("the F214 rows", "the rocket"): a later change of the same
+    thing replaces the earlier one's reason."""
+    cut = [i for i in (why.find(" were "), why.find(" was ")) if i > 0]
+    return why[:min(cut)] if cut else why
+
+
+def reasons(old: object, head: str, tail: str, why: str) -> str:
+    """The reasons of a mark that replaces ``old`` (the cell's text now): those of an earlier
+    mark (``head`` ... ``tail`` around them) for other things, then ``why``. Wind fetched,
+    then a rocket imported: both are said; winds fetched twice: the later fetch only."""
+    text = str(old or "")
+    if not (text.startswith(head) and text.endswith(tail)):
+        return why
+    kept = [w for w in text[len(head):len(text) - len(tail)].split(AND_BEFORE) if _subject(w) != _subject(why)]
+    return AND_BEFORE.join(kept + [why])
 
 
 #: driftsheet's sheets of a book's inputs besides the Results area: what each holds, and the
@@ -69,7 +91,9 @@ def _mark_results(pkg: Package, why: str, styles: StylesPart) -> str | None:
     if advice.startswith(STALE):
         advice = advice.split(": ", 1)[1] if ": " in advice else ""
     writes = {}
-    for (r, c), text in {title_at: title_words(str(run_at), why), advice_at: f"{STALE} (see the title): {advice}"}.items():
+    head = title_words(str(run_at), "")[:-len(_TITLE_END)]
+    title = title_words(str(run_at), reasons(values.get(title_at), head, _TITLE_END, why))
+    for (r, c), text in {title_at: title, advice_at: f"{STALE} (see the title): {advice}"}.items():
         if claimed.get((r, c)) != fingerprint(values.get((r, c))):
             continue    # the user's now: left as it is
         writes[(r, c)] = cell_xml(L.ref(r, c), text, styles.xf("warning", "@"))
@@ -98,8 +122,9 @@ def mark_stale(pkg: Package, why: str) -> list[str]:
         part = pkg.sheet_part(name)
         if part is None or name not in owned:
             continue
-        patch_sheet(pkg, part, {(1, 1): cell_xml("A1", f"{STALE}: {what} before {why}; run {command} on this book "
-                                                       f"again", styles.xf("warning", "@"))})
+        head, tail = f"{STALE}: {what} before ", f"; run {command} on this book again"
+        text = head + reasons(part_values(pkg, part, rows={1}).get((1, 1)), head, tail, why) + tail
+        patch_sheet(pkg, part, {(1, 1): cell_xml("A1", text, styles.xf("warning", "@"))})
         if name != L.REPORT_SHEET:
             notes.append(f"the '{name}' sheet is marked stale: run {command} on the book again")
     styles.save()

@@ -35,6 +35,17 @@ def test_new_winds_mark_the_results_and_the_report_stale_until_the_next_run(tmp_
     wb = openpyxl.load_workbook(book)
     assert named_value(wb, "result_advice") == f"STALE (see the title): {advice}"
     assert "valid 2027-06-12T11:00Z" in named_value(wb, L.RESULTS_NAME)
+    assert "valid 2027-06-12T10:00Z" not in named_value(wb, L.RESULTS_NAME)
+    # an imported rocket adds its own reason to the title's, and the Report's
+    assert cli("import", ROOT / "samples" / "dual-deploy.ork", book, "-q", capsys=capsys)[0] == 0
+    wb = openpyxl.load_workbook(book)
+    both = ("the F214 rows were read again (CSV table, valid 2027-06-12T11:00Z), and before the rocket was imported "
+            "from dual-deploy.ork")
+    assert named_value(wb, L.RESULTS_NAME) == (f"Results ±3σ — STALE: of the run at {run_at} UTC, before {both}. Run "
+                                               f"driftsheet on this book again before relying on them")
+    assert named_value(wb, "result_advice") == f"STALE (see the title): {advice}"
+    assert wb[L.REPORT_SHEET]["A1"].value == (f"STALE: this report is of the run at {run_at} UTC, before {both}; run "
+                                              f"driftsheet on this book again")
     # the next run writes its own results over the marks: they are driftsheet's cells
     rc, out, err = cli(book, "--points", 500, "--seed", 1, "-q", capsys=capsys)
     assert rc == 0, err
@@ -82,5 +93,19 @@ def test_new_winds_mark_a_launch_window_and_limits_stale(tmp_path, capsys):
                                               f"window on this book again")
     assert wb[L.LIMITS_SHEET]["A1"].value.startswith(f"STALE: these limits were found before {why}")
     assert "the 'Launch Window' sheet is marked stale: run driftsheet window on the book again" in err
+    # a change of another input adds its reason; a second change of the same one replaces its own
+    assert cli("import", ROOT / "samples" / "dual-deploy.ork", book, "-q", capsys=capsys)[0] == 0
+    rocket = "the rocket was imported from dual-deploy.ork"
+    assert openpyxl.load_workbook(book)[L.WINDOW_SHEET]["A1"].value == (
+        f"STALE: this launch window was flown before {why}, and before {rocket}; run driftsheet window on this book "
+        f"again")
+    assert cli("wind", book, "--csv", ROOT / "samples" / "launch-window-winds.csv", "--time", "2027-06-12T10:00Z",
+               "--hours", 3, "-q", capsys=capsys)[0] == 0
+    wb = openpyxl.load_workbook(book)
+    later = "the F214 rows were read again (CSV table, valid 2027-06-12T10:00Z)"
+    for sheet, what, command in ((L.WINDOW_SHEET, "this launch window was flown", "window"),
+                                 (L.LIMITS_SHEET, "these limits were found", "limits")):
+        assert wb[sheet]["A1"].value == (f"STALE: {what} before {rocket}, and before {later}; run driftsheet "
+                                         f"{command} on this book again")
     assert cli("window", book, "--points", 500, "-q", capsys=capsys)[0] == 0
     assert openpyxl.load_workbook(book)[L.WINDOW_SHEET]["A1"].value.startswith("Launch window: the same flight")
