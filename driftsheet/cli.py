@@ -156,7 +156,11 @@ def _flights_command(a, copy_name: str, work, save, summary, sheet: str) -> int:
     from .workbook.flights import read_flights
     from .workbook.targets import Target, check_targets
     book = a.flights.suffix.lower() == ".xlsx"
-    if a.output:
+    if a.no_save:
+        if a.output:
+            raise DriftsheetError(NO_SAVE_WITH_O)
+        targets, book = [Target("the flights", a.flights, written=False)], False
+    elif a.output:
         targets = [Target("the flights", a.flights, written=False), Target("-o", a.output, "xlsx")]
     elif book:
         targets = [Target("the flights book", a.flights, "xlsx", elsewhere=f"write a copy with -o {copy_name}")]
@@ -190,6 +194,7 @@ def _calibrate(argv: list[str]) -> int:
                                             "k_variability (and lambda).")
     p.add_argument("flights", type=Path, help="flights workbook (.xlsx, from `driftsheet new --flights`) or JSON")
     p.add_argument("-o", "--output", type=Path, help="write the Calibration sheet into a copy here")
+    p.add_argument("--no-save", action="store_true", help="fit and print, but write nothing into the flights book")
     p.add_argument("--model", choices=("forecast", "paper"), default="forecast",
                    help="the error model to fit (default forecast)")
     p.add_argument("--fit-correlation", action="store_true",
@@ -245,7 +250,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", help="random seed, a whole number 0 or more (overrides the workbook)")
     p.add_argument("--allow-many-points", action="store_true", help="allow more than 10,000,000 points")
     p.add_argument("--json", action="store_true", help="print the results as JSON on stdout")
-    p.add_argument("--no-save", action="store_true", help="run and print, but write nothing into BOOK (for scripts)")
+    p.add_argument("--no-save", action="store_true", help=NO_SAVE_HELP)
     p.add_argument("--plot", type=Path, metavar="PNG", help="also save a picture of the scatter and wind profile")
     p.add_argument("--report", type=Path, metavar="PDF", help="also save the one-page RSO report")
     p.add_argument("--kml", type=Path, metavar="FILE", help="also save a KML map (needs the launch site lat/lon)")
@@ -375,9 +380,13 @@ def _book_command(prog: str, description: str, book_help: str, no_save: bool = F
     p.add_argument("book", type=Path, help=book_help)
     p.add_argument("-o", "--output", type=Path, help="write into a copy here and leave BOOK untouched")
     if no_save:
-        p.add_argument("--no-save", action="store_true", help="run and print, but write nothing into BOOK (for scripts)")
+        p.add_argument("--no-save", action="store_true", help=NO_SAVE_HELP)
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but warnings and errors")
     return p
+
+
+NO_SAVE_WITH_O = "option --no-save writes nothing, and -o writes a copy: give one of them"
+NO_SAVE_HELP = "run and print, but write nothing into BOOK (for scripts)"
 
 
 def _book_or_nothing(a) -> list:
@@ -385,7 +394,7 @@ def _book_or_nothing(a) -> list:
     from .workbook.targets import Target, book_targets
     if getattr(a, "no_save", False):
         if a.output:
-            raise DriftsheetError("option --no-save writes nothing, and -o writes a copy: give one of them")
+            raise DriftsheetError(NO_SAVE_WITH_O)
         return [Target("the inputs", a.book, written=False)]
     return book_targets(a.book, a.output)
 
@@ -435,6 +444,7 @@ def _verify(argv: list[str]) -> int:
                                             "distances and the share of real landings inside each ellipse.")
     p.add_argument("flights", type=Path, help="flights workbook (from `driftsheet flight` or `new --flights`) or JSON")
     p.add_argument("-o", "--output", type=Path, help="write the Verification sheet into a copy here")
+    p.add_argument("--no-save", action="store_true", help="judge and print, but write nothing into the flights book")
     p.add_argument("--json", action="store_true", help="print the verification as JSON")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but warnings and errors")
     try:

@@ -593,3 +593,24 @@ def test_no_save_reads_a_read_only_book(tmp_path, capsys, command):
         assert rc == 1 and "is read-only" in err
     finally:
         os.chmod(book, stat.S_IREAD | stat.S_IWRITE)
+
+
+@pytest.mark.parametrize("command, sheet", [("verify", "Verification"), ("calibrate", "Calibration")])
+def test_verify_and_calibrate_with_no_save_print_and_write_nothing(tmp_path, capsys, command, sheet):
+    from helpers import ROOT
+    import shutil
+    book = tmp_path / "flights.xlsx"
+    shutil.copy(ROOT / "samples" / "flights-synthetic.xlsx", book)
+    before = digest(book)
+    rc, out, err = cli(command, book, "--no-save", capsys=capsys)
+    assert rc == 0, err
+    assert "24 " in out.splitlines()[0] and "Written to" not in out
+    rc, out, err = cli(command, book, "--no-save", "--json", capsys=capsys)
+    assert rc == 0 and json.loads(out)["output"] is None
+    assert digest(book) == before and sorted(p.name for p in tmp_path.iterdir()) == ["flights.xlsx"]
+    rc, out, err = cli(command, book, "--no-save", "-o", tmp_path / "copy.xlsx", capsys=capsys)
+    assert rc == 1 and err == "driftsheet: error: option --no-save writes nothing, and -o writes a copy: give one of them\n"
+    assert not (tmp_path / "copy.xlsx").exists()
+    # without it, the flights book gets the sheet
+    rc, out, err = cli(command, book, "-q", capsys=capsys)
+    assert rc == 0 and sheet in openpyxl.load_workbook(book).sheetnames
