@@ -221,7 +221,8 @@ def summary(res: FitResult) -> str:
         se_text = f"± {se:.3f}" if math.isfinite(se) else "± not determined"
         lines.append(f"  {key:<22} {value:10.3f}  {se_text}  (95 %: {lo:.3f} to {hi:.3f})")
     for key, value in res.fixed.items():
-        lines.append(f"  {key:<22} {value!s:>10}  (fixed)")
+        text = f"{value:,g}" if isinstance(value, (int, float)) and not isinstance(value, bool) else str(value)
+        lines.append(f"  {key:<22} {text:>10}  (fixed)")
     lines += [f"  note: {n}" for n in res.notes]
     lines.append("  flight           miss m  σ m (RMS)      z      P")
     for f in res.flights:
