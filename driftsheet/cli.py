@@ -551,8 +551,11 @@ def _limits(argv: list[str]) -> int:
         print(json.dumps(_jsonable(o.to_dict()), indent=1))
         return 0
     about = dict(o.about)
+    models = list(dict.fromkeys(t.model for _, lim in o.rows for t in lim.trials))
     print(f"driftsheet {__version__}: apogee limits, seed {o.seed}, "
-          f"{o.rows[0][1].trials[0].model if o.rows and o.rows[0][1].trials else ''} model")
+          + (f"{models[0]} model" if len(models) == 1 else
+             f"the {' or '.join(models)} model, the most cautious in each trial (advice_rule cautious)" if models
+             else "no trial flown"))
     for key in ("Winds", "Error model", "Forecast age"):
         if about.get(key):
             print(f"{key:<18} {about[key]}")

@@ -114,29 +114,27 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
                 else launch_area_from_inputs(inp, to_east_north))
         if area.kind != "none":
             hour, hinp, ens, src = plans[0]
-            result = simulate(hinp, ensemble=ens, wind_source=src, compare_models=cautious)
-            if result.decision and result.decision.driver.model.ensemble:
-                run.notes.append("the best pad is not searched under the ensemble (its interval is the members', "
-                                 "which a moved pad's Wilson interval would understate)")
-            else:
-                try:
-                    best = best_pad(result, area)
-                except InputError as e:
-                    raise run.error(e) from None
-                best = replace(best, winds=f"the winds of {hour}" if hour else "the book's winds")
-                if not best.here_in_area:
-                    run.notes.append(f"today's pad is outside the launch area ({area.describe()}): the best pad is "
-                                     f"inside it, and 'here' is today's pad")
-                if inp.has_site:
-                    la, lo = to_latlon(inp.launch_lat_deg, inp.launch_lon_deg, [best.east_m], [best.north_m])
-                    best = replace(best, lat_deg=float(la[0]), lon_deg=float(lo[0]))
-                best_limit = _limit_at_pad(hinp, ens, src, cautious, best, step_ft)
+            result = simulate(hinp, ensemble=ens, wind_source=src, compare_models=cautious, keep_passes=True)
+            try:
+                best = best_pad(result, area)
+            except InputError as e:
+                raise run.error(e) from None
+            best = replace(best, winds=f"the winds of {hour}" if hour else "the book's winds")
+            if not best.here_in_area:
+                run.notes.append(f"today's pad is outside the launch area ({area.describe()}): the best pad is "
+                                 f"inside it, and 'here' is today's pad")
+            if inp.has_site:
+                la, lo = to_latlon(inp.launch_lat_deg, inp.launch_lon_deg, [best.east_m], [best.north_m])
+                best = replace(best, lat_deg=float(la[0]), lon_deg=float(lo[0]))
+            best_limit = _limit_at_pad(hinp, ens, src, cautious, best, step_ft)
         hourly = bool(hours or start or end)
         about = [("Book", name),
                  ("Winds", plans[0][3].describe() + (", and each later hour's stored profile" if hourly else "")
                   if plans else ""),
                  ("Error model", (models[0] + (", in the first hour flown (its σ deep grows with each later hour's "
-                                               "age)" if hourly and len(plans) > 1 else "")) if models else ""),
+                                               "age)" if hourly and len(plans) > 1 else "")
+                                  + ("; advice_rule cautious: each trial follows the most cautious of the error "
+                                     "models, named with it" if cautious else "")) if models else ""),
                  ("Threshold", f"{inp.outside_threshold_pct:g} % of landings outside"),
                  ("Passes, seed", (f"{inp.points:,} passes a trial" if isinstance(inp.points, int) else
                                    f"{TRIAL_START_POINTS:,} passes a trial to start, as points is {inp.points}")
@@ -160,6 +158,6 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
 def _limit_at_pad(inp, ens, src, cautious, best: BestPad, step_ft: float) -> Limit:
     """The apogee limit with the pad moved to ``best``: every trial's landings shifted."""
     def fly(i):
-        return simulate(i, ensemble=ens, wind_source=src, compare_models=cautious)
+        return simulate(i, ensemble=ens, wind_source=src, compare_models=cautious, keep_passes=True)
     return apogee_limit(inp, fly, top_agl_ft(inp), step_ft=step_ft,
                         risk=lambda r: risk_of(r, best.east_m, best.north_m))

@@ -14,7 +14,8 @@ The combined probability of landing outside (docs/MODEL.md "The combined P(outsi
 mixture sum_m p_m P_m; its 95 % interval is the MOVER interval (Zou and Donner 2008) built
 from each mode's Wilson interval:
     L = P - sqrt(sum (p_m (P_m - l_m))²),  U = P + sqrt(sum (p_m (u_m - P_m))²),
-which is the Wilson interval itself when only the nominal mode has a probability.
+which is the Wilson interval itself when only the nominal mode has a probability. Under the
+ensemble the modes share its members, and the half-widths add linearly instead.
 """
 from __future__ import annotations
 
@@ -121,9 +122,20 @@ def any_failure(inp: Inputs) -> bool:
     return any(p > 0 for p in inp.failure_probabilities.values())
 
 
-def mixture_interval(terms: Sequence[tuple[float, float, float, float]]) -> tuple[float, float, float]:
-    """P = sum w P_m and its MOVER 95 % interval from ``terms`` of (weight w, P_m, low, high)."""
+def mixture_interval(terms: Sequence[tuple[float, float, float, float]],
+                     shared: bool = False) -> tuple[float, float, float]:
+    """P = sum w P_m and its MOVER 95 % interval from ``terms`` of (weight w, P_m, low, high).
+
+    The modes' estimates are independent (each mode flies its own stream), so their
+    half-widths add in quadrature; ``shared``: their intervals come from one shared source
+    (the ensemble's members, the same for every mode), so they add linearly, the MOVER
+    bound for fully dependent estimates, and a combined interval is never narrower than the
+    members allow."""
     p = sum(w * pm for w, pm, _, _ in terms)
-    down = math.sqrt(sum((w * (pm - lo)) ** 2 for w, pm, lo, _ in terms))
-    up = math.sqrt(sum((w * (hi - pm)) ** 2 for w, pm, _, hi in terms))
+    if shared:
+        down = sum(w * (pm - lo) for w, pm, lo, _ in terms)
+        up = sum(w * (hi - pm) for w, pm, _, hi in terms)
+    else:
+        down = math.sqrt(sum((w * (pm - lo)) ** 2 for w, pm, lo, _ in terms))
+        up = math.sqrt(sum((w * (hi - pm)) ** 2 for w, pm, _, hi in terms))
     return p, max(0.0, p - down), min(1.0, p + up)

@@ -19,14 +19,16 @@ launch area needs no new passes. The grid is refined around its best point.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import NamedTuple
 
 import numpy as np
 
 from .failures import mixture_interval
 from ..errors import InputError
 from .inputs import Inputs
-from .rso import Boundary, verdict_of, wilson_interval
+from .decision import ModelRisk, most_cautious
+from .rso import Boundary, member_interval, verdict_of, wilson_interval
 from .simulate import Result
 from .wording import latlon_words, pct, pct_band
 
@@ -100,22 +102,48 @@ def at_apogee(inp: Inputs, apogee_ft: float) -> Inputs:
     return inp.replace(apogee_ft=apogee_ft, main_ft=main)
 
 
-def risk_of(result: Result, shift_e: float = 0.0, shift_n: float = 0.0) -> tuple[float, float, float]:
-    """P(outside) and its 95 % interval of a run's landings with the pad moved by (shift_e,
-    shift_n) m: per mode the Wilson interval, combined over the modes by their chances. With
-    no shift it is the run's own figure (under the ensemble, its member interval)."""
+class Risk(NamedTuple):
+    """P(outside) with its 95 % interval, and the short name of the error model it is under."""
+
+    p: float
+    ci_low: float
+    ci_high: float
+    model: str = ""
+
+
+def pad_risk(result: Result, shift_e: float = 0.0, shift_n: float = 0.0) -> ModelRisk:
+    """The risk that decides the advice with the pad moved by (shift_e, shift_n) m, judged as
+    the run judged its own pad: every error model's passes shifted (``simulate(...,
+    keep_passes=True)``), each mode's interval the Wilson one (under the ensemble, the
+    members'), combined over the modes, and the book's model (or, under ``advice_rule``
+    cautious, the most cautious) chosen from them. With no shift it is the run's own driver."""
+    rso, dec = result.rso, result.decision
+    if dec is None:
+        raise ValueError("pad_risk needs a run with a range boundary")
+    if not result.kept:
+        raise ValueError("pad_risk needs the run's passes: simulate(..., keep_passes=True)")
+    risks = []
+    for risk, flights in result.kept:
+        terms = []
+        for w, f in flights:
+            out = ~rso.boundary.inside(f.east + rso.offset_e + shift_e, f.north + rso.offset_n + shift_n)
+            k, n = int(np.count_nonzero(out)), int(out.size)
+            terms.append((w, *(member_interval(out, f.picks, f.members, result.seed) if f.picks is not None
+                               else (k / n, *wilson_interval(k, n)))))
+        p, lo, hi = mixture_interval(terms, shared=risk.model.ensemble)
+        risks.append(replace(risk, p=p, ci_low=lo, ci_high=hi, verdict=verdict_of(lo, hi, dec.threshold)))
+    return most_cautious(risks) if dec.rule == "cautious" else next(r for r in risks if r.configured)
+
+
+def risk_of(result: Result, shift_e: float = 0.0, shift_n: float = 0.0) -> Risk:
+    """P(outside) and its 95 % interval of a run, under the model that decides its advice:
+    the run's own figure, or with the pad moved by (shift_e, shift_n) m that of
+    :func:`pad_risk`."""
     if shift_e == 0.0 and shift_n == 0.0 and result.decision:
         r = result.decision.driver
-        return r.p, r.ci_low, r.ci_high
-    rso = result.rso
-    terms = []
-    for o in result.modes:
-        if o.mode.probability <= 0 or o.east_m is None:
-            continue
-        out = ~rso.boundary.inside(o.east_m + rso.offset_e + shift_e, o.north_m + rso.offset_n + shift_n)
-        k, n = int(np.count_nonzero(out)), int(out.size)
-        terms.append((o.mode.probability, k / n, *wilson_interval(k, n)))
-    return mixture_interval(terms)
+    else:
+        r = pad_risk(result, shift_e, shift_n)
+    return Risk(r.p, r.ci_low, r.ci_high, r.model.short)
 
 
 def trial(inp: Inputs, apogee_ft: float, fly, threshold: float, max_doublings: int = MAX_DOUBLINGS,
@@ -125,13 +153,12 @@ def trial(inp: Inputs, apogee_ft: float, fly, threshold: float, max_doublings: i
     points = inp.points if isinstance(inp.points, int) else TRIAL_START_POINTS
     for _ in range(max_doublings + 1):
         r = fly(at_apogee(inp, apogee_ft).replace(points=points))
-        p, lo, hi = risk(r)
-        verdict = verdict_of(lo, hi, threshold)
+        rk = Risk(*risk(r))
+        verdict = verdict_of(rk.ci_low, rk.ci_high, threshold)
         if verdict != "undecided":
             break
         points *= 2
-    model = r.decision.driver.model.short if r.decision else ""
-    return Trial(apogee_ft, p, lo, hi, verdict, points, model)
+    return Trial(apogee_ft, rk.p, rk.ci_low, rk.ci_high, verdict, points, rk.model)
 
 
 def apogee_limit(inp: Inputs, fly, top_ft: float, *, step_ft: float = STEP_FT,
@@ -215,6 +242,8 @@ class BestPad:
     area: str = ""                # the launch area, in words
     here_in_area: bool = True     # whether today's pad stands in the launch area
     winds: str = "the book's winds"   # whose winds the landings flew: the book's, or an hour's
+    model: str = ""               # the error model whose figure decides at the best pad (short name)
+    here_model: str = ""          # and at today's pad (under advice_rule cautious they may differ)
 
     def where(self) -> str:
         """The move in words: "270 m west and 420 m south of today's pad"."""
@@ -225,8 +254,10 @@ class BestPad:
     def describe(self) -> str:
         """The best pad, its P(outside) with its 95 % interval, and today's, in one line."""
         return (self.where() + (f" ({latlon_words(self.lat_deg, self.lon_deg)})" if self.lat_deg is not None else "")
-                + f", in the launch area ({self.area}), in {self.winds}: P(outside) {pct_band(self.p, self.ci_low, self.ci_high)}, "
-                  f"against {pct(self.here_p)} at today's pad"
+                + f", in the launch area ({self.area}), in {self.winds}: P(outside) {pct_band(self.p, self.ci_low, self.ci_high)}"
+                + (f" under the {self.model} model" if self.model else "")
+                + f", against {pct(self.here_p)} at today's pad"
+                + (f" (under the {self.here_model} model)" if self.here_model != self.model else "")
                 + ("" if self.here_in_area else " (which is outside the launch area)"))
 
     def to_dict(self) -> dict:
@@ -236,8 +267,10 @@ class BestPad:
 def best_pad(result: Result, area: Boundary, grid: int = 21) -> BestPad:
     """The best pad in the launch ``area`` (a circle round today's pad or a polygon, metres
     from it): a ``grid`` x ``grid`` search over the area's bounding box, pads inside it only,
-    then a finer one around its best point (the landings shifted, no new passes). Today's
-    pad is kept when it is in the area and no position does better."""
+    then a finer one around its best point (the landings shifted, no new passes: ``result``
+    keeps them, ``simulate(..., keep_passes=True)``). Every pad is judged as the run judged
+    today's (:func:`pad_risk`). Today's pad is kept when it is in the area and no position
+    does better."""
     if area.kind == "radius":
         e_lo, n_lo, e_hi, n_hi = -area.radius_m, -area.radius_m, area.radius_m, area.radius_m
     elif area.kind == "polygon":
@@ -253,8 +286,8 @@ def best_pad(result: Result, area: Boundary, grid: int = 21) -> BestPad:
         keep = area.inside(ee.ravel(), nn.ravel())
         for e, n in zip(ee.ravel()[keep], nn.ravel()[keep]):
             if (e, n) not in tried:
-                p, lo, hi = risk_of(result, e, n)
-                tried[(e, n)] = ((hi, p), (p, lo, hi))   # the lowest upper bound, then the lowest P
+                rk = risk_of(result, e, n)
+                tried[(e, n)] = ((rk.ci_high, rk.p), rk)   # the lowest upper bound, then the lowest P
 
     search(np.linspace(e_lo, e_hi, grid), np.linspace(n_lo, n_hi, grid))
     if area.kind == "polygon":   # a sliver the grid misses still has its vertices' mean to try
@@ -265,10 +298,10 @@ def best_pad(result: Result, area: Boundary, grid: int = 21) -> BestPad:
     e0, n0 = min(tried.items(), key=lambda kv: kv[1][0])[0]
     offsets = np.arange(-spacing, spacing + 1e-9, fine)
     search(e0 + offsets, n0 + offsets)
-    (e, n), (_, (p, lo, hi)) = min(tried.items(), key=lambda kv: kv[1][0])
+    (e, n), (_, best) = min(tried.items(), key=lambda kv: kv[1][0])
     here = risk_of(result)
     here_in_area = bool(area.inside(np.array([0.0]), np.array([0.0]))[0])
-    if here_in_area and here[2] <= hi:   # no position does better than today's pad: stay
-        e, n, (p, lo, hi) = 0.0, 0.0, here
-    return BestPad(float(e), float(n), p, lo, hi, here[0], len(tried), fine, area=area.describe(),
-                   here_in_area=here_in_area)
+    if here_in_area and here.ci_high <= best.ci_high:   # no position does better than today's pad: stay
+        e, n, best = 0.0, 0.0, here
+    return BestPad(float(e), float(n), best.p, best.ci_low, best.ci_high, here.p, len(tried), fine,
+                   area=area.describe(), here_in_area=here_in_area, model=best.model, here_model=here.model)

@@ -133,6 +133,9 @@ class Result:
     surface: SurfaceWind = SurfaceWind(None, None, "not computed")
     rocket_source: str = "typed"   # "from DESIGN (...)" when driftsheet import filled the rocket
     passes_source: str = "the inputs as typed"   # or the command line's --points/--seed, said with the cells
+    #: With ``keep_passes``: each error model's risk and the (weight, passes) of the modes that
+    #: made it, so a moved pad can be judged as the run judged its own (``limits.pad_risk``).
+    kept: tuple[tuple[ModelRisk, tuple[tuple[float, "Flight"], ...]], ...] = ()
 
     @property
     def surface_wind_mph(self) -> float | None:
@@ -408,7 +411,8 @@ class _Extra:
 def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int | None = None, *,
              progress: Callable[[int, int], None] | None = None, workers: int | None = None,
              allow_many_points: bool = False, ensemble: Ensemble | None = None,
-             wind_source: WindSource = TYPED, compare_models: bool = True, **overrides: Any) -> Result:
+             wind_source: WindSource = TYPED, compare_models: bool = True, keep_passes: bool = False,
+             **overrides: Any) -> Result:
     """Run the model: the mean pass and ``points`` randomised passes (or ``"auto"``: batches
     until the standard errors meet the tolerances, up to ``auto_max_points``).
 
@@ -422,7 +426,8 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
     ``compare_models``), P(outside) is also found under the paper's model, ``profile`` and
     the ensemble (``ensemble`` given), with the same seed and at most ``compare_max_points``
     passes each (their intervals are their own passes'); the advice follows the book's
-    model, or the most cautious with ``advice_rule`` cautious.
+    model, or the most cautious with ``advice_rule`` cautious. ``keep_passes`` keeps every
+    model's passes in the result (``Result.kept``).
     """
     inp = inputs if isinstance(inputs, Inputs) else Inputs.from_dict(inputs)
     changes = dict(overrides)
@@ -522,9 +527,10 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
     n_cmp = min(n, inp.compare_max_points)   # the comparison models' passes, each with its own interval
     extra = _Extra(progress, n * len(failing) + n_cmp * len(others) * len(weighted))
     outcomes = [setup.outcome(nominal, flight, rso)]
+    flights = {nominal.key: flight}
     for m in setup.modes[1:]:
         if m in failing:
-            f = setup.fly(m, configured, n, extra.part())
+            f = flights[m.key] = setup.fly(m, configured, n, extra.part())
             extra.add(n)
             outcomes.append(setup.outcome(m, f))
         else:
@@ -532,32 +538,37 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
     failures = any_failure(inp)
     combined = None
     risks: list[ModelRisk] = []
+    kept = []
     threshold = inp.outside_threshold_pct / 100.0
     if rso.outside:
         terms = [(o.key, o.mode.probability, o.outside.p, o.outside.ci_low, o.outside.ci_high)
                  for o in outcomes if o.mode.probability > 0]
-        p, lo, hi = mixture_interval([t[1:] for t in terms])
+        p, lo, hi = mixture_interval([t[1:] for t in terms], shared=configured.ensemble)
         if failures:
             combined = CombinedOutside(p, lo, hi, threshold, model_risk(configured, p, lo, hi, threshold, n, True,
                                                                           True).verdict, tuple(terms))
         risks.append(model_risk(configured, p, lo, hi, threshold, n, True, failures, terms, rso.radii[0.997]))
+        kept.append(tuple((m.probability, flights[m.key]) for m in weighted))
         for model in others:
             terms = []
             radius = None
+            passes_of = []
             for m in weighted:
                 f = setup.fly(m, model, n_cmp, extra.part())
                 extra.add(n_cmp)
                 terms.append((m.key, m.probability, *setup.share_outside(f)[2:]))
+                passes_of.append((m.probability, f))
                 if m is nominal:
                     radius = containment_radii(f.east + setup.offset[0], f.north + setup.offset[1])[0.997]
             if radius is None:   # every flight fails: the nominal descent has no weight, but its radius is the table's
                 f = setup.fly(nominal, model, n_cmp)
                 radius = containment_radii(f.east + setup.offset[0], f.north + setup.offset[1])[0.997]
-            p, lo, hi = mixture_interval([t[1:] for t in terms])
+            p, lo, hi = mixture_interval([t[1:] for t in terms], shared=model.ensemble)
             risks.append(model_risk(model, p, lo, hi, threshold, n_cmp, False, failures, terms, radius))
+            kept.append(tuple(passes_of))
     surface = surface_wind(inp, wind)
     decision = decide(risks, threshold, surface, inp.surface_wind_limit_mph, inp.advice_rule) if risks else None
     if decision and decision.verdict == "undecided" and decision.driver.model.ensemble and setup.has_ensemble:
         warnings += ensemble_floor_note(len(ensemble.members), threshold)
     return Result(inp, wind, run_seed, error_model, convergence, outcomes, warnings, wind_source, combined, decision,
-                  surface)
+                  surface, kept=tuple(zip(risks, kept)) if keep_passes else ())

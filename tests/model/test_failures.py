@@ -119,6 +119,21 @@ def test_the_mixture_interval_of_one_mode_is_its_wilson_interval():
                                                             pytest.approx(hi))
 
 
+def test_modes_that_share_the_ensembles_members_add_their_half_widths():
+    """Independent modes add in quadrature; modes whose intervals come from the same members
+    add linearly, so the combination is never narrower than each mode's member floor (0 of 11
+    members: 25.88 %); it was 25.37 %, under the floor the advice's warning states."""
+    from driftsheet.model.rso import proportion_interval
+    floor = proportion_interval(0.0, 11)[1]
+    terms = [(0.98, 0.0, 0.0, floor), (0.02, 0.0, 0.0, floor)]
+    assert mixture_interval(terms)[2] == pytest.approx(floor * math.hypot(0.98, 0.02))
+    assert mixture_interval(terms, shared=True) == (0.0, 0.0, pytest.approx(floor))
+    lo, hi = (0.01, 0.03), (0.05, 0.09)
+    p, low, high = mixture_interval([(0.7, 0.02, lo[0], lo[1]), (0.3, 0.07, hi[0], hi[1])], shared=True)
+    assert p == pytest.approx(0.7 * 0.02 + 0.3 * 0.07)
+    assert (low, high) == (pytest.approx(0.7 * lo[0] + 0.3 * hi[0]), pytest.approx(0.7 * lo[1] + 0.3 * hi[1]))
+
+
 def test_with_every_failure_probability_zero_the_results_are_todays():
     d = dual_deploy()
     with_modes = simulate(d)

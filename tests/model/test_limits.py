@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from driftsheet import Inputs, simulate
-from driftsheet.model.limits import apogee_limit, at_apogee, best_pad, risk_of
+from driftsheet.model.limits import apogee_limit, at_apogee, best_pad, pad_risk, risk_of
 from driftsheet.model.rso import Boundary
 from driftsheet.model.inputs import paper_example
 from driftsheet.model.rso import verdict_of
@@ -19,7 +19,7 @@ def flight(**kw):
 
 
 def fly(i):
-    return simulate(i, compare_models=False)
+    return simulate(i, compare_models=False, keep_passes=True)
 
 
 def test_the_limit_is_go_and_one_step_above_it_is_not():
@@ -30,7 +30,7 @@ def test_the_limit_is_go_and_one_step_above_it_is_not():
     a = trials[lim.limit_ft]
     # a direct run at A (same seed, the passes the trial needed) is GO ...
     r = fly(at_apogee(inp, lim.limit_ft).replace(points=a.points))
-    p, lo, hi = risk_of(r)
+    p, lo, hi, _ = risk_of(r)
     assert (p, lo, hi) == (a.p, a.ci_low, a.ci_high) and verdict_of(lo, hi, 0.01) == "go" and hi < 0.01
     # ... and one resolution step above it is not
     above = trials.get(lim.limit_ft + 100.0)
@@ -71,7 +71,7 @@ def test_the_best_pad_is_a_direct_run_with_the_pad_moved_there():
     # a direct run with the pad moved: the range's vertices are metres from the pad, so they move the other way
     moved = inp.replace(range_polygon=[[e - best.east_m, n - best.north_m] for e, n in square])
     direct = fly(moved)
-    p, lo, hi = risk_of(direct)
+    p, lo, hi, _ = risk_of(direct)
     assert p == pytest.approx(best.p, abs=1e-12) and hi == pytest.approx(best.ci_high, abs=1e-12)
     # no point of a grid over the launch area is better by more than the Monte-Carlo error
     se = np.sqrt(max(best.p * (1 - best.p), 1e-6) / r.points)
@@ -242,3 +242,45 @@ def test_a_flight_not_go_at_any_apogee_says_the_lowest_it_tried():
     assert lowest == 100.0 and lim.limit_ft is None
     assert lim.describe().startswith("not GO even at 100 ft AGL; undecided from 100 to 5,000 ft")
     assert max(t.apogee_ft for t in lim.trials) == 5_000.0      # the top of the winds is tried too
+
+
+def _ensemble():
+    from driftsheet.model.profiles import Ensemble
+    from driftsheet.model.rules import F214_TABLE
+    members = tuple(F214_TABLE.convert("ensemble", [[30, 270 + k, 0, 15 + k], [0, 270 + k, 0, 15 + k]])
+                    for k in (-6, -4, -2, 0, 2, 4, 6, 8))
+    return Ensemble("test_ens", "2026-12-14T12:00Z", members)
+
+
+@pytest.mark.parametrize("case", ["cautious", "ensemble"])
+def test_every_pad_is_judged_as_the_run_judges_its_own(case):
+    """A moved pad's figure is a direct run with the pad moved there, under the same rule: the
+    most cautious model under advice_rule cautious (with failure modes), the members'
+    interval under the ensemble. Today's pad was judged by the deciding model and the moved
+    ones by the book's model alone, with Wilson intervals a small ensemble cannot support."""
+    square = [[-1500, -1500], [1500, -1500], [1500, 1500], [-1500, 1500]]
+    kw = dict(range_radius_m=None, range_polygon=square, apogee_ft=10_000.0, points=4000)
+    if case == "cautious":
+        inp, ens = flight(**kw, advice_rule="cautious", p_main_fails_pct=5.0), None
+    else:
+        inp, ens = flight(**kw, error_model="ensemble"), _ensemble()
+
+    def run(i):
+        return simulate(i, ensemble=ens, compare_models=case == "cautious", keep_passes=True)
+    r = run(inp)
+    # unmoved, the pads' judge is the run's own advice
+    here = pad_risk(r)
+    assert (here.p, here.ci_low, here.ci_high, here.model) == (r.decision.driver.p, r.decision.driver.ci_low,
+                                                                r.decision.driver.ci_high, r.decision.driver.model)
+    for e, n in ((-400.0, 0.0), (-700.0, 250.0)):
+        moved = run(inp.replace(range_polygon=[[x - e, y - n] for x, y in square]))
+        got, want = risk_of(r, e, n), moved.decision.driver
+        assert got[:3] == pytest.approx((want.p, want.ci_low, want.ci_high), abs=1e-12)
+        assert got.model == want.model.short
+    best = best_pad(r, Boundary("radius", radius_m=800.0))
+    moved = run(inp.replace(range_polygon=[[x - best.east_m, y - best.north_m] for x, y in square]))
+    assert (best.p, best.ci_high) == pytest.approx((moved.decision.driver.p, moved.decision.driver.ci_high), abs=1e-12)
+    assert best.model == moved.decision.driver.model.short and best.here_model == r.decision.driver.model.short
+    if case == "ensemble":   # 8 members bound every pad's interval from above, wherever it stands
+        from driftsheet.model.rso import proportion_interval
+        assert best.ci_high >= proportion_interval(best.p, 8)[1] - 1e-12
