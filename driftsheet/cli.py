@@ -562,7 +562,7 @@ def _limits(argv: list[str]) -> int:
     for t, lim in o.rows:
         print(f"{t or 'the F214 Input':<18} {lim.describe()}")
     if o.best:
-        print(f"Best pad           {o.best.describe()}; there {o.best_limit.describe()}")
+        print(f"Best pad           {o.best.describe()}{o.best_limit.there()}")
     if o.output:
         print(f"Written to the 'Limits' sheet of {o.output}")
     return 0

@@ -126,7 +126,11 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
             if inp.has_site:
                 la, lo = to_latlon(inp.launch_lat_deg, inp.launch_lon_deg, [best.east_m], [best.north_m])
                 best = replace(best, lat_deg=float(la[0]), lon_deg=float(lo[0]))
-            best_limit = _limit_at_pad(hinp, ens, src, cautious, best, step_ft)
+            # the pad's own limit: today's where the pad stays or the surface wind rules out any apogee (a
+            # moved pad has the same wind), else every trial flown again with the landings shifted there
+            today = rows[0][1]
+            best_limit = (today if best.stays or over_limit_wind(hinp) else
+                          _limit_at_pad(hinp, ens, src, cautious, best, step_ft))
         hourly = bool(hours or start or end)
         about = [("Book", name),
                  ("Winds", plans[0][3].describe() + (", and each later hour's stored profile" if hourly else "")

@@ -83,6 +83,11 @@ class Limit:
             head += f" ({self.stopped})"
         return head
 
+    def there(self) -> str:
+        """The limit at a place just named, to follow its line: "; there GO up to ...", or a
+        wind stop as a sentence of its own (it holds at any pad)."""
+        return f"; there {self.describe()}" if self.trials else f". {self.describe()}, at any pad"
+
     def highest_not_nogo(self) -> float:
         """The highest apogee tried below the first NO-GO (at the top of the winds, without one):
         where the limit may lie at most when trials between could not decide."""
@@ -246,19 +251,28 @@ class BestPad:
     here_model: str = ""          # and at today's pad (under advice_rule cautious they may differ)
 
     def where(self) -> str:
-        """The move in words: "270 m west and 420 m south of today's pad"."""
+        """The move in words: "270 m west and 420 m south of today's pad", or that it stays."""
+        if self.stays:
+            return "today's pad itself"
         ew = f"{abs(self.east_m):,.0f} m {'east' if self.east_m >= 0 else 'west'}"
         ns = f"{abs(self.north_m):,.0f} m {'north' if self.north_m >= 0 else 'south'}"
         return f"{ew} and {ns} of today's pad"
 
     def describe(self) -> str:
         """The best pad, its P(outside) with its 95 % interval, and today's, in one line."""
-        return (self.where() + (f" ({latlon_words(self.lat_deg, self.lon_deg)})" if self.lat_deg is not None else "")
-                + f", in the launch area ({self.area}), in {self.winds}: P(outside) {pct_band(self.p, self.ci_low, self.ci_high)}"
-                + (f" under the {self.model} model" if self.model else "")
-                + f", against {pct(self.here_p)} at today's pad"
-                + (f" (under the {self.here_model} model)" if self.here_model != self.model else "")
+        at = self.where() + (f" ({latlon_words(self.lat_deg, self.lon_deg)})" if self.lat_deg is not None else "")
+        figure = (f"P(outside) {pct_band(self.p, self.ci_low, self.ci_high)}"
+                  + (f" under the {self.model} model" if self.model else ""))
+        if self.stays:
+            return f"{at}: no pad in the launch area ({self.area}) does better in {self.winds}; {figure}"
+        return (f"{at}, in the launch area ({self.area}), in {self.winds}: {figure}, against {pct(self.here_p)} at "
+                f"today's pad" + (f" (under the {self.here_model} model)" if self.here_model != self.model else "")
                 + ("" if self.here_in_area else " (which is outside the launch area)"))
+
+    @property
+    def stays(self) -> bool:
+        """Is today's pad the best (it stands in the launch area and no pad does better)?"""
+        return self.east_m == 0.0 and self.north_m == 0.0 and self.here_in_area
 
     def to_dict(self) -> dict:
         return dict(self.__dict__)

@@ -132,7 +132,7 @@ def limits_figure(outcome, about: list[tuple[str, object]], book: str = ""):
     fig.patches.append(plt.Rectangle((0.04, 0.885), 0.92, 0.065, transform=fig.transFigure, facecolor=bg,
                                      edgecolor=fg, lw=1.5))
     fig.text(0.055, 0.942, head, fontsize=12, fontweight="bold", color=fg, va="top")
-    sub = (f"Best pad: {outcome.best.describe()}; there {outcome.best_limit.describe()}"
+    sub = (f"Best pad: {outcome.best.describe()}{outcome.best_limit.there()}"
            if outcome.best is not None else "No launch area given: no best pad (set launch_area_radius_m or the "
                                             "launch area polygon, or --area-radius)")
     fig.text(0.055, 0.918, "\n".join(textwrap.wrap(sub, 140)), fontsize=6.8, color=fg, va="top")

@@ -284,3 +284,29 @@ def test_every_pad_is_judged_as_the_run_judges_its_own(case):
     if case == "ensemble":   # 8 members bound every pad's interval from above, wherever it stands
         from driftsheet.model.rso import proportion_interval
         assert best.ci_high >= proportion_interval(best.p, 8)[1] - 1e-12
+
+
+def test_a_pad_no_move_betters_is_said_to_stay():
+    r = fly(flight(range_radius_m=50_000.0, points=2000))
+    best = best_pad(r, Boundary("radius", radius_m=300.0))
+    assert best.stays and (best.east_m, best.north_m) == (0.0, 0.0)
+    assert best.describe() == (f"today's pad itself: no pad in the launch area (circle of 300 m radius around the pad) "
+                               f"does better in the book's winds; P(outside) 0.00 % (0.00 % to "
+                               f"{100 * best.ci_high:.2f} %) under the forecast model")
+
+
+def test_a_surface_wind_over_the_limit_rules_out_the_best_pad_too(tmp_path, capsys):
+    """At 19Z the sample's surface wind is over the limit: NO-GO at any apogee at today's pad,
+    and a moved pad stands in the same wind (its limit was flown as if the wind allowed it)."""
+    import json
+
+    from helpers import ROOT, cli
+    rc, out, err = cli("limits", ROOT / "samples" / "launch-window.xlsx", "--from", "2027-06-12T19:00Z",
+                       "--area-radius", 500, "--points", 2000, "--no-save", capsys=capsys)
+    assert rc == 0, err
+    best = next(line for line in out.splitlines() if line.startswith("Best pad"))
+    assert best.endswith("is over the 20 mph limit: NO-GO at any apogee, at any pad") and "there GO" not in best
+    rc, out, err = cli("limits", ROOT / "samples" / "launch-window.xlsx", "--from", "2027-06-12T19:00Z",
+                       "--area-radius", 500, "--points", 2000, "--no-save", "--json", capsys=capsys)
+    d = json.loads(out)
+    assert d["best_pad_limit"]["limit_ft"] is None and d["best_pad_limit"]["stopped"] == d["limits"][0]["stopped"]
