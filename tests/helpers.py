@@ -83,7 +83,9 @@ def overlapping_texts(fig, pad_px: float = 0.5) -> list[tuple[str, str]]:
     fig.canvas.draw()
     r = fig.canvas.get_renderer()
     texts = [t for t in fig.texts]
-    for ax in fig.axes:
+    axes = list(fig.axes)
+    axes += [child for ax in fig.axes for child in ax.child_axes]   # an inset's ticks and labels too
+    for ax in axes:
         texts += list(ax.texts)
         texts += [ax.title, ax._left_title, ax._right_title]
         if ax.axison:

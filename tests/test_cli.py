@@ -97,6 +97,37 @@ def test_the_cautious_rule_is_said_without_nested_brackets(tmp_path, capsys):
     rc, out, err = cli(book, "--points", 2000, "--seed", 1, "--no-save", capsys=capsys)
     advice = next(x for x in out.splitlines() if x.startswith("Advice"))
     assert "the most cautious of 3 models, as advice_rule is cautious" in advice and not _nested(advice)
+    # the forecast model, the book's, is the most cautious here: every figure is the advice's model's
+    assert "the figures below are the book's model's" not in out
+
+
+def test_when_the_advice_follows_another_model_the_book_models_figures_say_so(tmp_path, capsys):
+    """Under advice_rule cautious with the paper's model in the book, the advice follows the
+    forecast model, while the spread, ellipse and radii printed below it are the paper's: a
+    99.7 % ellipse of about 140 m beside a NO-GO at 16 % read as if they were one model's."""
+    from helpers import ROOT, set_cell
+    import shutil
+    from driftsheet.outputs.report import report
+    from driftsheet import simulate
+    book = tmp_path / "c.xlsx"
+    shutil.copy(ROOT / "samples" / "paper-example.xlsx", book)
+    set_cell(book, "advice_rule", "cautious")
+    set_cell(book, "error_model", "paper")
+    rc, out, err = cli(book, "--points", 2000, "--seed", 1, "--no-save", "--json", capsys=capsys)
+    d = json.loads(out)
+    driver = next(m for m in d["advice_by_error_model"] if m["drives_advice"])
+    assert driver["model"] == "forecast" and d["advice_by_error_model"][0]["model"] == "paper"
+    rc, out, err = cli(book, "--points", 2000, "--seed", 1, "--no-save", capsys=capsys)
+    lines = out.splitlines()
+    at = next(i for i, x in enumerate(lines) if x.startswith("Advice"))
+    assert lines[at + 1] == ("            the figures below are the book's model's (paper), the advice the forecast "
+                             "model's ('By model' gives each)")
+    assert f"σ {d['pad_frame']['scatter']['range_m']['sd']:,.0f} m;" in lines[at + 2]   # the paper's own spread
+    # the report's nominal figure names its model too
+    from driftsheet.model.inputs import Inputs
+    r = simulate(Inputs.from_dict(d["inputs"]), points=2000, seed=1)
+    fact = report(r, "x").results[0]
+    assert fact.label == "P(outside), nominal (paper)" and r.rso.outside.p == d["probability_outside"]["p"]
 
 
 def test_a_wind_just_over_the_limit_shows_the_digits_that_put_it_over(tmp_path, capsys):

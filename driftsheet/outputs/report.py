@@ -119,8 +119,11 @@ def report(result, run_at: str, book: str = "") -> Report:
     el = rso.pad_stats.ellipses[-1]
     pad_range = rso.pad_stats.range_m
     sw = result.surface
+    d = result.decision
+    book_model = next((r.model for r in d.risks if r.configured), None) if d else None
+    named = book_model is not None and book_model != d.driver.model   # the advice follows another model: say whose
     results = [
-        Fact("P(outside), nominal",
+        Fact("P(outside), nominal" + (f" ({book_model.short})" if named else ""),
              pct_band(po.p, po.ci_low, po.ci_high) if po else "—"),
         Fact("Surface wind", f"{sw.mph:.1f} mph (limit {inp.surface_wind_limit_mph:g} mph)" if sw.known
              else "not known: limit not checked"),

@@ -17,11 +17,14 @@ from .report import report
 from .style import PLOT_MAX_POINTS, VERDICT_COLOURS, hex_colour as _c
 
 A4 = (8.27, 11.69)
+#: The share of a width that fitted text fills: a PNG saved below the figure's dpi draws
+#: small text up to about 8 % wider (its glyphs' advances round to whole pixels).
+RASTER_SLACK = 0.9
+#: The advice's box on the page: left, bottom, width, height (figure fractions).
+ADVICE_BOX = (0.04, 0.836, 0.92, 0.09)
 
 
 CORNERS = ("upper left", "upper right", "lower left", "lower right")
-INSET_AT = {"upper left": (0.02, 0.62), "upper right": (0.62, 0.62), "lower left": (0.02, 0.02),
-            "lower right": (0.62, 0.02)}
 INSET_SIZE = 0.36
 
 
@@ -103,34 +106,49 @@ def _scatter_pad(ax, result) -> None:
 
 
 def _inset(ax, clouds, outlines, rso, legend_corner: str, renderer, xy) -> None:
-    """A zoomed view of the landings in a corner free of data and of the legend."""
-    for corner in CORNERS:
-        if corner == legend_corner:
-            continue
-        x0, y0 = INSET_AT[corner]
-        box = ax.transAxes.transform([[x0, y0], [x0 + INSET_SIZE, y0 + INSET_SIZE]])
-        from matplotlib.transforms import Bbox
-        if _points_in(Bbox(box), ax.transData.transform(xy)) == 0:
-            break
-    else:
-        return
-    ins = ax.inset_axes([x0, y0, INSET_SIZE, INSET_SIZE])
-    for ce, cn, colour, _ in clouds:
-        ins.scatter(ce, cn, s=2, color=colour, alpha=0.8, lw=0)
-    for oe, on, i in outlines:
-        ins.plot(oe, on, color=_c(f"ellipse{i + 1}"), lw=1.0)
-    ins.plot(rso.mean_pass_e, rso.mean_pass_n, "D", color=_c("mean_pass"), ms=4)
+    """A zoomed view of the landings in a corner free of data and of the legend, set in by its
+    own tick labels and title so that none of them lies over the axes' labels."""
     e = np.concatenate([c[0] for c in clouds] + [o[0] for o in outlines])
     n = np.concatenate([c[1] for c in clouds] + [o[1] for o in outlines])
     pad = 0.08 * max(np.ptp(e), np.ptp(n), 1.0)
     ce, cn = (e.min() + e.max()) / 2, (n.min() + n.max()) / 2
     r = max(np.ptp(e), np.ptp(n)) / 2 + pad
-    ins.set_xlim(ce - r, ce + r)
-    ins.set_ylim(cn - r, cn + r)
-    ins.set_aspect("equal")
-    ins.tick_params(labelsize=5)
-    ins.set_title("zoomed on the landings", fontsize=6)
-    ins.patch.set_alpha(0.95)
+
+    def make(x0: float, y0: float):
+        ins = ax.inset_axes([x0, y0, INSET_SIZE, INSET_SIZE])
+        for cloud_e, cloud_n, colour, _ in clouds:
+            ins.scatter(cloud_e, cloud_n, s=2, color=colour, alpha=0.8, lw=0)
+        for oe, on, i in outlines:
+            ins.plot(oe, on, color=_c(f"ellipse{i + 1}"), lw=1.0)
+        ins.plot(rso.mean_pass_e, rso.mean_pass_n, "D", color=_c("mean_pass"), ms=4)
+        ins.set_xlim(ce - r, ce + r)
+        ins.set_ylim(cn - r, cn + r)
+        ins.set_aspect("equal")
+        ins.tick_params(labelsize=5)
+        ins.set_title("zoomed on the landings", fontsize=6)
+        ins.patch.set_alpha(0.95)
+        return ins
+
+    # how far its labels and title reach beyond the inset's box, as shares of the axes
+    probe = make(0.3, 0.3)
+    tight, box, axes_box = probe.get_tightbbox(renderer), probe.get_window_extent(renderer), ax.bbox
+    left, right = (box.x0 - tight.x0) / axes_box.width, (tight.x1 - box.x1) / axes_box.width
+    below, above = (box.y0 - tight.y0) / axes_box.height, (tight.y1 - box.y1) / axes_box.height
+    probe.remove()
+    from matplotlib.transforms import Bbox
+    for corner in CORNERS:
+        if corner == legend_corner:
+            continue
+        x0 = 0.02 + left if "left" in corner else 0.98 - INSET_SIZE - right
+        y0 = 0.02 + below if "lower" in corner else 0.98 - INSET_SIZE - above
+        reach = Bbox(ax.transAxes.transform([[x0 - left, y0 - below],
+                                             [x0 + INSET_SIZE + right, y0 + INSET_SIZE + above]]))
+        legend = ax.get_legend()
+        if legend is not None and reach.overlaps(legend.get_window_extent(renderer)):
+            continue
+        if _points_in(reach, ax.transData.transform(xy)) == 0:
+            make(x0, y0)
+            return
 
 
 def _rows(ax, title: str, rows: list[tuple[str, str]], size: float = 7.5) -> None:
@@ -179,6 +197,31 @@ def _table(ax, title: str, header: list[str], rows: list[list[str]], size: float
         x += w + gap + spare
 
 
+def fit_text(fig, x: float, y: float, text: str, width: float, height: float, size: float, min_size: float = 5.5,
+             wrap: bool = True, **kw):
+    """``text`` at (x, y) (figure fractions, its top left), wrapped to ``width`` (or, with
+    ``wrap`` False, kept on its line) and shrunk from ``size`` pt, to ``min_size`` at least,
+    until it fits in ``width`` x ``height``: a long advice or wind source stays in its box and
+    on the page."""
+    renderer = fig.canvas.get_renderer()
+    w_px, h_px = width * fig.bbox.width * RASTER_SLACK, height * fig.bbox.height
+    t = fig.text(x, y, text, va="top", **kw)
+    while True:
+        t.set_fontsize(size)
+        t.set_text(text)
+        if wrap and t.get_window_extent(renderer).width > w_px:   # as many characters a line as the width holds
+            chars = max(int(len(text) * w_px / t.get_window_extent(renderer).width), 20)
+            while True:
+                t.set_text("\n".join(textwrap.wrap(text, chars)))
+                if chars <= 20 or t.get_window_extent(renderer).width <= w_px:
+                    break
+                chars -= 2
+        box = t.get_window_extent(renderer)
+        if (box.height <= h_px and box.width <= w_px) or size <= min_size:
+            return t
+        size = max(size - 0.25, min_size)
+
+
 def report_figure(result, run_at: str, book: str = ""):
     """The one-page RSO report of ``result`` (run at ``run_at`` UTC, from ``book``): the facts
     of :func:`driftsheet.outputs.report.report`, with the scatter and the wind profile drawn."""
@@ -186,13 +229,13 @@ def report_figure(result, run_at: str, book: str = ""):
     fig = plt.figure(figsize=A4)
     fig.text(0.05, 0.975, facts.title, fontsize=15, fontweight="bold", va="top")
     fig.text(0.95, 0.975, facts.book, fontsize=9, va="top", ha="right")
-    for i, line in enumerate(facts.lines):
-        fig.text(0.05, 0.953 - 0.012 * i, line, fontsize=8, va="top")
+    for i, line in enumerate(facts.lines):   # each on one line, shrunk to the page's width if it must be
+        fit_text(fig, 0.05, 0.953 - 0.012 * i, line, 0.9, 0.012, 8, 6.0, wrap=False)
     bg, fg = ("#" + c for c in VERDICT_COLOURS[facts.verdict])
-    fig.patches.append(plt.Rectangle((0.04, 0.843), 0.92, 0.083, transform=fig.transFigure, facecolor=bg,
+    fig.patches.append(plt.Rectangle(ADVICE_BOX[:2], *ADVICE_BOX[2:], transform=fig.transFigure, facecolor=bg,
                                      edgecolor=fg, lw=1.5))
     fig.text(0.055, 0.918, facts.headline, fontsize=12, fontweight="bold", color=fg, va="top")
-    fig.text(0.055, 0.893, "\n".join(facts.advice_lines()), fontsize=7.2, color=fg, va="top")
+    fit_text(fig, 0.055, 0.897, facts.advice, 0.89, 0.897 - ADVICE_BOX[1] - 0.003, 7.2, color=fg)
 
     ax1 = fig.add_axes((0.08, 0.49, 0.5, 0.325))
     _scatter_pad(ax1, result)

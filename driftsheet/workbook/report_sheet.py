@@ -26,24 +26,38 @@ MAX_WARNINGS = 6
 
 @dataclass(frozen=True)
 class ReportLayout:
-    """Where each part of the Report sheet goes (1-based rows and columns)."""
+    """Where each part of the Report sheet goes (1-based rows and columns): the banner takes
+    the headline and every line of the advice (at least ``MIN_ADVICE_LINES``), and what
+    follows it moves down with it, so no advice is cut."""
 
+    advice_lines: int = 4
     LAST_COL = 12                       # A to L: one A4 page wide
     TITLE_ROW = 1
     LINES_ROW = 2                       # the run, in words
     BANNER_ROW = 5                      # headline, then the advice's lines
-    BANNER_ROWS = 5
-    FACTS_ROW = 11                      # "Key inputs" | "Results" headers, then the facts
+    MIN_ADVICE_LINES = 4
+    FACTS_ROWS = 11                     # "Key inputs" | "Results" headers and the facts below them
     INPUT_COLS = (1, 3)                 # label, value
     RESULT_COLS = (7, 9)                # (labels of at most two columns, values of four)
-    CHART_ROW = 23
     CHART_ROWS = 25
     CHART_SIZE_CM = (19.0, 12.5)
     DATA_COL = LAST_COL + 3             # the chart's data, beyond the print area
 
     @property
+    def banner_rows(self) -> int:
+        return 1 + max(self.MIN_ADVICE_LINES, self.advice_lines)
+
+    @property
+    def facts_row(self) -> int:
+        return self.BANNER_ROW + self.banner_rows + 1
+
+    @property
+    def chart_row(self) -> int:
+        return self.facts_row + self.FACTS_ROWS + 1
+
+    @property
     def tables_row(self) -> int:
-        return self.CHART_ROW + self.CHART_ROWS + 1
+        return self.chart_row + self.CHART_ROWS + 1
 
     def print_area(self, last_row: int) -> str:
         return f"A1:{L.ref(last_row, self.LAST_COL)}"
@@ -78,19 +92,20 @@ def _table_cells(row: int, table: FactTable) -> list[Cell]:
 def report_sheet(result: Result, run_at: str, book: str = "") -> Sheet:
     """The Report sheet of ``result``."""
     facts = report(result, run_at, book)
-    lay = LAYOUT
+    advice = facts.advice_lines(LINE_WIDTH)
+    lay = ReportLayout(len(advice))
     cells = [Cell(lay.TITLE_ROW, 1, facts.title, style="title"), Cell(lay.TITLE_ROW, lay.LAST_COL - 2, facts.book,
                                                                         "@", "note")]
     for i, line in enumerate(facts.lines):
         cells.append(Cell(lay.LINES_ROW + i, 1, line, "@", "note"))
     banner = f"verdict_{facts.verdict or 'none'}"
-    lines = [facts.headline] + facts.advice_lines(LINE_WIDTH)[:lay.BANNER_ROWS - 1]
-    for i in range(lay.BANNER_ROWS):
+    lines = [facts.headline] + advice
+    for i in range(lay.banner_rows):
         for c in range(1, lay.LAST_COL + 1):
             text = lines[i] if c == 1 and i < len(lines) else None
             cells.append(Cell(lay.BANNER_ROW + i, c, text, "@", banner + ("_head" if i == 0 else "")))
-    cells += _facts_cells(lay.FACTS_ROW, lay.INPUT_COLS, "Key inputs", facts.inputs)
-    cells += _facts_cells(lay.FACTS_ROW, lay.RESULT_COLS, "Results (around the pad)", facts.results)
+    cells += _facts_cells(lay.facts_row, lay.INPUT_COLS, "Key inputs", facts.inputs)
+    cells += _facts_cells(lay.facts_row, lay.RESULT_COLS, "Results (around the pad)", facts.results)
     row = lay.tables_row
     for table in (facts.modes, facts.models):
         cells += _table_cells(row, table)
@@ -113,7 +128,7 @@ def report_sheet(result: Result, run_at: str, book: str = "") -> Sheet:
             r += 1
     shown = min(result.points, L.CHART_MAX_POINTS)
     chart_tab, marks, chart = scatter_chart(result, shown, L.REPORT_SHEET, lay.DATA_COL, L.REPORT_SHEET,
-                                            L.ref(lay.CHART_ROW, 1), "Where it lands, around the pad", True,
+                                            L.ref(lay.chart_row, 1), "Where it lands, around the pad", True,
                                             lay.CHART_SIZE_CM, legend="r")
     widths = dict(WIDTHS)
     return Sheet(L.REPORT_SHEET, cells, [chart_tab, marks], [chart], widths, freeze_rows=0,

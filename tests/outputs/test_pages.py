@@ -130,3 +130,56 @@ def test_with_failure_modes_drawn_the_ellipses_say_they_are_the_nominal_landings
         assert overlapping_texts(fig) == []
     finally:
         plt.close(fig)
+
+
+def _longest_advice_result():
+    """The longest advice there is: a surface wind over the limit, advice_rule cautious over
+    five error models (an AR(1), the ensemble), failure modes set; and fetched winds with their
+    ensemble, the longest wind source. (849 characters: eight lines of the Report sheet.)"""
+    from driftsheet.model.inputs import paper_example
+    from driftsheet.model.profiles import Ensemble, WindSource
+    from driftsheet.model.rules import F214_TABLE
+    d = paper_example()
+    d.update(range_radius_m=2500.0, correlation_ft=2000.0, error_model="paper", advice_rule="cautious",
+             surface_wind_kt=25.0, p_main_fails_pct=2.0, p_drogue_fails_pct=1.0, p_nothing_opens_pct=0.5,
+             points=2000, seed=1)
+    members = tuple(F214_TABLE.convert("ensemble", [[30, 270 + k, 0, 20 + k], [0, 270 + k, 0, 20 + k]])
+                    for k in (-6, -2, 2, 6))
+    source = WindSource("Open-Meteo forecast", "ukmo_seamless", "2026-12-16T15:00Z", "2026-12-16T14:32:25Z", 4,
+                        ensemble_model="ecmwf_ifs025")
+    r = simulate(Inputs.from_dict(d), ensemble=Ensemble("ecmwf_ifs025", "2026-12-16T15:00Z", members),
+                 wind_source=source)
+    assert len(r.decision.risks) == 5 and r.verdict == "no-go" and "surface wind" in r.advice
+    return r
+
+
+def test_the_longest_advice_and_wind_source_stay_in_their_box_and_on_the_page():
+    """The advice ran out of its box and the fetched winds' line off the page's edge."""
+    from driftsheet.outputs.rso_page import ADVICE_BOX, report_figure
+    r = _longest_advice_result()
+    fig = report_figure(r, "2026-01-01 00:00:00", "b.xlsx")
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    advice = next(t for t in fig.texts if t.get_text().startswith("Advice:"))
+    assert advice.get_text().replace("\n", " ") == r.advice and advice.get_fontsize() >= 5.5
+    box = advice.get_window_extent(renderer).transformed(fig.transFigure.inverted())
+    x0, y0, w, h = ADVICE_BOX
+    assert x0 < box.x0 and box.x1 < x0 + w and y0 < box.y0 and box.y1 < y0 + h
+    winds = next(t for t in fig.texts if t.get_text().startswith("Winds:"))
+    assert winds.get_text() == "Winds: " + r.wind_source.describe()
+    check(fig)
+
+
+def test_the_report_sheet_holds_the_whole_advice():
+    """The banner held four lines of the advice and dropped the rest: the disclaimer too."""
+    from driftsheet.workbook.report_sheet import LINE_WIDTH, report_sheet
+    r = _longest_advice_result()
+    sheet = report_sheet(r, "2026-01-01 00:00:00", "b.xlsx")
+    texts = {(c.row, c.col): c.value for c in sheet.cells}
+    banner = []
+    row = 6
+    while texts.get((row, 1)):
+        banner.append(texts[(row, 1)])
+        row += 1
+    assert " ".join(banner) == r.advice and len(banner) == 8 and all(len(b) <= LINE_WIDTH for b in banner)
+    assert texts[(row + 1, 1)] == "Key inputs"     # what follows the banner moved down with it
