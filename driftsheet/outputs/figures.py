@@ -14,6 +14,25 @@ from .style import (DIRECTION_LIMITS, LINE_WIDTH_PT, MARKER_SIZE, PLOT_MAX_POINT
                     hex_colour, scatter_limits)
 
 
+def hour_ticks(ax, times) -> str:
+    """Ticks of a time axis on whole hours (UTC), at most a dozen: never 07:12 or 15:30. Within
+    one day they read 15:00 and the day is returned for the axis label ("16 Dec 2026");
+    across days each tick carries its day."""
+    import math
+
+    import matplotlib.dates as mdates
+    if not times:
+        return ""
+    lo, hi = min(times), max(times)
+    span_h = (hi - lo).total_seconds() / 3600.0
+    ax.xaxis.set_major_locator(mdates.HourLocator(interval=max(1, math.ceil(span_h / 12))))
+    one_day = lo.date() == hi.date()
+    ax.xaxis.set_major_formatter(mdates.DateFormatter("%H:%M" if one_day else "%d %b %H:%M"))
+    if span_h < 1.0:   # one hour: a view round it that holds its tick
+        ax.set_xlim(mdates.date2num(lo) - 0.5 / 24, mdates.date2num(hi) + 0.5 / 24)
+    return lo.strftime("%d %b %Y") if one_day else ""
+
+
 def scatter_axes(ax, result: Result, halfwidth: float | None = None) -> None:
     """Landings, ellipses, sub-apogee point, mean-pass touchdown and scatter mean."""
     sc = result.scatter

@@ -14,7 +14,8 @@ from .. import __version__
 from ..model.rso import TAIL
 from ..model.wording import level_pct
 from ..utc import parse_utc
-from .figures import plt
+from .figures import hour_ticks, plt
+from .page_text import fit_text
 from .style import PLOT_MAX_POINTS, VERDICT_COLOURS, fit_limits, hex_colour as _c
 
 A4 = (8.27, 11.69)
@@ -76,8 +77,9 @@ def _hours_axes(ax, rows) -> None:
         ax.plot(stopped, [0.0] * len(stopped), "x", color=_c("mean_pass"), ms=6,
                 label="NO-GO at any apogee (surface wind)")
     ax.set_ylim(bottom=0.0)
+    day = hour_ticks(ax, times)
     ax.set_ylabel("apogee (ft AGL)", fontsize=7.5)
-    ax.set_xlabel("valid time (UTC)", fontsize=7.5)
+    ax.set_xlabel("valid time (UTC)" + (f", {day}" if day else ""), fontsize=7.5)
     ax.legend(fontsize=6, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=3, frameon=False)
 
 
@@ -135,7 +137,7 @@ def limits_figure(outcome, about: list[tuple[str, object]], book: str = ""):
     sub = (f"Best pad: {outcome.best.describe()}{outcome.best_limit.there()}"
            if outcome.best is not None else "No launch area given: no best pad (set launch_area_radius_m or the "
                                             "launch area polygon, or --area-radius)")
-    fig.text(0.055, 0.918, "\n".join(textwrap.wrap(sub, 140)), fontsize=6.8, color=fg, va="top")
+    fit_text(fig, 0.055, 0.918, sub, 0.89, 0.918 - 0.885 - 0.003, 6.8, color=fg)
 
     hourly = len(rows) > 1 and all(t for t, _ in rows)
     _trials_axes(fig.add_axes((0.1, 0.70, 0.85, 0.13)), rows[0][1], rows[0][0])
@@ -167,8 +169,8 @@ def limits_figure(outcome, about: list[tuple[str, object]], book: str = ""):
     info = "  ".join(f"{k}: {v}" for k, v in about if k in ("Winds", "Error model", "Threshold", "Passes, seed",
                                                               "Held as typed", "Forecast age"))
     # the facts and the footer as one block, so a longer fact pushes the footer down, not over it
-    foot = textwrap.wrap(info, 170) + textwrap.wrap(f"driftsheet {__version__}. {TAIL}", 170)
-    fig.text(0.05, 0.068, "\n".join(foot), fontsize=6, color="0.3", va="top", linespacing=1.25)
+    fit_text(fig, 0.05, 0.068, f"{info}\ndriftsheet {__version__}. {TAIL}", 0.9, 0.063, 6, color="0.3",
+             linespacing=1.25)
     return fig
 
 

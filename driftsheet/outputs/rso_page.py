@@ -13,13 +13,11 @@ import numpy as np
 
 from ..model.wording import level_pct
 from .figures import plt, wind_axes
+from .page_text import fit_text
 from .report import report
 from .style import PLOT_MAX_POINTS, VERDICT_COLOURS, hex_colour as _c
 
 A4 = (8.27, 11.69)
-#: The share of a width that fitted text fills: a PNG saved below the figure's dpi draws
-#: small text up to about 8 % wider (its glyphs' advances round to whole pixels).
-RASTER_SLACK = 0.9
 #: The advice's box on the page: left, bottom, width, height (figure fractions).
 ADVICE_BOX = (0.04, 0.836, 0.92, 0.09)
 
@@ -195,31 +193,6 @@ def _table(ax, title: str, header: list[str], rows: list[list[str]], size: float
             c[j].set_x(right)
             c[j].set_horizontalalignment("right" if j else "left")
         x += w + gap + spare
-
-
-def fit_text(fig, x: float, y: float, text: str, width: float, height: float, size: float, min_size: float = 5.5,
-             wrap: bool = True, **kw):
-    """``text`` at (x, y) (figure fractions, its top left), wrapped to ``width`` (or, with
-    ``wrap`` False, kept on its line) and shrunk from ``size`` pt, to ``min_size`` at least,
-    until it fits in ``width`` x ``height``: a long advice or wind source stays in its box and
-    on the page."""
-    renderer = fig.canvas.get_renderer()
-    w_px, h_px = width * fig.bbox.width * RASTER_SLACK, height * fig.bbox.height
-    t = fig.text(x, y, text, va="top", **kw)
-    while True:
-        t.set_fontsize(size)
-        t.set_text(text)
-        if wrap and t.get_window_extent(renderer).width > w_px:   # as many characters a line as the width holds
-            chars = max(int(len(text) * w_px / t.get_window_extent(renderer).width), 20)
-            while True:
-                t.set_text("\n".join(textwrap.wrap(text, chars)))
-                if chars <= 20 or t.get_window_extent(renderer).width <= w_px:
-                    break
-                chars -= 2
-        box = t.get_window_extent(renderer)
-        if (box.height <= h_px and box.width <= w_px) or size <= min_size:
-            return t
-        size = max(size - 0.25, min_size)
 
 
 def report_figure(result, run_at: str, book: str = ""):

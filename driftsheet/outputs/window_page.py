@@ -14,7 +14,8 @@ from ..model.rso import TAIL
 from ..model.window import VERDICT_WORDS, Window
 from ..model.wording import pct, pct_interval
 from ..utc import parse_utc
-from .figures import plt
+from .figures import hour_ticks, plt
+from .page_text import fit_text
 from .style import VERDICT_COLOURS, hex_colour as _c
 
 A4 = (8.27, 11.69)
@@ -36,7 +37,7 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
     else:
         head = "No hour could be run"
     fig.text(0.055, 0.942, head, fontsize=12, fontweight="bold", color=fg, va="top")
-    fig.text(0.055, 0.918, "\n".join(textwrap.wrap(win.why, 125)), fontsize=7.2, color=fg, va="top")
+    fit_text(fig, 0.055, 0.918, win.why[:1].upper() + win.why[1:], 0.89, 0.918 - 0.87 - 0.003, 7.2, color=fg)
 
     ran = [h for h in win.hours if h.ok]
     times = [parse_utc(h.valid_time) for h in ran]
@@ -73,17 +74,18 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
     a3.set_ylabel("wind (mph)", fontsize=8)
     a3.legend(fontsize=6, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, frameon=False)
     for ax in axes:
+        day = hour_ticks(ax, times)
         ax.grid(alpha=0.3)
         ax.tick_params(labelsize=6.5)
         if best:
             ax.axvline(parse_utc(best.valid_time), color=fg, lw=6, alpha=0.15)
-    a3.set_xlabel("valid time (UTC)", fontsize=8)
+    a3.set_xlabel("valid time (UTC)" + (f", {day}" if ran and day else ""), fontsize=8)
 
     ax = fig.add_axes((0.05, 0.05, 0.9, 0.235))
     ax.axis("off")
     header = ["Valid time (UTC)", "Wind mph", "Touchdown m", "99.7 % m", "P(outside)", "95 % interval", "Model",
               "Advice"]
-    xs = [0.0, 0.19, 0.29, 0.4, 0.5, 0.61, 0.77, 0.88]
+    xs = [0.0, 0.22, 0.31, 0.41, 0.5, 0.6, 0.76, 0.87]
     rows = []
     for h in win.hours[:TABLE_ROWS]:
         if not h.ok:
@@ -110,10 +112,9 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
                 transform=ax.transAxes)
     info = "  ".join(f"{k}: {v}" for k, v in about if k in ("Winds", "Passes an hour, seed", "Forecast age",
                                                                 "Failure modes"))
-    info_lines = textwrap.wrap(info, 160)
-    fig.text(0.05, 0.022 + 0.012 * len(info_lines), "\n".join(info_lines), fontsize=6.5, color="0.3", va="top")
-    fig.text(0.05, 0.022, "\n".join(textwrap.wrap(f"driftsheet {__version__}. {TAIL}", 160)), fontsize=6,
-             color="0.3", va="top")
+    # the facts and the footer as one block, so a longer fact pushes the footer down, not over it
+    fit_text(fig, 0.05, 0.047, f"{info}\ndriftsheet {__version__}. {TAIL}", 0.9, 0.042, 6.5, color="0.3",
+             linespacing=1.25)
     return fig
 
 

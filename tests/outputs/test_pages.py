@@ -41,9 +41,11 @@ def test_the_rso_report_has_no_overlapping_text(sample):
     check(report_figure(simulate(sample_inputs(sample), points=2000, seed=1), "2026-01-01 00:00:00", sample))
 
 
-@pytest.mark.parametrize("model", ["forecast", "paper"])
+@pytest.mark.parametrize("model", ["forecast", "paper", "no-go"])
 def test_the_launch_window_page_has_no_overlapping_text(tmp_path, model):
-    """Under the paper's model the page carries the note on a touchdown beyond the 99.7 % radius too."""
+    """Under the paper's model the page carries the note on a touchdown beyond the 99.7 % radius
+    too; with no hour GO the least bad is marked (its mark ran into the wind column). Every
+    time axis is ticked on whole hours."""
     import shutil
 
     from driftsheet.outputs.window_page import window_figure
@@ -51,12 +53,21 @@ def test_the_launch_window_page_has_no_overlapping_text(tmp_path, model):
     from helpers import set_cell
     book = tmp_path / "lw.xlsx"
     shutil.copy(ROOT / "samples" / "launch-window.xlsx", book)
-    set_cell(book, "error_model", model)
+    if model == "no-go":
+        set_cell(book, "range_radius_m", 300.0)
+    else:
+        set_cell(book, "error_model", model)
     o = run_window(book, points=1000, seed=1, write=False)
     assert (o.window.beyond_radius_note() is not None) == (model == "paper")
+    assert (o.window.best is None) == (model == "no-go")
     fig = window_figure(o.window, o.about, "launch-window.xlsx")
     if model == "paper":
         assert any(t.get_text().startswith("* The mean-pass touchdown") for a in fig.axes for t in a.texts)
+    fig.canvas.draw()
+    for ax in fig.axes[:3]:
+        labels = [t.get_text() for t in ax.get_xticklabels() if t.get_text()]
+        assert labels == [f"{h:02d}:00" for h in range(8, 20)], labels
+    assert fig.axes[2].get_xlabel() == "valid time (UTC), 12 Jun 2027"
     check(fig)
 
 

@@ -1,0 +1,39 @@
+"""Text on a printed page that stays in its place: wrapped to the room it has, and shrunk
+(within a readable floor) until it fits, so a long advice, wind source or footer never runs
+over its box, the page's edge or the next block."""
+from __future__ import annotations
+
+import textwrap
+
+#: The share of a width that fitted text fills: a PNG saved below the figure's dpi draws
+#: small text up to about 8 % wider (its glyphs' advances round to whole pixels).
+RASTER_SLACK = 0.9
+
+
+def fit_text(fig, x: float, y: float, text: str, width: float, height: float, size: float, min_size: float = 5.5,
+             wrap: bool = True, **kw):
+    """``text`` at (x, y) (figure fractions, its top left), each of its paragraphs (lines of
+    ``text``) wrapped to ``width`` (or, with ``wrap`` False, kept on its line) and shrunk from
+    ``size`` pt, to ``min_size`` at least, until it fits in ``width`` x ``height``: a long
+    advice, wind source or footer stays in its box and on the page."""
+    renderer = fig.canvas.get_renderer()
+    w_px, h_px = width * fig.bbox.width * RASTER_SLACK, height * fig.bbox.height
+    paragraphs = text.split("\n")
+    longest = max(paragraphs, key=len)
+    t = fig.text(x, y, text, va="top", **kw)
+    while True:
+        t.set_fontsize(size)
+        t.set_text(longest)
+        wide = t.get_window_extent(renderer).width
+        t.set_text(text)
+        if wrap and wide > w_px:   # as many characters a line as the width holds at this size
+            chars = max(int(len(longest) * w_px / wide), 20)
+            while True:
+                t.set_text("\n".join(line for para in paragraphs for line in (textwrap.wrap(para, chars) or [""])))
+                if chars <= 20 or t.get_window_extent(renderer).width <= w_px:
+                    break
+                chars -= 2
+        box = t.get_window_extent(renderer)
+        if (box.height <= h_px and box.width <= w_px) or size <= min_size:
+            return t
+        size = max(size - 0.25, min_size)
