@@ -291,11 +291,9 @@ def summary(result, output) -> str:
     advice = advice_line(result)
     if advice:
         lines.append(advice)
-    d = result.decision
-    book = next((r.model for r in d.risks if r.configured), None) if d else None
-    if book is not None and book != d.driver.model:
-        lines.append(f"            the figures below are the book's model's ({book.short}), the advice the "
-                     f"{d.driver.model.short} model's ('By model' gives each)")
+    note = result.decision.figures_note() if result.decision else ""
+    if note:
+        lines.append(f"            {note.replace('the figures', 'the figures below', 1)} ('By model' gives each)")
     lines += [
         f"From pad    touchdown {rso.touchdown_range_m:,.0f} m at {rso.touchdown_bearing_deg:.0f}° true (mean pass); "
         f"landings {ps.range_m.mean:,.0f} m, σ {ps.range_m.sd:,.0f} m; 99.7 % ellipse {el.semi_major_m:,.0f} × "

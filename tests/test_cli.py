@@ -98,7 +98,7 @@ def test_the_cautious_rule_is_said_without_nested_brackets(tmp_path, capsys):
     advice = next(x for x in out.splitlines() if x.startswith("Advice"))
     assert "the most cautious of 3 models, as advice_rule is cautious" in advice and not _nested(advice)
     # the forecast model, the book's, is the most cautious here: every figure is the advice's model's
-    assert "the figures below are the book's model's" not in out
+    assert "the figures below are" not in out
 
 
 def test_when_the_advice_follows_another_model_the_book_models_figures_say_so(tmp_path, capsys):
@@ -120,8 +120,15 @@ def test_when_the_advice_follows_another_model_the_book_models_figures_say_so(tm
     rc, out, err = cli(book, "--points", 2000, "--seed", 1, "--no-save", capsys=capsys)
     lines = out.splitlines()
     at = next(i for i, x in enumerate(lines) if x.startswith("Advice"))
-    assert lines[at + 1] == ("            the figures below are the book's model's (paper), the advice the forecast "
-                             "model's ('By model' gives each)")
+    assert lines[at + 1] == ("            the figures below are the paper model's, the book's; the advice is the "
+                             "forecast model's ('By model' gives each)")
+    # the Results area's RSO section says so in its title
+    rc, out, err = cli(book, "--points", 2000, "--seed", 1, "-o", tmp_path / "o.xlsx", "-q", capsys=capsys)
+    from driftsheet.workbook import layout as L
+    r, c = L.RESULTS._at(L.ResultsLayout.RSO_AT, 0)
+    assert openpyxl.load_workbook(tmp_path / "o.xlsx")[L.MAIN_SHEET].cell(r, c).value == (
+        "For the RSO: around the pad and the range (the figures are the paper model's, the book's; the advice is "
+        "the forecast model's)")
     assert f"σ {d['pad_frame']['scatter']['range_m']['sd']:,.0f} m;" in lines[at + 2]   # the paper's own spread
     # the report's nominal figure names its model too
     from driftsheet.model.inputs import Inputs

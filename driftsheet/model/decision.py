@@ -149,6 +149,19 @@ class Decision:
         return self.surface.mph
 
     @property
+    def book_model(self) -> ErrorModel:
+        """The book's error model: the one whose passes give every figure but the advice's."""
+        return next(r.model for r in self.risks if r.configured)
+
+    def figures_note(self) -> str:
+        """Where the advice follows another model than the book's (advice_rule cautious), whose
+        the run's other figures are; else ""."""
+        if self.driver.model == self.book_model:
+            return ""
+        return (f"the figures are the {self.book_model.short} model's, the book's; the advice is the "
+                f"{self.driver.model.short} model's")
+
+    @property
     def wind_over_limit(self) -> bool:
         return over_limit(self.surface, self.surface_wind_limit_mph)
 

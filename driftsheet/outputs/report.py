@@ -120,10 +120,9 @@ def report(result, run_at: str, book: str = "") -> Report:
     pad_range = rso.pad_stats.range_m
     sw = result.surface
     d = result.decision
-    book_model = next((r.model for r in d.risks if r.configured), None) if d else None
-    named = book_model is not None and book_model != d.driver.model   # the advice follows another model: say whose
+    named = bool(d and d.figures_note())   # the advice follows another model than these figures: say whose
     results = [
-        Fact("P(outside), nominal" + (f" ({book_model.short})" if named else ""),
+        Fact("P(outside), nominal" + (f" ({d.book_model.short})" if named else ""),
              pct_band(po.p, po.ci_low, po.ci_high) if po else "—"),
         Fact("Surface wind", f"{sw.mph:.1f} mph (limit {inp.surface_wind_limit_mph:g} mph)" if sw.known
              else "not known: limit not checked"),
