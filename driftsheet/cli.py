@@ -819,8 +819,8 @@ def _jsonable(x):
         return [_jsonable(v) for v in x]
     if isinstance(x, float) and not math.isfinite(x):
         return None
-    if hasattr(x, "item"):
-        return x.item()
+    if hasattr(x, "item"):   # a numpy scalar: as a Python one, a non-finite one as null too
+        return _jsonable(x.item())
     return x
 
 

@@ -652,3 +652,14 @@ def test_verify_and_calibrate_with_no_save_print_and_write_nothing(tmp_path, cap
     # without it, the flights book gets the sheet
     rc, out, err = cli(command, book, "-q", capsys=capsys)
     assert rc == 0 and sheet in openpyxl.load_workbook(book).sheetnames
+
+
+def test_the_json_is_strict_json_whatever_numpy_scalar_holds_a_value():
+    """A non-finite value is null in any of numpy's float types (float32's inf went out as
+    Infinity, which no strict JSON parser reads)."""
+    import numpy as np
+
+    from driftsheet.cli import _jsonable
+    d = _jsonable({"a": np.float32("inf"), "b": [np.int64(3), np.float64("nan"), float("-inf")], "c": np.float32(1.5)})
+    assert d == {"a": None, "b": [3, None, None], "c": 1.5}
+    json.loads(json.dumps(d), parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
