@@ -36,6 +36,10 @@ STEP_FT = 500.0
 RESOLUTION_FT = 100.0
 MAX_DOUBLINGS = 4           # a trial may run at up to 16 x the book's passes before it is called undecided
 MAX_MULTIPLE = 2 ** MAX_DOUBLINGS
+#: An undecided trial's interval narrows by about 1/√2 when its passes double; one that keeps
+#: more than this share of its width is bound by something passes do not change (the
+#: ensemble's few members), and is not flown again.
+NARROWING = 0.9
 #: A trial's first passes when the book's points are ``auto`` (a trial doubles them itself).
 TRIAL_START_POINTS = 10_000
 
@@ -49,8 +53,9 @@ class Trial:
     ci_low: float
     ci_high: float
     verdict: str
-    points: int
+    points: int                   # the passes of the run that gave these figures
     model: str
+    saturated: bool = False       # undecided, and doubling the passes did not narrow the interval
 
 
 @dataclass
@@ -75,13 +80,22 @@ class Limit:
         if self.undecided:
             lo, hi = self.undecided
             at = f"at {lo:,.0f} ft" if lo == hi else f"from {lo:,.0f} to {hi:,.0f} ft"
-            head += (f"; undecided {at} (the interval straddles the threshold even at {MAX_MULTIPLE}× the passes), so "
-                     f"the limit lies between {self.limit_ft or 0:,.0f} and {self.highest_not_nogo():,.0f} ft")
+            head += (f"; undecided {at} ({self._why_undecided()}), so the limit lies between "
+                     f"{self.limit_ft or 0:,.0f} and {self.highest_not_nogo():,.0f} ft")
         if self.nogo_ft is not None:
             head += f"; NO-GO from {self.nogo_ft:,.0f} ft"
         if self.stopped:
             head += f" ({self.stopped})"
         return head
+
+    def _why_undecided(self) -> str:
+        """Why the undecided trials stayed so: passes ran out, or more would not have helped."""
+        undecided = [t for t in self.trials if t.verdict == "undecided"]
+        if not any(t.saturated for t in undecided):
+            return f"the interval straddles the threshold even at {MAX_MULTIPLE}× the passes"
+        members = any(t.saturated and t.model == "ensemble" for t in undecided)
+        return ("the interval straddles the threshold, and more passes do not narrow it"
+                + (": the ensemble's few members bound it" if members else ""))
 
     def there(self) -> str:
         """The limit at a place just named, to follow its line: "; there GO up to ...", or a
@@ -154,16 +168,24 @@ def risk_of(result: Result, shift_e: float = 0.0, shift_n: float = 0.0) -> Risk:
 def trial(inp: Inputs, apogee_ft: float, fly, threshold: float, max_doublings: int = MAX_DOUBLINGS,
           risk=risk_of) -> Trial:
     """A direct run at ``apogee_ft``; ``fly(inputs)`` runs it and ``risk(result)`` gives its
-    P(outside) and interval. Doubled until it decides."""
+    P(outside) and interval. Its passes are doubled until it decides, up to ``max_doublings``
+    times, or until doubling no longer narrows the interval."""
     points = inp.points if isinstance(inp.points, int) else TRIAL_START_POINTS
-    for _ in range(max_doublings + 1):
+    width = None
+    saturated = False
+    for i in range(max_doublings + 1):
         r = fly(at_apogee(inp, apogee_ft).replace(points=points))
         rk = Risk(*risk(r))
         verdict = verdict_of(rk.ci_low, rk.ci_high, threshold)
         if verdict != "undecided":
             break
-        points *= 2
-    return Trial(apogee_ft, rk.p, rk.ci_low, rk.ci_high, verdict, points, rk.model)
+        if width is not None and rk.ci_high - rk.ci_low > NARROWING * width:
+            saturated = True     # twice the passes did not narrow it (an ensemble's members bound it): nor will more
+            break
+        width = rk.ci_high - rk.ci_low
+        if i < max_doublings:
+            points *= 2
+    return Trial(apogee_ft, rk.p, rk.ci_low, rk.ci_high, verdict, points, rk.model, saturated)
 
 
 def apogee_limit(inp: Inputs, fly, top_ft: float, *, step_ft: float = STEP_FT,

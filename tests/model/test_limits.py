@@ -176,13 +176,14 @@ def _banded(undecided_from: float, nogo_from: float):
     from types import SimpleNamespace
 
     def fly(i):
-        return SimpleNamespace(apogee_ft=i.apogee_ft, decision=None)
+        return SimpleNamespace(apogee_ft=i.apogee_ft, points=i.points, decision=None)
 
     def risk(r):
         if r.apogee_ft < undecided_from:
             return 0.001, 0.0005, 0.002
-        if r.apogee_ft < nogo_from:
-            return 0.01, 0.008, 0.012
+        if r.apogee_ft < nogo_from:   # P on the threshold: the interval narrows as 1/√passes, and straddles it
+            half = 0.002 * (4000 / r.points) ** 0.5
+            return 0.01, 0.01 - half, 0.01 + half
         return 0.05, 0.04, 0.06
     return fly, risk
 
@@ -310,3 +311,28 @@ def test_a_surface_wind_over_the_limit_rules_out_the_best_pad_too(tmp_path, caps
                        "--area-radius", 500, "--points", 2000, "--no-save", "--json", capsys=capsys)
     d = json.loads(out)
     assert d["best_pad_limit"]["limit_ft"] is None and d["best_pad_limit"]["stopped"] == d["limits"][0]["stopped"]
+
+
+def test_an_undecided_trial_reports_the_passes_it_flew_and_stops_when_passes_do_not_help():
+    """An undecided trial said it had flown 32× the book's passes after flying 16×; and one whose
+    interval passes cannot narrow (an ensemble's members bound it) was flown at 16× for nothing."""
+    from types import SimpleNamespace
+
+    from driftsheet.model.limits import MAX_MULTIPLE, trial
+    flown = []
+
+    def fly(i):
+        flown.append(i.points)
+        return SimpleNamespace(apogee_ft=i.apogee_ft, points=i.points, decision=None)
+
+    def narrowing(r):   # on the threshold, narrowing as 1/√passes: undecided at every count
+        half = 0.002 * (1000 / r.points) ** 0.5
+        return 0.01, 0.01 - half, 0.01 + half
+    t = trial(flight(points=1000), 5_000.0, fly, 0.01, risk=narrowing)
+    assert flown == [1000 * 2 ** k for k in range(5)] and t.points == 1000 * MAX_MULTIPLE and not t.saturated
+    flown.clear()
+    t = trial(flight(points=1000), 5_000.0, fly, 0.01, risk=lambda r: (0.0, 0.0, 0.2588, "ensemble"))
+    assert flown == [1000, 2000] and t.points == 2000 and t.saturated and t.verdict == "undecided"
+    lim = apogee_limit(flight(points=1000), fly, 1_000.0, risk=lambda r: (0.0, 0.0, 0.2588, "ensemble"))
+    assert "(the interval straddles the threshold, and more passes do not narrow it: the ensemble's few members " \
+           "bound it)" in lim.describe()
