@@ -280,15 +280,21 @@ class BestPad:
         ns = f"{abs(self.north_m):,.0f} m {'north' if self.north_m >= 0 else 'south'}"
         return f"{ew} and {ns} of today's pad"
 
-    def describe(self) -> str:
-        """The best pad, its P(outside) with its 95 % interval, and today's, in one line."""
-        at = self.where() + (f" ({latlon_words(self.lat_deg, self.lon_deg)})" if self.lat_deg is not None else "")
+    def figures(self) -> str:
+        """P(outside) at the best pad, under the model that decides there, and at today's."""
         figure = (f"P(outside) {pct_band(self.p, self.ci_low, self.ci_high)}"
                   + (f" under the {self.model} model" if self.model else ""))
         if self.stays:
-            return f"{at}: no pad in the launch area ({self.area}) does better in {self.winds}; {figure}"
-        return (f"{at}, in the launch area ({self.area}), in {self.winds}: {figure}, against {pct(self.here_p)} at "
-                f"today's pad" + (f" (under the {self.here_model} model)" if self.here_model != self.model else "")
+            return figure
+        return (figure + f", against {pct(self.here_p)} at today's pad"
+                + (f" (under the {self.here_model} model)" if self.here_model != self.model else ""))
+
+    def describe(self) -> str:
+        """The best pad, its P(outside) with its 95 % interval, and today's, in one line."""
+        at = self.where() + (f" ({latlon_words(self.lat_deg, self.lon_deg)})" if self.lat_deg is not None else "")
+        if self.stays:
+            return f"{at}: no pad in the launch area ({self.area}) does better in {self.winds}; {self.figures()}"
+        return (f"{at}, in the launch area ({self.area}), in {self.winds}: {self.figures()}"
                 + ("" if self.here_in_area else " (which is outside the launch area)"))
 
     @property

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..errors import DriftsheetError
 from ..model.geo import to_latlon
-from ..model.wording import level_pct, pct, pct_band
+from ..model.wording import level_pct
 from .style import COLOURS
 
 MAP_MAX_POINTS = 5000
@@ -66,8 +66,8 @@ def _features(result, best=None, area=None):
     if area is not None and area.kind != "none":
         polygons.append((f"Launch area ({area.describe()})", "launch_area", ring(*area.outline(73))))
     if best is not None:
-        points.append((f"Best pad: P(outside) {pct_band(best.p, best.ci_low, best.ci_high)}, against "
-                       f"{pct(best.here_p)} at the pad", "best_pad", ll([best.east_m], [best.north_m])[0]))
+        where = "today's pad itself, " if best.stays else ""
+        points.append((f"Best pad: {where}{best.figures()}", "best_pad", ll([best.east_m], [best.north_m])[0]))
     n = min(result.points, MAP_MAX_POINTS)
     landings = [("Landings", "landings", ll(rso.pad_east_m[:n], rso.pad_north_m[:n]))]
     for o in result.modes[1:]:  # each failure mode: its touchdown, and its ellipses and landings where flown

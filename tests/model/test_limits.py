@@ -134,6 +134,10 @@ def test_the_maps_draw_the_launch_area_and_the_best_pad(tmp_path, capsys):
     lat, lon = to_latlon(53.0, -1.0, [best["east_m"]], [best["north_m"]])
     assert feats["best_pad"]["geometry"]["coordinates"] == pytest.approx([float(lon[0]), float(lat[0])], abs=1e-7)
     assert feats["launch_area"]["geometry"]["type"] == "Polygon"
+    # the map names the figures as the console does: the model, and today's pad
+    assert feats["best_pad"]["properties"]["name"] == (
+        f"Best pad: P(outside) {100 * best['p']:.2f} % ({100 * best['ci_low']:.2f} % to {100 * best['ci_high']:.2f} %) "
+        f"under the {best['model']} model, against {100 * best['here_p']:.2f} % at today's pad")
     assert "<styleUrl>#best_pad</styleUrl>" in km.read_text() and "Launch area (circle of 400 m radius around the pad)" in km.read_text()
     # the same file twice is refused before anything runs
     rc, out, err = cli("limits", ROOT / "samples" / "launch-window.xlsx", "-o", tmp_path / "m.xlsx", "--kml",
