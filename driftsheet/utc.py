@@ -32,15 +32,16 @@ def now() -> _dt.datetime:
 PAST_SLACK_H = 1.0
 
 
-def past_note(times: list[str], at: _dt.datetime) -> str | None:
+def past_note(times: list[str], at: _dt.datetime, fix: str | None = None) -> str | None:
     """Why winds valid at ``times`` (UTC) are not a forecast for a launch at ``at``: the
-    hours that lie more than :data:`PAST_SLACK_H` before it; or None."""
+    hours that lie more than :data:`PAST_SLACK_H` before it; or None. ``fix``: what to do
+    instead (by default, fetch the winds again)."""
     past = sorted(t for t in times if (at - parse_utc(t)).total_seconds() > PAST_SLACK_H * 3600.0)
     if not past:
         return None
     ago = (at - parse_utc(past[-1])).total_seconds() / 3600.0
     when = at.astimezone(UTC).strftime("%Y-%m-%dT%H:%MZ")
-    fix = "fetch the winds again with `driftsheet wind`, unless this replays a past day"
+    fix = fix or "fetch the winds again with `driftsheet wind`, unless this replays a past day"
     if len(times) == 1:
         return (f"the winds are valid at {past[0]}, {ago:,.1f} h before this run ({when}): a forecast of a past hour, "
                 f"not of a launch now; {fix}")

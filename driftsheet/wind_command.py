@@ -20,7 +20,7 @@ from .model.inputs import SPEC_BY_KEY
 from .model.profiles import MIN_ROWS, f214_rows
 from .units import FT
 from . import utc
-from .utc import UTC, hour_text, parse_utc
+from .utc import UTC, hour_text, parse_utc, past_note
 from .winds import files as wfiles
 from .winds import openmeteo as om
 from .workbook import layout as L
@@ -196,6 +196,10 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
             site_m = site_ft * FT
             fc = om.get("forecast", lat, lon, start, hours, model, atmosphere, now, opener, elevation_m=site_m)
             notes += [f"{model}: {s}" for s in fc.skipped] + ground_notes(fc, site_m)
+            past = past_note(fc.times, now or utc.now(), "leave --time out for the coming hour, unless this "
+                                                          "replays a past day")   # asked for a past hour
+            if past:
+                notes.append(past)
             kind = "Open-Meteo forecast"
             model_name = model
             times = fc.times

@@ -71,6 +71,19 @@ def test_the_f214_rows_are_the_served_levels(tmp_path, capsys, open_meteo):
     assert "375, 325, 275 hPa" in err                                  # levels the model does not serve
 
 
+def test_winds_asked_for_a_past_hour_are_said_to_be_past_when_fetched(tmp_path, capsys, open_meteo):
+    """The tests' clock reads 2026-12-14T09:00Z. Open-Meteo serves recent past hours too; winds
+    of yesterday are not a forecast of a launch now, and `wind` says so as it fetches them."""
+    path = book(tmp_path)
+    rc, out, err = cli("wind", path, "--time", TIME, capsys=capsys)
+    assert rc == 0 and "past hour" not in err
+    rc, out, err = cli("wind", path, "--time", "2026-12-13T10:00Z", capsys=capsys)
+    assert rc == 0, err
+    assert ("driftsheet: warning: the winds are valid at 2026-12-13T10:00Z, 23.0 h before this run "
+            "(2026-12-14T09:00Z): a forecast of a past hour, not of a launch now; leave --time out for the coming "
+            "hour, unless this replays a past day") in err
+
+
 def test_the_request_asks_for_every_level_in_knots_and_utc(tmp_path, capsys, open_meteo):
     path = book(tmp_path)
     assert cli("wind", path, "--time", TIME, "--hours", 3, capsys=capsys)[0] == 0
