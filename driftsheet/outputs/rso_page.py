@@ -18,6 +18,8 @@ from .report import report
 from .style import PLOT_MAX_POINTS, VERDICT_COLOURS, hex_colour as _c
 
 A4 = (8.27, 11.69)
+#: Warnings the page has room for (the last says how many more there are, where there are).
+PAGE_WARNINGS = 4
 #: The advice's box on the page: left, bottom, width, height (figure fractions).
 ADVICE_BOX = (0.04, 0.836, 0.92, 0.09)
 
@@ -233,7 +235,10 @@ def report_figure(result, run_at: str, book: str = ""):
     if facts.same_note:
         fig.text(0.06, 0.142, facts.same_note, fontsize=5.5, color="0.3", va="top")
     warnings = facts.warnings or ["none"]
-    text = "\n".join("• " + "\n  ".join(textwrap.wrap(w, 125)) for w in warnings[:4])
+    if len(warnings) > PAGE_WARNINGS:   # never dropped without a word
+        warnings = warnings[:PAGE_WARNINGS - 1] + [f"... and {len(warnings) - PAGE_WARNINGS + 1} more warnings: every "
+                                                   f"one is in the book's Results area and in --json"]
+    text = "\n".join("• " + "\n  ".join(textwrap.wrap(w, 125)) for w in warnings)
     fig.text(0.06, 0.125, "Warnings", fontsize=9, fontweight="bold", va="top")
     fig.text(0.06, 0.107, text, fontsize=6.5, va="top", color="#9C0006" if facts.warnings else "0.3")
     foot = textwrap.wrap(facts.footer[0], 145) + textwrap.wrap(facts.footer[1], 150)

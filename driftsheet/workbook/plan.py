@@ -114,8 +114,9 @@ def _results_cells(lay: L.ResultsLayout, result: Result | None, run: L.RunInfo |
 
     cells.append(Cell(r0 + lay.WARN_AT, c0, "Warnings", style="header"))
     warnings = (result.warnings or ["none"]) if result else []
-    if len(warnings) > L.WARNING_ROWS:
-        warnings = warnings[:L.WARNING_ROWS - 1] + [f"... and {len(warnings) - L.WARNING_ROWS + 1} more"]
+    if len(warnings) > L.WARNING_ROWS:   # the last row holds the rest, whole: every warning is in the book
+        rest = warnings[L.WARNING_ROWS - 1:]
+        warnings = warnings[:L.WARNING_ROWS - 1] + [f"({len(rest)} warnings in this cell) " + " | ".join(rest)]
     for i, w in enumerate(warnings):
         r, c = lay.warning_cell(i)
         cells.append(Cell(r, c, w, "@", "warning" if result and result.warnings else "note"))

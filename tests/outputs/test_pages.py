@@ -194,3 +194,14 @@ def test_the_report_sheet_holds_the_whole_advice():
         row += 1
     assert " ".join(banner) == r.advice and len(banner) == 8 and all(len(b) <= LINE_WIDTH for b in banner)
     assert texts[(row + 1, 1)] == "Key inputs"     # what follows the banner moved down with it
+
+
+def test_the_report_page_says_how_many_warnings_it_had_no_room_for():
+    from driftsheet.outputs.rso_page import PAGE_WARNINGS, report_figure
+    r = simulate(sample_inputs("paper-example.xlsx"), points=500, seed=1)
+    r.warnings[:] = [f"warning {i}" for i in range(7)]
+    fig = report_figure(r, "2026-01-01 00:00:00", "p.xlsx")
+    text = next(t.get_text() for t in fig.texts if t.get_text().startswith("• warning 0"))
+    assert text.splitlines()[:PAGE_WARNINGS - 1] == [f"• warning {i}" for i in range(PAGE_WARNINGS - 1)]
+    assert text.splitlines()[PAGE_WARNINGS - 1] == "• ... and 4 more warnings: every one is in the book's Results area and in --json"
+    check(fig)

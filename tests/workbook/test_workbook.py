@@ -420,3 +420,19 @@ def test_every_header_of_the_results_area_shows_whole_in_its_column():
            if c.style == "header" and isinstance(c.value, str) and (c.row, c.col + 1) in filled
            and len(c.value) * 1.1 > MAIN_WIDTHS.get(c.col, 8.43)]
     assert cut == []
+
+
+def test_every_warning_is_in_the_results_area_however_many():
+    """Past its eight rows the Results area said '... and 3 more', and the Report sheet sends
+    its reader to the Results area for them: the last row now holds the rest, whole."""
+    from driftsheet import simulate
+    from driftsheet.model.inputs import paper_example
+    from driftsheet.workbook import layout as L
+    from driftsheet.workbook.plan import _results_cells
+    r = simulate(paper_example(), points=200, seed=1)
+    r.warnings[:] = [f"warning {i}" for i in range(11)]
+    run = L.run_info(200)
+    cells = {(c.row, c.col): c.value for c in _results_cells(L.RESULTS, r, run)[0]}
+    rows = [cells[L.RESULTS.warning_cell(i)] for i in range(L.WARNING_ROWS)]
+    assert rows[:7] == [f"warning {i}" for i in range(7)]
+    assert rows[7] == "(4 warnings in this cell) warning 7 | warning 8 | warning 9 | warning 10"
