@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .wording import against
+
 #: The paper's Figure 4 probabilities.
 PROBABILITIES = (0.682, 0.954, 0.997)
 #: The two-sided 95 % quantile of the standard normal, for every 95 % interval.
@@ -123,8 +125,14 @@ class Ellipse:
             return "no spread: every landing in one place"
         if self.orientation_se_deg is None:
             return "round: no major axis (any bearing fits)"
-        return (f"nearly round: no major axis to speak of ({self.orientation_deg:.0f}° true "
-                f"± {self.orientation_se_deg:.0f}°)")
+        return f"nearly round: no major axis to speak of ({self.orientation_deg:.0f}° true {self.se_text()})"
+
+    def se_text(self) -> str:
+        """The axis' standard error, '± 16°', with the digits that put it over the 10° rule
+        (never '± 10°' for an axis called undetermined), or 'any' where any bearing fits."""
+        if self.orientation_se_deg is None:
+            return "any"
+        return f"± {against(self.orientation_se_deg, AXIS_SE_MAX_DEG, 0)}°"
 
     def to_dict(self) -> dict:
         return dict(probability=self.probability, semi_major_m=self.semi_major_m,

@@ -156,7 +156,7 @@ def mode_values(result: Result, key: str) -> dict[str, Any]:
     out.update(radius_997_m=o.rso.radii[0.997], ellipse_major_m=el.semi_major_m, ellipse_minor_m=el.semi_minor_m,
                ellipse_orientation_deg=el.orientation_deg,
                ellipse_orientation_se_deg=el.orientation_se_deg if el.axis_determined else
-               "round: " + (f"± {el.orientation_se_deg:.0f}°" if el.orientation_se_deg is not None else "any"))
+               "round: " + el.se_text())
     return out
 
 

@@ -120,6 +120,8 @@ def test_a_round_scatter_is_said_to_be_round_in_the_book_and_the_console(tmp_pat
     import shutil
 
     import openpyxl
+    from driftsheet.model.stats import AXIS_SE_MAX_DEG
+    from driftsheet.model.wording import against
     from helpers import ROOT, cli, named_value
     book = tmp_path / "paper.xlsx"
     shutil.copy(ROOT / "samples" / "paper-example.xlsx", book)
@@ -128,9 +130,21 @@ def test_a_round_scatter_is_said_to_be_round_in_the_book_and_the_console(tmp_pat
     el = json.loads(out)["pad_frame"]["scatter"]["ellipses"][-1]
     assert el["orientation_se_deg"] > 10 and not el["axis_determined"]
     wb = openpyxl.load_workbook(book)
-    assert named_value(wb, "result_nominal_ellipse_orientation_se_deg") == f"round: ± {el['orientation_se_deg']:.0f}°"
+    assert named_value(wb, "result_nominal_ellipse_orientation_se_deg") == (
+        f"round: ± {against(el['orientation_se_deg'], AXIS_SE_MAX_DEG, 0)}°")
     sub = json.loads(out)["scatter"]["ellipses"][0]
     assert named_value(wb, "result_ellipse1_orientation_se_deg") == pytest.approx(sub["orientation_se_deg"])
     rc, out, err = cli(book, "--points", 5000, "--seed", 2, "--no-save", capsys=capsys)
-    assert f"nearly round: no major axis to speak of ({el['orientation_deg']:.0f}° true ± " \
-           f"{el['orientation_se_deg']:.0f}°)" in out
+    se = against(el["orientation_se_deg"], AXIS_SE_MAX_DEG, 0)
+    assert f"nearly round: no major axis to speak of ({el['orientation_deg']:.0f}° true ± {se}°)" in out
+
+
+
+def test_an_axis_called_undetermined_never_reads_as_within_the_rule():
+    """An SE of 10.4° rounded to '± 10°' beside 'no major axis to speak of', where the rule is
+    'over 10°': the digits that put it over are shown."""
+    from driftsheet.model.stats import AXIS_SE_MAX_DEG, Ellipse
+    words = {se: Ellipse(0.997, 1200.0, 1180.0, 13.2, 1.0, se) for se in (10.4, 10.04, 12.6, None)}
+    assert not any(e.axis_determined for se, e in words.items() if se is not None and se > AXIS_SE_MAX_DEG)
+    assert words[10.4].axis_words() == "nearly round: no major axis to speak of (13° true ± 10.4°)"
+    assert words[10.04].se_text() == "± 10.04°" and words[12.6].se_text() == "± 13°" and words[None].se_text() == "any"
