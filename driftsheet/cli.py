@@ -187,21 +187,30 @@ def _flights_command(a, copy_name: str, work, save, summary, sheet: str) -> int:
     return 0
 
 
+def _flights_parser(command: str, description: str, sheet: str, verb: str) -> argparse.ArgumentParser:
+    """What calibrate and verify take first: the flights, -o and --no-save."""
+    p = argparse.ArgumentParser(prog=f"driftsheet {command}", description=description)
+    p.add_argument("flights", type=Path, help="flights workbook (from `driftsheet flight` or `new --flights`) or JSON")
+    p.add_argument("-o", "--output", type=Path, help=f"write the {sheet} sheet into a copy here")
+    p.add_argument("--no-save", action="store_true", help=f"{verb} and print, but write nothing into the flights book")
+    return p
+
+
+def _json_and_quiet(p: argparse.ArgumentParser, what: str) -> None:
+    p.add_argument("--json", action="store_true", help=f"print {what} as JSON")
+    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but warnings and errors")
+
+
 def _calibrate(argv: list[str]) -> int:
-    p = argparse.ArgumentParser(prog="driftsheet calibrate",
-                                description="Fit the error model to recorded flights: the forecast model's sigma_deep_ms "
-                                            "and sigma_local_ms (and local_length_ft), or the paper's k_random and "
-                                            "k_variability (and lambda).")
-    p.add_argument("flights", type=Path, help="flights workbook (.xlsx, from `driftsheet new --flights`) or JSON")
-    p.add_argument("-o", "--output", type=Path, help="write the Calibration sheet into a copy here")
-    p.add_argument("--no-save", action="store_true", help="fit and print, but write nothing into the flights book")
+    p = _flights_parser("calibrate", "Fit the error model to recorded flights: the forecast model's sigma_deep_ms "
+                                     "and sigma_local_ms (and local_length_ft), or the paper's k_random and "
+                                     "k_variability (and lambda).", "Calibration", "fit")
     p.add_argument("--model", choices=("forecast", "paper"), default="forecast",
                    help="the error model to fit (default forecast)")
     p.add_argument("--fit-correlation", action="store_true",
                    help="fit the length too: L of the forecast model's local part, or the paper's lambda")
     p.add_argument("--correlation-ft", default="0", help="lambda to hold fixed when not fitted (default 0)")
-    p.add_argument("--json", action="store_true", help="print the fit as JSON")
-    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but warnings and errors")
+    _json_and_quiet(p, "the fit")
     try:
         a = p.parse_args(argv)
     except SystemExit as e:
@@ -442,14 +451,9 @@ def _flight(argv: list[str]) -> int:
 
 
 def _verify(argv: list[str]) -> int:
-    p = argparse.ArgumentParser(prog="driftsheet verify",
-                                description="Judge every error model on recorded flights: misses, Mahalanobis "
-                                            "distances and the share of real landings inside each ellipse.")
-    p.add_argument("flights", type=Path, help="flights workbook (from `driftsheet flight` or `new --flights`) or JSON")
-    p.add_argument("-o", "--output", type=Path, help="write the Verification sheet into a copy here")
-    p.add_argument("--no-save", action="store_true", help="judge and print, but write nothing into the flights book")
-    p.add_argument("--json", action="store_true", help="print the verification as JSON")
-    p.add_argument("-q", "--quiet", action="store_true", help="print nothing but warnings and errors")
+    p = _flights_parser("verify", "Judge every error model on recorded flights: misses, Mahalanobis distances and "
+                                  "the share of real landings inside each ellipse.", "Verification", "judge")
+    _json_and_quiet(p, "the verification")
     try:
         a = p.parse_args(argv)
     except SystemExit as e:
