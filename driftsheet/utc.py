@@ -16,6 +16,19 @@ def parse_utc(text: str) -> _dt.datetime:
     return value.replace(tzinfo=UTC) if value.tzinfo is None else value.astimezone(UTC)
 
 
+class NotWholeHour(ValueError):
+    """A time that is not on a whole hour (the forecasts are hourly)."""
+
+
+def parse_hour(text: str) -> _dt.datetime:
+    """:func:`parse_utc` of a time on a whole hour: ValueError if ``text`` is not a time,
+    :class:`NotWholeHour` (a ValueError too) if it is one between hours."""
+    value = parse_utc(text)
+    if value.minute or value.second or value.microsecond:
+        raise NotWholeHour(text)
+    return value
+
+
 def hour_text(t: _dt.datetime) -> str:
     """A whole hour as driftsheet writes valid times: 2026-12-14T10:00Z."""
     return t.astimezone(UTC).strftime("%Y-%m-%dT%H:00Z")

@@ -20,7 +20,7 @@ from .model.inputs import SPEC_BY_KEY
 from .model.profiles import MIN_ROWS, f214_rows
 from .units import FT
 from . import utc
-from .utc import UTC, hour_text, parse_utc, past_note
+from .utc import UTC, NotWholeHour, hour_text, parse_hour, parse_utc, past_note
 from .winds import files as wfiles
 from .winds import openmeteo as om
 from .workbook import layout as L
@@ -58,14 +58,13 @@ def parse_time(text: str | None, now: _dt.datetime | None = None, option: str = 
     if not text:
         return now.replace(minute=0, second=0, microsecond=0) + _dt.timedelta(hours=1)
     try:
-        value = parse_utc(text)
+        return parse_hour(text)
+    except NotWholeHour:
+        raise DriftsheetError(f"{option} is {text!r}; the forecast is hourly: give a whole hour, such as "
+                              f"{hour_text(parse_utc(text))}") from None
     except ValueError:
         raise DriftsheetError(f"{option} is {text!r}; expected an ISO 8601 time in UTC, such as "
                               f"{hour_text(now)}") from None
-    if value.minute or value.second or value.microsecond:
-        raise DriftsheetError(f"{option} is {text!r}; the forecast is hourly: give a whole hour, such as "
-                              f"{hour_text(value)}")
-    return value
 
 
 def _input(values: dict, loc: Locator, key: str, book: str) -> Any:

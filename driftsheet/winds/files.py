@@ -24,7 +24,7 @@ from pathlib import Path
 from ..errors import ForecastProblem
 from ..model.profiles import Level, Profile, check_levels
 from ..units import FT, KNOT
-from ..utc import hour_text, parse_utc
+from ..utc import NotWholeHour, hour_text, parse_hour, parse_utc
 
 _MONTHS = {m: i for i, m in enumerate(("Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov",
                                        "Dec"), start=1)}
@@ -194,14 +194,13 @@ def parse_csv(text: str, name: str = "the table", site_ft: float | None = None) 
         if ti is not None:
             raw = row[ti].strip() if ti < len(row) else ""
             try:
-                value = parse_utc(raw)
+                t = hour_text(parse_hour(raw))
+            except NotWholeHour:
+                raise ForecastProblem(f"{name} line {n}: the time {raw!r} is not on a whole hour; expected one "
+                                      f"profile an hour, such as {hour_text(parse_utc(raw))}") from None
             except ValueError:
                 raise ForecastProblem(f"{name} line {n}: the time {raw!r} is not a time; expected ISO 8601 in UTC, "
                                       f"such as 2027-06-12T08:00Z (or with its offset, as 2027-06-12T09:00+01:00)") from None
-            if value.minute or value.second or value.microsecond:
-                raise ForecastProblem(f"{name} line {n}: the time {raw!r} is not on a whole hour; expected one "
-                                      f"profile an hour, such as {hour_text(value)}")
-            t = hour_text(value)
         for other, at in by_time.get(t, []):
             if abs(other.height_m - lv.height_m) < 0.05:
                 raise ForecastProblem(f"{name} lines {at} and {n}: the height {h:g} {h_unit} appears twice"
