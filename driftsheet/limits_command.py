@@ -24,6 +24,7 @@ from .window_command import age_words, hours_asked, plan_hours, said_once
 from .workbook import layout as L
 from .workbook.forecast_sheets import read_stored, stale_note, winds_of_book
 from .workbook.limits_sheet import limits_sheet
+from .workbook.stale import HOURLY_KEYS, flown_inputs
 from .workbook.writer import write_owned_sheets
 
 
@@ -153,7 +154,8 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
             about.append(("Limit at the best pad", best_limit.describe()))
         if run.notes:
             about.append(("Notes", "; ".join(run.notes)))
-        run.notes += write_owned_sheets(run.pkg, [limits_sheet(rows, about, best)], name)
+        run.notes += write_owned_sheets(run.pkg, [limits_sheet(rows, about, best)], name,
+                                        flown={L.LIMITS_SHEET: flown_inputs(inp, HOURLY_KEYS if hourly else ())})
         run.save()
     return LimitsOutcome(rows, best, best_limit, run.target if write else None, run_seed, run.notes,
                          result if area.kind != "none" else None, area if area.kind != "none" else None, about)

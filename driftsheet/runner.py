@@ -25,6 +25,7 @@ from .workbook.reader import check_inputs, passes_source
 from .workbook.targets import output_target
 from .workbook.safe_io import (BookLock, check_readable, check_writable, digest, hard_link_note,
                                read_workbook_bytes, real_target, remove_stale_temps, save_atomic)
+from .workbook.stale import mark_changed_inputs
 from .workbook.writer import ownership_notes, write_plan
 from .workbook.xlsx_reader import BookInputs, read_book_inputs
 
@@ -142,5 +143,6 @@ def run_book(path: Path | str, out: Path | str | None = None, *, points: int | s
         run.notes = []
         plan = build_plan(result, run.book.results_anchor)
         write_plan(run.pkg, plan, run.path.name)
+        run.notes += mark_changed_inputs(run.pkg, run.inp)   # a launch window or limits of other inputs say so
         run.save()
     return Outcome(result, plan, run.target if write else None, run.notes, plan.run)

@@ -28,6 +28,7 @@ from .wind_command import parse_time
 from .workbook import layout as L
 from .workbook.forecast_sheets import Stored, foreign_sheet_notes, read_stored, stale_note
 from .workbook.window_sheet import window_sheet
+from .workbook.stale import HOURLY_KEYS, flown_inputs
 from .workbook.writer import write_owned_sheets
 
 HOUR = _dt.timedelta(hours=1)
@@ -230,6 +231,7 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
                  ("Failure modes", "set: P(outside) is combined over them" if any_failure(inp) else "none set")]
         if run.notes:
             about.append(("Notes", "; ".join(run.notes)))
-        run.notes += write_owned_sheets(run.pkg, [window_sheet(win, about)], name)
+        run.notes += write_owned_sheets(run.pkg, [window_sheet(win, about)], name,
+                                        flown={L.WINDOW_SHEET: flown_inputs(inp, HOURLY_KEYS)})
         run.save()
     return WindowOutcome(win, run.target if write else None, run_seed, inp.points, run.notes, about)

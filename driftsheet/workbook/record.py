@@ -75,6 +75,9 @@ class Record:
     version: int = VERSION
     legacy: bool = False
     problems: list[str] = field(default_factory=list)
+    #: The inputs each input-dependent sheet of driftsheet's (the launch window, the limits)
+    #: was made from, as canonical JSON: a later run whose inputs differ marks it stale.
+    flown: dict[str, str] = field(default_factory=dict)
 
     def claimed(self, sheet: str) -> dict[tuple[int, int], str | None]:
         return self.cells.get(sheet, {})
@@ -104,6 +107,11 @@ class Record:
             if name in self.marked:
                 cells.append(Cell(r, 3, "marked", "@", "label"))
             r += 1
+        for name, text in sorted(self.flown.items()):
+            if name in self.sheets:
+                cells += [Cell(r, 1, "flown", "@", "label"), Cell(r, 2, name, "@", "label"),
+                          Cell(r, 3, text, "@", "label")]
+                r += 1
         for name, cs in sorted(self.cells.items()):
             for runs, prints in _chunks(compress(cs), cs):
                 cells += [Cell(r, 1, "cells", "@", "label"), Cell(r, 2, name, "@", "label"),
@@ -242,6 +250,8 @@ def record_from_values(values: dict[tuple[int, int], object]) -> Record:
             else:
                 rec.problems.append(f"{_where(r)} claims the sheet '{name}', which is not one of driftsheet's; the "
                                     f"claim was ignored and the sheet left as it is")
+        elif kind == "flown" and name in L.OWNED_SHEETS:
+            rec.flown[name] = str(values.get((r, 3)) or "")
         elif kind == "results at" and name == L.MAIN_SHEET:
             try:
                 rec.anchor = run_cells(str(values.get((r, 3)) or ""))[0]

@@ -7,11 +7,16 @@ advice as today's. So the Results area's title and its advice, and the first lin
 Report, Launch Window and Limits sheets, say that they are stale, from which run and why,
 until the command that writes them runs again.
 
+A launch window and limits record the inputs they were made from; a later run on inputs
+edited by hand (in Excel, say) marks them stale too, naming the inputs that changed.
+
 Only cells driftsheet wrote and nobody has changed since are touched (the record's
 fingerprints, :mod:`driftsheet.workbook.ownership`), and the record learns what they hold
 now, so the next run replaces them as its own. A book with no run in it is left alone.
 """
 from __future__ import annotations
+
+import json
 
 from . import layout as L
 from .names import BadReference, cell_block, reference
@@ -105,6 +110,14 @@ def _mark_results(pkg: Package, why: str, styles: StylesPart) -> str | None:
     return str(run_at)
 
 
+def _mark_sheet(pkg: Package, part: str, what: str, command: str, why: str, styles: StylesPart) -> None:
+    """Mark the first line of one of driftsheet's sheets stale, keeping an earlier mark's
+    reasons for other things (:func:`reasons`)."""
+    head, tail = f"{STALE}: {what} before ", f"; run {command} on this book again"
+    text = head + reasons(part_values(pkg, part, rows={1}).get((1, 1)), head, tail, why) + tail
+    patch_sheet(pkg, part, {(1, 1): cell_xml("A1", text, styles.xf("warning", "@"))})
+
+
 def mark_stale(pkg: Package, why: str) -> list[str]:
     """Mark what ``pkg`` holds of its earlier inputs stale because of ``why`` ("the F214 rows
     were fetched again ..."): the Results area and the Report of a run, a launch window, the
@@ -122,10 +135,55 @@ def mark_stale(pkg: Package, why: str) -> list[str]:
         part = pkg.sheet_part(name)
         if part is None or name not in owned:
             continue
-        head, tail = f"{STALE}: {what} before ", f"; run {command} on this book again"
-        text = head + reasons(part_values(pkg, part, rows={1}).get((1, 1)), head, tail, why) + tail
-        patch_sheet(pkg, part, {(1, 1): cell_xml("A1", text, styles.xf("warning", "@"))})
+        _mark_sheet(pkg, part, what, command, why, styles)
         if name != L.REPORT_SHEET:
             notes.append(f"the '{name}' sheet is marked stale: run {command} on the book again")
+    styles.save()
+    return notes
+
+
+#: Inputs a run sets for itself (the command line's passes and seed), left out of what a
+#: sheet records it was made from.
+RUN_KEYS = ("points", "seed")
+#: What a launch window, or limits by hour, take from each stored hour instead of the book:
+#: its F214 rows and its own forecast surface wind.
+HOURLY_KEYS = ("f214_input", "surface_wind_kt", "surface_wind_from_deg")
+
+
+def flown_inputs(inp, leave_out: tuple[str, ...] = ()) -> str:
+    """The inputs a sheet is made from, as canonical JSON for the record (``inp``: the
+    model's Inputs), without the run's own keys and those in ``leave_out``."""
+    d = {k: v for k, v in inp.to_dict().items() if k not in RUN_KEYS + tuple(leave_out)}
+    return json.dumps(d, sort_keys=True, ensure_ascii=False, separators=(",", ":"))
+
+
+def changed_inputs(recorded: str, inp) -> list[str]:
+    """The input keys whose values differ between a sheet's recorded inputs and ``inp``."""
+    try:
+        then = json.loads(recorded)
+    except ValueError:
+        return []
+    now = json.loads(flown_inputs(inp))
+    return [k for k in sorted(then) if k in now and then[k] != now[k]]
+
+
+def mark_changed_inputs(pkg: Package, inp) -> list[str]:
+    """After a run on ``inp``: mark stale each of driftsheet's sheets whose recorded inputs
+    differ (a launch window or limits found before an input was edited by hand), naming the
+    inputs that changed. Returns a note for the user of each."""
+    record = read_record(pkg, L.rc(L.RESULTS.anchor))
+    changed = {name: changed_inputs(text, inp) for name, text in record.flown.items()}
+    notes = []
+    styles = StylesPart(pkg)
+    owned = owned_sheet_names(pkg)
+    for name, what, command in SHEETS:
+        keys = changed.get(name)
+        part = pkg.sheet_part(name)
+        if not keys or part is None or name not in owned:
+            continue
+        shown = ", ".join(keys[:6]) + (f" and {len(keys) - 6} more" if len(keys) > 6 else "")
+        _mark_sheet(pkg, part, what, command, f"inputs were changed ({shown})", styles)
+        notes.append(f"the '{name}' sheet was made before {shown} changed, and is marked stale: run {command} on the "
+                     f"book again")
     styles.save()
     return notes

@@ -182,10 +182,12 @@ def write_main_charts(pkg: Package, main_part: str, charts) -> None:
     pkg.set(dpart, replace_anchors(xml, ours, new))
 
 
-def write_owned_sheets(pkg: Package, sheets: list[Sheet], book: str = "the workbook") -> list[str]:
+def write_owned_sheets(pkg: Package, sheets: list[Sheet], book: str = "the workbook",
+                       flown: dict[str, str] | None = None) -> list[str]:
     """Write driftsheet's own ``sheets`` (a Calibration sheet, a Forecast sheet ...) into a
-    book, never over a sheet of the user's, and record them as driftsheet's. Returns notes
-    on the record's claims that were ignored."""
+    book, never over a sheet of the user's, and record them as driftsheet's (with ``flown``,
+    the inputs a sheet was made from, :func:`driftsheet.workbook.stale.flown_inputs`).
+    Returns notes on the record's claims that were ignored."""
     record = read_record(pkg, L.rc(L.RESULTS.anchor))
     check_ownership(pkg, [s.name for s in sheets], record, book)
     styles = StylesPart(pkg)
@@ -195,6 +197,7 @@ def write_owned_sheets(pkg: Package, sheets: list[Sheet], book: str = "the workb
         record.sheets.add(sheet.name)
         record.marked.add(sheet.name)
         names.update(print_names(pkg, sheet))
+    record.flown.update(flown or {})
     write_record(pkg, record, styles)
     pkg.set_defined_names(names)
     styles.save()

@@ -109,3 +109,47 @@ def test_new_winds_mark_a_launch_window_and_limits_stale(tmp_path, capsys):
                                          f"{command} on this book again")
     assert cli("window", book, "--points", 500, "-q", capsys=capsys)[0] == 0
     assert openpyxl.load_workbook(book)[L.WINDOW_SHEET]["A1"].value.startswith("Launch window: the same flight")
+
+
+def test_a_run_on_inputs_edited_by_hand_marks_a_launch_window_and_limits_of_the_old_ones(tmp_path, capsys):
+    """The window and the limits record the inputs they were made from. A run after an input was
+    edited in Excel left them as they were, of the old range and main: it marks them stale and
+    names what changed. Other passes or another seed change nothing; F214 rows typed by hand
+    change the limits (which fly the book's rows) and not the window (which flies each stored
+    hour's)."""
+    book = tmp_path / "day.xlsx"
+    shutil.copy(ROOT / "samples" / "launch-window.xlsx", book)
+    assert cli("window", book, "--from", "2027-06-12T11:00Z", "--to", "2027-06-12T12:00Z", "--points", 500, "-q",
+               capsys=capsys)[0] == 0
+    assert cli("limits", book, "--points", 500, "-q", capsys=capsys)[0] == 0      # in the book's own F214 rows
+    titles = {s: openpyxl.load_workbook(book)[s]["A1"].value for s in (L.WINDOW_SHEET, L.LIMITS_SHEET)}
+    rc, out, err = cli(book, "--points", 700, "--seed", 9, "-q", capsys=capsys)
+    assert rc == 0 and "stale" not in err
+    assert {s: openpyxl.load_workbook(book)[s]["A1"].value for s in titles} == titles
+    # an F214 row typed by hand: the limits flew the book's rows, the window each hour's own
+    wb = openpyxl.load_workbook(book)
+    r0, c0, _, _ = L.span(L.F214_AREA.data_range())
+    wb[L.MAIN_SHEET].cell(r0, c0 + 3).value = float(wb[L.MAIN_SHEET].cell(r0, c0 + 3).value) + 5.0
+    wb.save(book)
+    rc, out, err = cli(book, "--points", 500, "-q", capsys=capsys)
+    wb = openpyxl.load_workbook(book)
+    assert wb[L.WINDOW_SHEET]["A1"].value == titles[L.WINDOW_SHEET]
+    assert wb[L.LIMITS_SHEET]["A1"].value == ("STALE: these limits were found before inputs were changed (f214_input); "
+                                              "run driftsheet limits on this book again")
+    set_cell(book, "range_radius_m", 2500.0)
+    set_cell(book, "main_ft", 600.0)
+    rc, out, err = cli(book, "--points", 500, capsys=capsys)
+    assert rc == 0, err
+    assert ("the 'Launch Window' sheet was made before main_ft, range_radius_m changed, and is marked stale: run "
+            "driftsheet window on the book again") in err
+    wb = openpyxl.load_workbook(book)
+    assert wb[L.WINDOW_SHEET]["A1"].value == ("STALE: this launch window was flown before inputs were changed (main_ft, "
+                                              "range_radius_m); run driftsheet window on this book again")
+    assert wb[L.LIMITS_SHEET]["A1"].value == ("STALE: these limits were found before inputs were changed (f214_input, "
+                                              "main_ft, range_radius_m); run driftsheet limits on this book again")
+    # the window flown again is of these inputs, and says so no more
+    assert cli("window", book, "--from", "2027-06-12T11:00Z", "--to", "2027-06-12T12:00Z", "--points", 500, "-q",
+               capsys=capsys)[0] == 0
+    rc, out, err = cli(book, "--points", 500, capsys=capsys)
+    assert "'Launch Window' sheet was made before" not in err and "'Limits' sheet was made before" in err
+    assert openpyxl.load_workbook(book)[L.WINDOW_SHEET]["A1"].value == titles[L.WINDOW_SHEET]
