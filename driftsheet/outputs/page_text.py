@@ -28,12 +28,12 @@ def fit_text(fig, x: float, y: float, text: str, width: float, height: float, si
         t.set_text(text)
         if wrap and wide > w_px:   # as many characters a line as the width holds at this size
             chars = max(int(len(longest) * w_px / wide), 20)
-            while True:
+            for _ in range(8):
                 t.set_text("\n".join(line for para in paragraphs for line in (textwrap.wrap(para, chars) or [""])))
                 if chars <= 20 or t.get_window_extent(renderer).width <= w_px:
                     break
-                chars -= 2
+                chars = max(int(chars * 0.96), 20)
         box = t.get_window_extent(renderer)
         if (box.height <= h_px and box.width <= w_px) or size <= min_size:
             return t
-        size = max(size - 0.25, min_size)
+        size = max(size - 0.3, min_size)
