@@ -64,6 +64,13 @@ def is_ours(name: str, record: Record, first: tuple) -> bool:
     return name not in record.marked and signature_matches(name, first)
 
 
+def owns_sheet(pkg: Package, name: str, record: Record | None = None) -> bool:
+    """Is the sheet ``name`` driftsheet's own (in the record and marked)? Reads that sheet's
+    first row only: never a million-row Landing Points sheet for another's sake."""
+    record = record or read_record(pkg, L.rc(L.RESULTS.anchor))
+    return pkg.sheet_part(name) is not None and is_ours(name, record, first_row(pkg, name))
+
+
 def owned_sheet_names(pkg: Package) -> set[str]:
     """The sheets of the book that are driftsheet's own: in the record and marked."""
     record = read_record(pkg, L.rc(L.RESULTS.anchor))

@@ -20,7 +20,7 @@ import json
 
 from . import layout as L
 from .names import BadReference, cell_block, reference
-from .ownership import owned_sheet_names
+from .ownership import owns_sheet
 from .package import Package
 from .record import fingerprint, read_record
 from .sheetxml import cell_xml
@@ -122,7 +122,7 @@ def mark_stale(pkg: Package, why: str) -> list[str]:
     """Mark what ``pkg`` holds of its earlier inputs stale because of ``why`` ("the F214 rows
     were fetched again ..."): the Results area and the Report of a run, a launch window, the
     limits. Returns a note for the user of each."""
-    owned = owned_sheet_names(pkg)
+    record = read_record(pkg, L.rc(L.RESULTS.anchor))
     styles = StylesPart(pkg)
     notes = []
     run_at = _mark_results(pkg, why, styles)
@@ -133,7 +133,7 @@ def mark_stale(pkg: Package, why: str) -> list[str]:
         titles.insert(0, (L.REPORT_SHEET, f"this report is of the run at {run_at} UTC,", "driftsheet"))
     for name, what, command in titles:
         part = pkg.sheet_part(name)
-        if part is None or name not in owned:
+        if part is None or not owns_sheet(pkg, name, record):
             continue
         _mark_sheet(pkg, part, what, command, why, styles)
         if name != L.REPORT_SHEET:
@@ -173,13 +173,14 @@ def mark_changed_inputs(pkg: Package, inp) -> list[str]:
     inputs that changed. Returns a note for the user of each."""
     record = read_record(pkg, L.rc(L.RESULTS.anchor))
     changed = {name: changed_inputs(text, inp) for name, text in record.flown.items()}
+    if not any(changed.values()):
+        return []
     notes = []
     styles = StylesPart(pkg)
-    owned = owned_sheet_names(pkg)
     for name, what, command in SHEETS:
         keys = changed.get(name)
         part = pkg.sheet_part(name)
-        if not keys or part is None or name not in owned:
+        if not keys or part is None or not owns_sheet(pkg, name, record):
             continue
         shown = ", ".join(keys[:6]) + (f" and {len(keys) - 6} more" if len(keys) > 6 else "")
         _mark_sheet(pkg, part, what, command, f"inputs were changed ({shown})", styles)
