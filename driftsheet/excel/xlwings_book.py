@@ -30,10 +30,11 @@ from ..workbook.cells import Cell, Chart
 from ..workbook.plan import WritePlan, build_plan
 from ..workbook.forecast_sheets import winds_of_book
 from ..workbook.names import BadReference, reference
-from ..workbook.ownership import (check_sheets, claim_problem, main_sheet_names, marked, record_written, results_claim,
-                                  rows_to_read, shifts_of)
+from ..workbook.ownership import (check_sheets, claim_problem, is_ours, main_sheet_names, marked, record_written,
+                                  results_claim, rows_to_read, shifts_of)
 from ..workbook.record import Record, legacy_record, record_from_values
 from ..workbook.safe_io import read_workbook_bytes
+from ..workbook.stale import changed_note, changed_sheets, changed_why, stale_line
 
 TITLE = "driftsheet"
 XL_XY_SCATTER, XL_XY_SCATTER_LINES_NO_MARKERS = -4169, 75
@@ -377,9 +378,24 @@ def run(book) -> WritePlan:
     result.passes_source = reader.passes_source({}, values, loc)
     plan = build_plan(result, results_anchor(book))
     ui.status("driftsheet: writing the results...")
-    for note in write_plan(book, plan, native_charts=ui.native_charts):
+    for note in write_plan(book, plan, native_charts=ui.native_charts) + _mark_changed_inputs(book, inp):
         _say(f"warning: {note}")
     return plan
+
+
+def _mark_changed_inputs(book, inp) -> list[str]:
+    """A launch window or limits of other inputs than this run's are marked stale, through
+    Excel, as a run from the command line marks them (:mod:`driftsheet.workbook.stale`)."""
+    record = read_record(book, results_anchor(book))
+    names = [s.name for s in book.sheets]
+    notes = []
+    for name, what, command, shown in changed_sheets(record, inp):
+        if name not in names or not is_ours(name, record, _first_row(book, name)):
+            continue
+        cell = book.sheets[name].range("A1")
+        cell.value = stale_line(cell.value, what, command, changed_why(shown))
+        notes.append(changed_note(name, command, shown))
+    return notes
 
 
 def press_to_run(book=None) -> None:

@@ -110,11 +110,16 @@ def _mark_results(pkg: Package, why: str, styles: StylesPart) -> str | None:
     return str(run_at)
 
 
-def _mark_sheet(pkg: Package, part: str, what: str, command: str, why: str, styles: StylesPart) -> None:
-    """Mark the first line of one of driftsheet's sheets stale, keeping an earlier mark's
-    reasons for other things (:func:`reasons`)."""
+def stale_line(old: object, what: str, command: str, why: str) -> str:
+    """The first line of one of driftsheet's sheets marked stale because of ``why``, keeping
+    the reasons of an earlier mark in ``old`` for other things (:func:`reasons`)."""
     head, tail = f"{STALE}: {what} before ", f"; run {command} on this book again"
-    text = head + reasons(part_values(pkg, part, rows={1}).get((1, 1)), head, tail, why) + tail
+    return head + reasons(old, head, tail, why) + tail
+
+
+def _mark_sheet(pkg: Package, part: str, what: str, command: str, why: str, styles: StylesPart) -> None:
+    """Mark the first line of one of driftsheet's sheets stale."""
+    text = stale_line(part_values(pkg, part, rows={1}).get((1, 1)), what, command, why)
     patch_sheet(pkg, part, {(1, 1): cell_xml("A1", text, styles.xf("warning", "@"))})
 
 
@@ -167,24 +172,42 @@ def changed_inputs(recorded: str, inp) -> list[str]:
     return [k for k in sorted(then) if k in now and then[k] != now[k]]
 
 
+def changed_sheets(record, inp) -> list[tuple[str, str, str, str]]:
+    """The sheets of :data:`SHEETS` whose recorded inputs differ from ``inp``: (sheet, what it
+    holds, the command that makes it again, the inputs that changed in words)."""
+    out = []
+    for name, what, command in SHEETS:
+        text = record.flown.get(name)
+        keys = changed_inputs(text, inp) if text else []
+        if keys:
+            out.append((name, what, command, ", ".join(keys[:6]) + (f" and {len(keys) - 6} more" if len(keys) > 6
+                                                                      else "")))
+    return out
+
+
+def changed_note(name: str, command: str, shown: str) -> str:
+    return f"the '{name}' sheet was made before {shown} changed, and is marked stale: run {command} on the book again"
+
+
 def mark_changed_inputs(pkg: Package, inp) -> list[str]:
     """After a run on ``inp``: mark stale each of driftsheet's sheets whose recorded inputs
     differ (a launch window or limits found before an input was edited by hand), naming the
     inputs that changed. Returns a note for the user of each."""
     record = read_record(pkg, L.rc(L.RESULTS.anchor))
-    changed = {name: changed_inputs(text, inp) for name, text in record.flown.items()}
-    if not any(changed.values()):
+    changed = changed_sheets(record, inp)
+    if not changed:
         return []
     notes = []
     styles = StylesPart(pkg)
-    for name, what, command in SHEETS:
-        keys = changed.get(name)
+    for name, what, command, shown in changed:
         part = pkg.sheet_part(name)
-        if not keys or part is None or not owns_sheet(pkg, name, record):
+        if part is None or not owns_sheet(pkg, name, record):
             continue
-        shown = ", ".join(keys[:6]) + (f" and {len(keys) - 6} more" if len(keys) > 6 else "")
-        _mark_sheet(pkg, part, what, command, f"inputs were changed ({shown})", styles)
-        notes.append(f"the '{name}' sheet was made before {shown} changed, and is marked stale: run {command} on the "
-                     f"book again")
+        _mark_sheet(pkg, part, what, command, changed_why(shown), styles)
+        notes.append(changed_note(name, command, shown))
     styles.save()
     return notes
+
+
+def changed_why(shown: str) -> str:
+    return f"inputs were changed ({shown})"

@@ -144,3 +144,21 @@ def test_inputs_read_through_xlwings_equal_the_openpyxl_reading(tmp_path):
     from driftsheet import Inputs
     assert Inputs.from_dict(values) == Inputs.from_dict(paper_example())
     assert {s.key for s in SPECS} == set(values)
+
+
+def test_pressed_after_an_input_was_edited_a_launch_window_of_the_old_inputs_is_marked_stale(tmp_path, capsys):
+    """The button marks a launch window of other inputs stale, as a run from the command line
+    does (tests/workbook/test_stale.py), through Excel's own cells."""
+    import shutil
+
+    from helpers import ROOT, cli
+    book = tmp_path / "lw.xlsx"
+    shutil.copy(ROOT / "samples" / "launch-window.xlsx", book)
+    assert cli("window", book, "--from", "2027-06-12T11:00Z", "--to", "2027-06-12T12:00Z", "--points", 500, "-q",
+               capsys=capsys)[0] == 0
+    pos = openpyxl.load_workbook(book).sheetnames.index(L.WINDOW_SHEET)
+    unchanged = remote(tmp_path, payload(book, {"points": 500}))["actions"]
+    assert grid_value(unchanged, pos, 1, 1) is None            # the same inputs: the window is left as it is
+    actions = remote(tmp_path, payload(book, {"points": 500, "range_radius_m": 2500.0}))["actions"]
+    assert grid_value(actions, pos, 1, 1) == ("STALE: this launch window was flown before inputs were changed "
+                                             "(range_radius_m); run driftsheet window on this book again")
