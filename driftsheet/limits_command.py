@@ -134,12 +134,15 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
                           _limit_at_pad(hinp, ens, src, cautious, best, step_ft))
         hourly = bool(hours or start or end)
         about = [("Book", name),
-                 ("Winds", plans[0][3].describe() + (", and each later hour's stored profile" if hourly else "")
+                 ("Winds", plans[0][3].describe() + (", and each later hour's stored profile"
+                                                     if hourly and len(plans) > 1 else "")
                   if plans else ""),
                  ("Error model", (models[0] + (", in the first hour flown (its σ deep grows with each later hour's "
                                                "age)" if hourly and len(plans) > 1 else "")
                                   + ("; advice_rule cautious: each trial follows the most cautious of the error "
-                                     "models, named with it" if cautious else "")) if models else ""),
+                                     "models, named with it" if cautious else "")) if models else
+                  "none: no trial was flown (the surface wind is over the limit in every hour)" if rows and
+                  all(not lim.trials for _, lim in rows) else ""),
                  ("Threshold", f"{inp.outside_threshold_pct:g} % of landings outside"),
                  ("Passes, seed", (f"{inp.points:,} passes a trial" if isinstance(inp.points, int) else
                                    f"{TRIAL_START_POINTS:,} passes a trial to start, as points is {inp.points}")

@@ -166,7 +166,7 @@ def limits_figure(outcome, about: list[tuple[str, object]], book: str = ""):
     if len(rows) > TABLE_ROWS:
         ax.text(0, -0.03, f"... and {len(rows) - TABLE_ROWS} more hours on the 'Limits' sheet", fontsize=6,
                 transform=ax.transAxes)
-    info = "  ".join(f"{k}: {v}" for k, v in about if k in ("Winds", "Error model", "Threshold", "Passes, seed",
+    info = "  ".join(f"{k}: {v}" for k, v in about if v not in ("", None) and k in ("Winds", "Error model", "Threshold", "Passes, seed",
                                                               "Held as typed", "Forecast age"))
     # the facts and the footer as one block, so a longer fact pushes the footer down, not over it
     fit_text(fig, 0.05, 0.068, f"{info}\ndriftsheet {__version__}. {TAIL}", 0.9, 0.063, 6, color="0.3",

@@ -110,7 +110,7 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
     if note:
         ax.text(0, 1.0 - (len(rows) + 1.3) * step, "\n".join(textwrap.wrap(note, 175)), fontsize=5.8, va="top",
                 transform=ax.transAxes)
-    info = "  ".join(f"{k}: {v}" for k, v in about if k in ("Winds", "Passes an hour, seed", "Forecast age",
+    info = "  ".join(f"{k}: {v}" for k, v in about if v not in ("", None) and k in ("Winds", "Passes an hour, seed", "Forecast age",
                                                                 "Failure modes"))
     # the facts and the footer as one block, so a longer fact pushes the footer down, not over it
     fit_text(fig, 0.05, 0.047, f"{info}\ndriftsheet {__version__}. {TAIL}", 0.9, 0.042, 6.5, color="0.3",

@@ -315,6 +315,9 @@ def test_a_surface_wind_over_the_limit_rules_out_the_best_pad_too(tmp_path, caps
                        "--area-radius", 500, "--points", 2000, "--no-save", "--json", capsys=capsys)
     d = json.loads(out)
     assert d["best_pad_limit"]["limit_ft"] is None and d["best_pad_limit"]["stopped"] == d["limits"][0]["stopped"]
+    # one hour, no trial: no "each later hour", and no blank error model
+    assert d["about"]["Winds"] == "CSV table, valid 2027-06-12T19:00Z"
+    assert d["about"]["Error model"] == "none: no trial was flown (the surface wind is over the limit in every hour)"
 
 
 def test_an_undecided_trial_reports_the_passes_it_flew_and_stops_when_passes_do_not_help():
