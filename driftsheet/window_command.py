@@ -231,6 +231,7 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
                  ("Failure modes", "set: P(outside) is combined over them" if any_failure(inp) else "none set")]
         if run.notes:
             about.append(("Notes", "; ".join(run.notes)))
+        about = [(k, v) for k, v in about if v not in ("", None)]   # a table's winds were read, not fetched
         run.notes += write_owned_sheets(run.pkg, [window_sheet(win, about)], name,
                                         flown={L.WINDOW_SHEET: flown_inputs(inp, HOURLY_KEYS)})
         run.save()

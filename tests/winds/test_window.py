@@ -220,3 +220,19 @@ def test_each_hour_is_as_old_a_forecast_as_its_launch_would_be(tmp_path, open_me
         assert h.risk.p == alone.decision.driver.p and h.radius_997_m == alone.decision.driver.radius_997_m
     first, last = o.window.hours[0].result, o.window.hours[-1].result
     assert "σ deep 1.80 m/s" in first.model and "σ deep 2.30 m/s" in last.model    # 1.5 + 0.1 × 3, 1.5 + 0.1 × 8
+
+
+def test_the_windows_facts_say_when_the_winds_were_fetched_and_nothing_for_a_table(tmp_path, open_meteo):
+    """A CSV table's winds were read, not fetched: no empty 'Fetched (UTC)' row on the sheet."""
+    import shutil
+
+    from helpers import ROOT
+    fetched = dict(run_window(window_book(tmp_path, open_meteo), end="2026-12-15T10:00Z", write=False).about)
+    assert fetched["Fetched (UTC)"].endswith("Z") and fetched["Winds"] == "Open-Meteo forecast ukmo_seamless"
+    book = tmp_path / "lw.xlsx"
+    shutil.copy(ROOT / "samples" / "launch-window.xlsx", book)
+    o = run_window(book, start="2027-06-12T12:00Z", end="2027-06-12T12:00Z", points=500)
+    assert "Fetched (UTC)" not in dict(o.about) and dict(o.about)["Winds"] == "CSV table"
+    ws = openpyxl.load_workbook(book)[L.WINDOW_SHEET]
+    labels = [ws.cell(r, 1).value for r in range(2, L.WINDOW_TABLE_ROW)]
+    assert "Fetched (UTC)" not in labels and "Winds" in labels
