@@ -4,17 +4,21 @@ docs/MODEL.md "Altitude limits and the best launch point" gives the reasoning.
 
 **The apogee limit.** Everything but the apogee is held as typed (the main's deployment
 height, the chutes, the winds; a motor-ejection flight keeps its main at apogee). P(outside)
-under the book's error model, combined over the failure modes when they are set, is found at
+under the model that decides the advice (the book's, or the most cautious under ``advice_rule``
+cautious), combined over the failure modes when they are set, is found at
 apogees in steps the user can fly (``step_ft``, default 500 ft) until it is no longer GO, then
 bisected to ``resolution_ft`` (100 ft). Every trial is a direct run with the book's seed, so
 the trials share their drawn wind errors (common random numbers: the forecast model draws two
 normals a pass whatever the apogee) and the curve is smooth. A trial that cannot decide at
-the book's passes is run again with twice as many, up to ``max_points``; one that still
-straddles the threshold is undecided. The search stops at the wind table's top.
+the book's passes is run again with twice as many, up to :data:`MAX_MULTIPLE` times them,
+unless doubling leaves its interval as wide (:data:`NARROWING`: an ensemble's members bind
+it); one that still straddles the threshold is undecided. The search stops at the wind
+table's top.
 
 **The best launch point.** For a given apogee and wind the landings move rigidly with the pad,
 so a pad moved by s lands every pass at (landing + s): P(outside) over a grid of pads in the
-launch area needs no new passes. The grid is refined around its best point.
+launch area needs no new passes, every error model's shifted as the run judged its own pad
+(:func:`pad_risk`). The grid is refined around its best point.
 """
 from __future__ import annotations
 
