@@ -14,23 +14,31 @@ from .style import (DIRECTION_LIMITS, LINE_WIDTH_PT, MARKER_SIZE, PLOT_MAX_POINT
                     hex_colour, scatter_limits)
 
 
-def hour_ticks(ax, times) -> str:
-    """Ticks of a time axis on whole hours (UTC), at most a dozen: never 07:12 or 15:30. Within
-    one day they read 15:00 and the day is returned for the axis label ("16 Dec 2026");
-    across days each tick carries its day."""
-    import math
+#: Tick spacings (hours) a time axis may take: divisors of a day, so every day starts on a tick.
+HOUR_STEPS = (1, 2, 3, 4, 6, 8, 12, 24)
 
+
+def hour_ticks(ax, times) -> str:
+    """Ticks of a time axis on whole hours (UTC), at most a dozen: never 07:12 or 15:30. They
+    read 15:00; across days a midnight tick reads its day (17 Dec). Returns the day or days for
+    the axis label ("16 Dec 2026", "16 Dec to 18 Dec 2026"). The caller sets the view."""
     import matplotlib.dates as mdates
+    from matplotlib.ticker import FuncFormatter
     if not times:
         return ""
     lo, hi = min(times), max(times)
     span_h = (hi - lo).total_seconds() / 3600.0
-    ax.xaxis.set_major_locator(mdates.HourLocator(interval=max(1, math.ceil(span_h / 12))))
+    step = next((h for h in HOUR_STEPS if span_h / h <= 12), HOUR_STEPS[-1])
+    ax.xaxis.set_major_locator(mdates.HourLocator(byhour=range(0, 24, step)))
     one_day = lo.date() == hi.date()
-    ax.xaxis.set_major_formatter(mdates.DateFormatter("%H:%M" if one_day else "%d %b %H:%M"))
-    if span_h < 1.0:   # one hour: a view round it that holds its tick
-        ax.set_xlim(mdates.date2num(lo) - 0.5 / 24, mdates.date2num(hi) + 0.5 / 24)
-    return lo.strftime("%d %b %Y") if one_day else ""
+
+    def label(x, _pos):
+        t = mdates.num2date(x)
+        return t.strftime("%d %b") if t.hour == 0 and not one_day else t.strftime("%H:%M")
+    ax.xaxis.set_major_formatter(FuncFormatter(label))
+    if one_day:
+        return lo.strftime("%d %b %Y")
+    return f"{lo:%d %b} to {hi:%d %b %Y}" if lo.year == hi.year else f"{lo:%d %b %Y} to {hi:%d %b %Y}"
 
 
 def scatter_axes(ax, result: Result, halfwidth: float | None = None) -> None:

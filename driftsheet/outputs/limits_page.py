@@ -19,7 +19,7 @@ from .page_text import fit_text
 from .style import PLOT_MAX_POINTS, VERDICT_COLOURS, fit_limits, hex_colour as _c
 
 A4 = (8.27, 11.69)
-TABLE_ROWS = 26
+TABLE_ROWS = 16   # rows the table has room for at 6 pt (the last may say how many more)
 BEST_PAD_LABEL = "best pad"
 
 
@@ -152,20 +152,20 @@ def limits_figure(outcome, about: list[tuple[str, object]], book: str = ""):
     header = ["Valid time (UTC)", "Apogee limit", "NO-GO from", "Undecided", "Trials", "Note"]
     xs = [0.0, 0.18, 0.31, 0.44, 0.6, 0.68]
     table = []
-    for t, lim in rows[:TABLE_ROWS]:
+    more = len(rows) - TABLE_ROWS + 1 if len(rows) > TABLE_ROWS else 0
+    for t, lim in rows[:TABLE_ROWS - 1] if more else rows:
         und = ("" if not lim.undecided else f"{lim.undecided[0]:,.0f} ft" if lim.undecided[0] == lim.undecided[1]
                else f"{lim.undecided[0]:,.0f}–{lim.undecided[1]:,.0f} ft")
         table.append([t or "the book's winds", f"{lim.limit_ft:,.0f} ft" if lim.limit_ft is not None else "—",
                       f"{lim.nogo_ft:,.0f} ft" if lim.nogo_ft is not None else "—", und, f"{len(lim.trials)}",
                       textwrap.shorten(lim.brief or lim.stopped, 60) if lim.stopped else ""])
+    if more:   # the last row says how many more, where the footer cannot run into it
+        table.append([f"... and {more} more hours on the 'Limits' sheet", "", "", "", "", ""])
     step = 1.0 / (max(len(table), 12) + 1.5)
     for i, row in enumerate([header] + table):
         for x, text in zip(xs, row):
             ax.text(x, 1.0 - i * step, text, fontsize=6, va="top", transform=ax.transAxes,
                     fontweight="bold" if i == 0 else "normal")
-    if len(rows) > TABLE_ROWS:
-        ax.text(0, -0.03, f"... and {len(rows) - TABLE_ROWS} more hours on the 'Limits' sheet", fontsize=6,
-                transform=ax.transAxes)
     info = "  ".join(f"{k}: {v}" for k, v in about if v not in ("", None) and k in ("Winds", "Error model", "Threshold", "Passes, seed",
                                                               "Held as typed", "Forecast age"))
     # the facts and the footer as one block, so a longer fact pushes the footer down, not over it

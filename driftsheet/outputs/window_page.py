@@ -19,7 +19,7 @@ from .page_text import fit_text
 from .style import VERDICT_COLOURS, hex_colour as _c
 
 A4 = (8.27, 11.69)
-TABLE_ROWS = 36
+TABLE_ROWS = 24   # rows the table has room for at 6 pt, with the note below them
 
 
 def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
@@ -73,6 +73,11 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
                    label="safety-code limit")
     a3.set_ylabel("wind (mph)", fontsize=8)
     a3.legend(fontsize=6, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, frameon=False)
+    if times:   # every chart over the window's hours, the one without data (no boundary) too
+        import matplotlib.dates as mdates
+        pad = max(0.5 / 24, 0.03 * (mdates.date2num(max(times)) - mdates.date2num(min(times))))
+        for ax in axes:
+            ax.set_xlim(mdates.date2num(min(times)) - pad, mdates.date2num(max(times)) + pad)
     for ax in axes:
         day = hour_ticks(ax, times)
         ax.grid(alpha=0.3)
@@ -87,7 +92,8 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
               "Advice"]
     xs = [0.0, 0.22, 0.31, 0.41, 0.5, 0.6, 0.76, 0.87]
     rows = []
-    for h in win.hours[:TABLE_ROWS]:
+    more = len(win.hours) - TABLE_ROWS + 1 if len(win.hours) > TABLE_ROWS else 0
+    for h in win.hours[:TABLE_ROWS - 1] if more else win.hours:
         if not h.ok:
             rows.append([h.valid_time, "missing: " + h.missing[:70], "", "", "", "", "", ""])
             continue
@@ -98,15 +104,15 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
                      f"{h.touchdown_range_m:,.0f}",
                      f"{h.radius_997_m:,.0f}" + ("*" if h in win.beyond_radius else ""), pct(r.p) if r else "—",
                      pct_interval(r.ci_low, r.ci_high) if r else "—", h.model, VERDICT_WORDS[h.verdict]])
+    if more:   # the last row says how many more, where the footer cannot run into it
+        rows.append([f"... and {more} more hours on the 'Launch Window' sheet", "", "", "", "", "", "", ""])
     note = win.beyond_radius_note()
     step = 1.0 / (max(len(rows), 12) + 1.5 + (3.0 if note else 0.0))   # room below the rows for the note
     for i, row in enumerate([header] + rows):
         for x, text in zip(xs, row):
             ax.text(x, 1.0 - i * step, text, fontsize=6, va="top", transform=ax.transAxes,
-                    fontweight="bold" if i == 0 or (i > 0 and win.hours[i - 1] is best) else "normal")
-    if len(win.hours) > TABLE_ROWS:
-        ax.text(0, -0.02, f"... and {len(win.hours) - TABLE_ROWS} more hours on the 'Launch Window' sheet",
-                fontsize=6, transform=ax.transAxes)
+                    fontweight="bold" if i == 0 or (0 < i <= len(win.hours) - more and win.hours[i - 1] is best)
+                    else "normal")
     if note:
         ax.text(0, 1.0 - (len(rows) + 1.3) * step, "\n".join(textwrap.wrap(note, 175)), fontsize=5.8, va="top",
                 transform=ax.transAxes)

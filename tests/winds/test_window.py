@@ -236,3 +236,28 @@ def test_the_windows_facts_say_when_the_winds_were_fetched_and_nothing_for_a_tab
     ws = openpyxl.load_workbook(book)[L.WINDOW_SHEET]
     labels = [ws.cell(r, 1).value for r in range(2, L.WINDOW_TABLE_ROW)]
     assert "Fetched (UTC)" not in labels and "Winds" in labels
+
+
+def test_a_two_day_window_page_ticks_its_hours_and_its_days_and_keeps_its_table_apart(tmp_path, open_meteo):
+    """48 hours: the ticks fell every 4 hours as '16 Dec 20:00', twelve of them running into each
+    other; the table's 36 rows at 6 pt overlapped and its '... and 12 more' ran into the footer;
+    and without a boundary the empty P(outside) chart had a view of its own."""
+    from driftsheet.outputs.figures import plt
+    from driftsheet.outputs.window_page import TABLE_ROWS, window_figure
+    from helpers import overlapping_texts
+    path = window_book(tmp_path, open_meteo, range_radius_m=None, points=200)
+    fetch_winds(path, time=START, hours=48)
+    o = run_window(path, write=False)
+    assert len(o.window.hours) == 48
+    fig = window_figure(o.window, o.about, "window.xlsx")
+    try:
+        assert overlapping_texts(fig) == []
+        labels = [[t.get_text() for t in ax.get_xticklabels() if t.get_text()] for ax in fig.axes[:3]]
+        assert labels[0] == labels[1] == labels[2] and len(labels[0]) <= 13
+        assert "16 Dec" in labels[0] and all(len(x) == 5 for x in labels[0] if x[0].isdigit() and ":" in x)
+        assert fig.axes[0].get_xlim() == fig.axes[2].get_xlim()
+        assert fig.axes[2].get_xlabel() == "valid time (UTC), 15 Dec to 17 Dec 2026"
+        table = [t.get_text() for t in fig.axes[3].texts]
+        assert f"... and {48 - TABLE_ROWS + 1} more hours on the 'Launch Window' sheet" in table
+    finally:
+        plt.close(fig)
