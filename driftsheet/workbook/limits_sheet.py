@@ -9,7 +9,7 @@ from ..model.decision import VERDICT_WORDS
 from ..outputs.style import COLOURS
 from . import layout as L
 from .cells import Cell, Chart, Sheet, Table, series_of
-from .window_sheet import excel_time, hourly_axis
+from .window_sheet import excel_time, fit_facts, hourly_axis
 
 TABLE_ROW = 12          # the hours' table header; the trials' table follows it
 #: The charts, right of the tables and below the facts (whose long lines run on to the right).
@@ -35,7 +35,7 @@ def limits_sheet(rows: list[tuple[str | None, object]], about: list[tuple[str, o
     info = [(label, value) for label, value in about if value not in ("", None)]   # a fact with nothing to say
     if best is not None:
         info.append(("Best pad", best.describe()))
-    for i, (label, value) in enumerate(info[:TABLE_ROW - 3], start=2):
+    for i, (label, value) in enumerate(fit_facts(info, TABLE_ROW - 3), start=2):
         cells += [Cell(i, 1, label, style="label"), Cell(i, 2, value, "@" if isinstance(value, str) else "General")]
     hours = [[excel_time(t) if t else None, lim.limit_ft, lim.nogo_ft, *(lim.undecided or (None, None)),
               lim.stopped or ("" if lim.limit_ft is not None else "not GO at the first step")] for t, lim in rows]

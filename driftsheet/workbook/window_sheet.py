@@ -34,6 +34,14 @@ def hourly_axis(valid_times: list[str]) -> tuple[tuple[float, float] | None, flo
     return ((min(serials), max(serials)) if n > 1 else None), max(1, -(-n // 12)) / 24.0, "dd hh:mm"
 
 
+def fit_facts(rows: list[tuple[str, object]], room: int) -> list[tuple[str, object]]:
+    """(label, value) rows for ``room`` rows above a table: those past the room go, whole and
+    labelled, into the last row, never dropped."""
+    if len(rows) <= room:
+        return rows
+    return rows[:room - 1] + [("More", "; ".join(f"{k}: {v}" for k, v in rows[room - 1:]))]
+
+
 def window_sheet(win: Window, about: list[tuple[str, object]]) -> Sheet:
     """The sheet: ``about`` (label, value) rows under the title, the best hour and why,
     then the table of hours and the charts."""
@@ -48,7 +56,7 @@ def window_sheet(win: Window, about: list[tuple[str, object]]) -> Sheet:
     if win.beyond_radius_note():
         rows.append(("Touchdown beyond 99.7 %", win.beyond_radius_note()[2:]))
     rows += list(about)
-    for i, (label, value) in enumerate(rows[:L.WINDOW_TABLE_ROW - 3], start=2):
+    for i, (label, value) in enumerate(fit_facts(rows, L.WINDOW_TABLE_ROW - 3), start=2):
         cells += [Cell(i, 1, label, style="label"), Cell(i, 2, value, "@" if isinstance(value, str) else "General")]
     cols: list[list] = [[] for _ in HEADER]
     for h in win.hours:

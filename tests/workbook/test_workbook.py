@@ -436,3 +436,13 @@ def test_every_warning_is_in_the_results_area_however_many():
     rows = [cells[L.RESULTS.warning_cell(i)] for i in range(L.WARNING_ROWS)]
     assert rows[:7] == [f"warning {i}" for i in range(7)]
     assert rows[7] == "(4 warnings in this cell) warning 7 | warning 8 | warning 9 | warning 10"
+
+
+def test_the_facts_above_a_table_are_never_dropped():
+    """The Limits sheet has nine rows above its table: with notes and a best pad it held ten
+    facts, and the best pad went; the last row now holds the rest, labelled."""
+    from driftsheet.workbook.window_sheet import fit_facts
+    rows = [(f"fact {i}", f"value {i}") for i in range(10)]
+    assert fit_facts(rows, 10) == rows
+    got = fit_facts(rows, 9)
+    assert got[:8] == rows[:8] and got[8] == ("More", "fact 8: value 8; fact 9: value 9")
