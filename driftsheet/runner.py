@@ -143,6 +143,6 @@ def run_book(path: Path | str, out: Path | str | None = None, *, points: int | s
         run.notes = []
         plan = build_plan(result, run.book.results_anchor)
         write_plan(run.pkg, plan, run.path.name)
-        run.notes += mark_changed_inputs(run.pkg, run.inp)   # a launch window or limits of other inputs say so
+        run.notes += mark_changed_inputs(run.pkg, run.inp, run.write)   # a window or limits of other inputs say so
         run.save()
     return Outcome(result, plan, run.target if write else None, run.notes, plan.run)

@@ -185,14 +185,17 @@ def changed_sheets(record, inp) -> list[tuple[str, str, str, str]]:
     return out
 
 
-def changed_note(name: str, command: str, shown: str) -> str:
-    return f"the '{name}' sheet was made before {shown} changed, and is marked stale: run {command} on the book again"
+def changed_note(name: str, command: str, shown: str, marked: bool = True) -> str:
+    """What a run says of a sheet of other inputs (``marked``: and marked it, in what it saves)."""
+    return (f"the '{name}' sheet was made before {shown} changed" + (", and is marked stale" if marked else "")
+            + f": run {command} on the book again")
 
 
-def mark_changed_inputs(pkg: Package, inp) -> list[str]:
+def mark_changed_inputs(pkg: Package, inp, saved: bool = True) -> list[str]:
     """After a run on ``inp``: mark stale each of driftsheet's sheets whose recorded inputs
     differ (a launch window or limits found before an input was edited by hand), naming the
-    inputs that changed. Returns a note for the user of each."""
+    inputs that changed. Returns a note for the user of each (``saved``: the marks will be
+    saved; with --no-save they are only said)."""
     record = read_record(pkg, L.rc(L.RESULTS.anchor))
     changed = changed_sheets(record, inp)
     if not changed:
@@ -204,7 +207,7 @@ def mark_changed_inputs(pkg: Package, inp) -> list[str]:
         if part is None or not owns_sheet(pkg, name, record):
             continue
         _mark_sheet(pkg, part, what, command, changed_why(shown), styles)
-        notes.append(changed_note(name, command, shown))
+        notes.append(changed_note(name, command, shown, saved))
     styles.save()
     return notes
 

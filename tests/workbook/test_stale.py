@@ -138,6 +138,13 @@ def test_a_run_on_inputs_edited_by_hand_marks_a_launch_window_and_limits_of_the_
                                               "run driftsheet limits on this book again")
     set_cell(book, "range_radius_m", 2500.0)
     set_cell(book, "main_ft", 600.0)
+    # --no-save says so, and marks nothing (it writes nothing)
+    from helpers import digest
+    before = digest(book)
+    rc, out, err = cli(book, "--points", 500, "--no-save", capsys=capsys)
+    assert rc == 0 and digest(book) == before
+    assert ("the 'Launch Window' sheet was made before main_ft, range_radius_m changed: run driftsheet window on the "
+            "book again") in err
     rc, out, err = cli(book, "--points", 500, capsys=capsys)
     assert rc == 0, err
     assert ("the 'Launch Window' sheet was made before main_ft, range_radius_m changed, and is marked stale: run "
