@@ -300,9 +300,9 @@ def summary(result, output) -> str:
     advice = advice_line(result)
     if advice:
         lines.append(advice)
-    note = result.decision.figures_note() if result.decision else ""
+    note = result.decision.figures_note("the figures below") if result.decision else ""
     if note:
-        lines.append(f"            {note.replace('the figures', 'the figures below', 1)} ('By model' gives each)")
+        lines.append(f"            {note} ('By model' gives each)")
     lines += [
         f"From pad    touchdown {rso.touchdown_range_m:,.0f} m at {rso.touchdown_bearing_deg:.0f}° true (mean pass); "
         f"landings {ps.range_m.mean:,.0f} m, σ {ps.range_m.sd:,.0f} m; 99.7 % ellipse {el.semi_major_m:,.0f} × "

@@ -153,12 +153,12 @@ class Decision:
         """The book's error model: the one whose passes give every figure but the advice's."""
         return next(r.model for r in self.risks if r.configured)
 
-    def figures_note(self) -> str:
+    def figures_note(self, figures: str = "the figures") -> str:
         """Where the advice follows another model than the book's (advice_rule cautious), whose
-        the run's other figures are; else ""."""
+        the run's other ``figures`` are; else ""."""
         if self.driver.model == self.book_model:
             return ""
-        return (f"the figures are the {self.book_model.short} model's, the book's; the advice is the "
+        return (f"{figures} are the {self.book_model.short} model's, the book's; the advice is the "
                 f"{self.driver.model.short} model's")
 
     @property
