@@ -123,7 +123,10 @@ def read_flights(path: Path) -> list[Flight]:
                 place = where(e.key)
             raise DriftsheetError(f"{place}: {e.problem}" + (f"; expected {e.expected}" if e.expected else "")) from None
     if not flights:
-        raise DriftsheetError(f"{path.name}: sheet '{L.FLIGHTS_SHEET}' has no flights from row {L.FLIGHT_FIRST_ROW}")
+        raise DriftsheetError(f"{path.name}: sheet '{L.FLIGHTS_SHEET}' has no flights from row {L.FLIGHT_FIRST_ROW}; "
+                              f"expected one row per flight there (the columns named in row 1), its F214 rows on "
+                              f"'{L.FLIGHT_F214_SHEET}', or the flights read from recorded tracks with "
+                              f"`driftsheet flight TRACK... -o FLIGHTS.xlsx`")
     return flights
 
 

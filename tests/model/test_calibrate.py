@@ -198,3 +198,15 @@ def test_too_few_flights_is_one_line_naming_the_file(tmp_path, capsys):
     assert (rc, out) == (1, "") and not (tmp_path / "c.xlsx").exists()
     assert err == ("driftsheet: error: one.xlsx: has 1 flight(s); expected at least 2 recorded flights (20 or more "
                    "for a useful fit)\n")
+
+
+def test_an_empty_flights_layout_says_what_to_put_in_it(tmp_path, capsys):
+    from helpers import cli
+    book = tmp_path / "fl.xlsx"
+    assert cli("new", "--flights", book, "-q", capsys=capsys)[0] == 0
+    for command in ("calibrate", "verify"):
+        rc, out, err = cli(command, book, "--no-save", capsys=capsys)
+        assert rc == 1 and err == (
+            "driftsheet: error: fl.xlsx: sheet 'Flights' has no flights from row 3; expected one row per flight there "
+            "(the columns named in row 1), its F214 rows on 'Flight F214', or the flights read from recorded tracks "
+            "with `driftsheet flight TRACK... -o FLIGHTS.xlsx`\n")
