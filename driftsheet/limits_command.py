@@ -20,7 +20,7 @@ from .model.surface import over_limit_wind
 from . import utc
 from .runner import open_run
 from .utc import past_note
-from .window_command import age_words, hours_asked, plan_hours, said_once
+from .window_command import age_words, hours_asked, plan_hours, said_facts, said_once
 from .workbook import layout as L
 from .workbook.forecast_sheets import read_stored, stale_note, winds_of_book
 from .workbook.limits_sheet import limits_sheet
@@ -137,12 +137,7 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
                  ("Winds", plans[0][3].describe() + (", and each later hour's stored profile"
                                                      if hourly and len(plans) > 1 else "")
                   if plans else ""),
-                 ("Error model", (models[0] + (", in the first hour flown (its σ deep grows with each later hour's "
-                                               "age)" if hourly and len(plans) > 1 else "")
-                                  + ("; advice_rule cautious: each trial follows the most cautious of the error "
-                                     "models, named with it" if cautious else "")) if models else
-                  "none: no trial was flown (the surface wind is over the limit in every hour)" if rows and
-                  all(not lim.trials for _, lim in rows) else ""),
+                 ("Error model", _model_fact(models, rows, hourly and len(plans) > 1, cautious)),
                  ("Threshold", f"{inp.outside_threshold_pct:g} % of landings outside"),
                  ("Passes, seed", (f"{inp.points:,} passes a trial" if isinstance(inp.points, int) else
                                    f"{TRIAL_START_POINTS:,} passes a trial to start, as points is {inp.points}")
@@ -157,11 +152,24 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
             about.append(("Limit at the best pad", best_limit.describe()))
         if run.notes:
             about.append(("Notes", "; ".join(run.notes)))
+        about = said_facts(about)
         run.notes += write_owned_sheets(run.pkg, [limits_sheet(rows, about, best)], name,
                                         flown={L.LIMITS_SHEET: flown_inputs(inp, HOURLY_KEYS if hourly else ())})
         run.save()
     return LimitsOutcome(rows, best, best_limit, run.target if write else None, run_seed, run.notes,
                          result if area.kind != "none" else None, area if area.kind != "none" else None, about)
+
+
+def _model_fact(models: list[str], rows, several_hours: bool, cautious: bool) -> str:
+    """The limits' error model in words: the first trial's deciding model in full, or why there
+    is none (no trial flown)."""
+    if not models:
+        return ("none: no trial was flown (the surface wind is over the limit in every hour)"
+                if rows and all(not lim.trials for _, lim in rows) else "")
+    return (models[0] + (", in the first hour flown (its σ deep grows with each later hour's age)" if several_hours
+                         else "")
+            + ("; advice_rule cautious: each trial follows the most cautious of the error models, named with it"
+               if cautious else ""))
 
 
 def _limit_at_pad(inp, ens, src, cautious, best: BestPad, step_ft: float) -> Limit:

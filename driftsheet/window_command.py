@@ -170,6 +170,11 @@ def hour_warnings(hours: list[Hour]) -> list[str]:
     return said_once([(h.valid_time, h.result.warnings) for h in hours if h.ok])
 
 
+def said_facts(about: list[tuple[str, object]]) -> list[tuple[str, object]]:
+    """A sheet's (label, value) facts without those that have nothing to say."""
+    return [(k, v) for k, v in about if v not in ("", None)]
+
+
 def said_once(warned: list[tuple[str | None, list[str]]]) -> list[str]:
     """Warnings given by several hours' runs, each once: one that every hour gives as it is,
     one that only some give with those hours named. ``warned`` pairs an hour (None: the
@@ -231,7 +236,7 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
                  ("Failure modes", "set: P(outside) is combined over them" if any_failure(inp) else "none set")]
         if run.notes:
             about.append(("Notes", "; ".join(run.notes)))
-        about = [(k, v) for k, v in about if v not in ("", None)]   # a table's winds were read, not fetched
+        about = said_facts(about)   # a table's winds were read, not fetched: no empty "Fetched"
         run.notes += write_owned_sheets(run.pkg, [window_sheet(win, about)], name,
                                         flown={L.WINDOW_SHEET: flown_inputs(inp, HOURLY_KEYS)})
         run.save()

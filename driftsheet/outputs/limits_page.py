@@ -15,7 +15,7 @@ from ..model.rso import TAIL
 from ..model.wording import level_pct
 from ..utc import parse_utc
 from .figures import hour_ticks, plt
-from .page_text import fit_text
+from .page_text import facts_footer, fit_text, within
 from .style import PLOT_MAX_POINTS, VERDICT_COLOURS, fit_limits, hex_colour as _c
 
 A4 = (8.27, 11.69)
@@ -152,25 +152,23 @@ def limits_figure(outcome, about: list[tuple[str, object]], book: str = ""):
     header = ["Valid time (UTC)", "Apogee limit", "NO-GO from", "Undecided", "Trials", "Note"]
     xs = [0.0, 0.18, 0.31, 0.44, 0.6, 0.68]
     table = []
-    more = len(rows) - TABLE_ROWS + 1 if len(rows) > TABLE_ROWS else 0
-    for t, lim in rows[:TABLE_ROWS - 1] if more else rows:
+    for shown in within(rows, TABLE_ROWS, lambda n: f"... and {n} more hours on the 'Limits' sheet"):
+        if isinstance(shown, str):   # how many more
+            table.append([shown, "", "", "", "", ""])
+            continue
+        t, lim = shown
         und = ("" if not lim.undecided else f"{lim.undecided[0]:,.0f} ft" if lim.undecided[0] == lim.undecided[1]
                else f"{lim.undecided[0]:,.0f}–{lim.undecided[1]:,.0f} ft")
         table.append([t or "the book's winds", f"{lim.limit_ft:,.0f} ft" if lim.limit_ft is not None else "—",
                       f"{lim.nogo_ft:,.0f} ft" if lim.nogo_ft is not None else "—", und, f"{len(lim.trials)}",
                       textwrap.shorten(lim.brief or lim.stopped, 60) if lim.stopped else ""])
-    if more:   # the last row says how many more, where the footer cannot run into it
-        table.append([f"... and {more} more hours on the 'Limits' sheet", "", "", "", "", ""])
     step = 1.0 / (max(len(table), 12) + 1.5)
     for i, row in enumerate([header] + table):
         for x, text in zip(xs, row):
             ax.text(x, 1.0 - i * step, text, fontsize=6, va="top", transform=ax.transAxes,
                     fontweight="bold" if i == 0 else "normal")
-    info = "  ".join(f"{k}: {v}" for k, v in about if v not in ("", None) and k in ("Winds", "Error model", "Threshold", "Passes, seed",
-                                                              "Held as typed", "Forecast age"))
-    # the facts and the footer as one block, so a longer fact pushes the footer down, not over it
-    fit_text(fig, 0.05, 0.068, f"{info}\ndriftsheet {__version__}. {TAIL}", 0.9, 0.063, 6, color="0.3",
-             linespacing=1.25)
+    facts_footer(fig, 0.068, 0.063, 6, about, ("Winds", "Error model", "Threshold", "Passes, seed", "Held as typed",
+                                              "Forecast age"), f"driftsheet {__version__}. {TAIL}")
     return fig
 
 

@@ -37,3 +37,18 @@ def fit_text(fig, x: float, y: float, text: str, width: float, height: float, si
         if (box.height <= h_px and box.width <= w_px) or size <= min_size:
             return t
         size = max(size - 0.3, min_size)
+
+
+def within(items: list, room: int, more) -> list:
+    """``items`` as a page has ``room`` for: past it, the last place goes to ``more(n)``, which
+    says how many more there are (n) and where, so none is dropped without a word."""
+    if len(items) <= room:
+        return list(items)
+    return list(items[:room - 1]) + [more(len(items) - room + 1)]
+
+
+def facts_footer(fig, y: float, height: float, size: float, about, keys: tuple[str, ...], tail: str):
+    """The page's facts (the ``keys`` of ``about``, in its order) and its footer ``tail`` as one
+    block from ``y`` down, so a longer fact pushes the footer down, not over it."""
+    info = "  ".join(f"{k}: {v}" for k, v in about if k in keys)
+    return fit_text(fig, 0.05, y, f"{info}\n{tail}", 0.9, height, size, color="0.3", linespacing=1.25)

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..model.wording import level_pct
 from .figures import plt, wind_axes
-from .page_text import fit_text
+from .page_text import fit_text, within
 from .report import report
 from .style import PLOT_MAX_POINTS, VERDICT_COLOURS, hex_colour as _c
 
@@ -235,9 +235,8 @@ def report_figure(result, run_at: str, book: str = ""):
     if facts.same_note:
         fig.text(0.06, 0.142, facts.same_note, fontsize=5.5, color="0.3", va="top")
     warnings = facts.warnings or ["none"]
-    if len(warnings) > PAGE_WARNINGS:   # never dropped without a word
-        warnings = warnings[:PAGE_WARNINGS - 1] + [f"... and {len(warnings) - PAGE_WARNINGS + 1} more warnings: every "
-                                                   f"one is in the book's Results area and in --json"]
+    warnings = within(warnings, PAGE_WARNINGS, lambda n: f"... and {n} more warnings: every one is in the book's "
+                                                         f"Results area and in --json")
     text = "\n".join("• " + "\n  ".join(textwrap.wrap(w, 125)) for w in warnings)
     fig.text(0.06, 0.125, "Warnings", fontsize=9, fontweight="bold", va="top")
     fig.text(0.06, 0.107, text, fontsize=6.5, va="top", color="#9C0006" if facts.warnings else "0.3")

@@ -15,7 +15,7 @@ from ..model.window import VERDICT_WORDS, Window
 from ..model.wording import pct, pct_interval
 from ..utc import parse_utc
 from .figures import hour_ticks, plt
-from .page_text import fit_text
+from .page_text import facts_footer, fit_text, within
 from .style import VERDICT_COLOURS, hex_colour as _c
 
 A4 = (8.27, 11.69)
@@ -92,8 +92,11 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
               "Advice"]
     xs = [0.0, 0.22, 0.31, 0.41, 0.5, 0.6, 0.76, 0.87]
     rows = []
-    more = len(win.hours) - TABLE_ROWS + 1 if len(win.hours) > TABLE_ROWS else 0
-    for h in win.hours[:TABLE_ROWS - 1] if more else win.hours:
+    shown = within(win.hours, TABLE_ROWS, lambda n: f"... and {n} more hours on the 'Launch Window' sheet")
+    for h in shown:
+        if isinstance(h, str):   # how many more
+            rows.append([h, "", "", "", "", "", "", ""])
+            continue
         if not h.ok:
             rows.append([h.valid_time, "missing: " + h.missing[:70], "", "", "", "", "", ""])
             continue
@@ -104,23 +107,17 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
                      f"{h.touchdown_range_m:,.0f}",
                      f"{h.radius_997_m:,.0f}" + ("*" if h in win.beyond_radius else ""), pct(r.p) if r else "—",
                      pct_interval(r.ci_low, r.ci_high) if r else "—", h.model, VERDICT_WORDS[h.verdict]])
-    if more:   # the last row says how many more, where the footer cannot run into it
-        rows.append([f"... and {more} more hours on the 'Launch Window' sheet", "", "", "", "", "", "", ""])
     note = win.beyond_radius_note()
     step = 1.0 / (max(len(rows), 12) + 1.5 + (3.0 if note else 0.0))   # room below the rows for the note
     for i, row in enumerate([header] + rows):
         for x, text in zip(xs, row):
             ax.text(x, 1.0 - i * step, text, fontsize=6, va="top", transform=ax.transAxes,
-                    fontweight="bold" if i == 0 or (0 < i <= len(win.hours) - more and win.hours[i - 1] is best)
-                    else "normal")
+                    fontweight="bold" if i == 0 or (i > 0 and shown[i - 1] is best) else "normal")
     if note:
         ax.text(0, 1.0 - (len(rows) + 1.3) * step, "\n".join(textwrap.wrap(note, 175)), fontsize=5.8, va="top",
                 transform=ax.transAxes)
-    info = "  ".join(f"{k}: {v}" for k, v in about if v not in ("", None) and k in ("Winds", "Passes an hour, seed", "Forecast age",
-                                                                "Failure modes"))
-    # the facts and the footer as one block, so a longer fact pushes the footer down, not over it
-    fit_text(fig, 0.05, 0.047, f"{info}\ndriftsheet {__version__}. {TAIL}", 0.9, 0.042, 6.5, color="0.3",
-             linespacing=1.25)
+    facts_footer(fig, 0.047, 0.042, 6.5, about, ("Winds", "Passes an hour, seed", "Forecast age", "Failure modes"),
+                 f"driftsheet {__version__}. {TAIL}")
     return fig
 
 

@@ -32,7 +32,7 @@ def limits_sheet(rows: list[tuple[str | None, object]], about: list[tuple[str, o
     are tabled and charted. ``best``: a BestPad or None."""
     s = L.LIMITS_SHEET
     cells = [Cell(1, 1, "Altitude limits: the highest apogee whose P(outside) stays under the threshold", style="title")]
-    info = [(label, value) for label, value in about if value not in ("", None)]   # a fact with nothing to say
+    info = list(about)
     if best is not None:
         info.append(("Best pad", best.describe()))
     for i, (label, value) in enumerate(fit_facts(info, TABLE_ROW - 3), start=2):
