@@ -548,7 +548,8 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
             combined = CombinedOutside(p, lo, hi, threshold, model_risk(configured, p, lo, hi, threshold, n, True,
                                                                           True).verdict, tuple(terms))
         risks.append(model_risk(configured, p, lo, hi, threshold, n, True, failures, terms, rso.radii[0.997]))
-        kept.append(tuple((m.probability, flights[m.key]) for m in weighted))
+        if keep_passes:   # only where asked: the comparisons' passes are let go otherwise
+            kept.append(tuple((m.probability, flights[m.key]) for m in weighted))
         for model in others:
             terms = []
             radius = None
@@ -557,7 +558,8 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
                 f = setup.fly(m, model, n_cmp, extra.part())
                 extra.add(n_cmp)
                 terms.append((m.key, m.probability, *setup.share_outside(f)[2:]))
-                passes_of.append((m.probability, f))
+                if keep_passes:
+                    passes_of.append((m.probability, f))
                 if m is nominal:
                     radius = containment_radii(f.east + setup.offset[0], f.north + setup.offset[1])[0.997]
             if radius is None:   # every flight fails: the nominal descent has no weight, but its radius is the table's
@@ -565,10 +567,11 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
                 radius = containment_radii(f.east + setup.offset[0], f.north + setup.offset[1])[0.997]
             p, lo, hi = mixture_interval([t[1:] for t in terms], shared=model.ensemble)
             risks.append(model_risk(model, p, lo, hi, threshold, n_cmp, False, failures, terms, radius))
-            kept.append(tuple(passes_of))
+            if keep_passes:
+                kept.append(tuple(passes_of))
     surface = surface_wind(inp, wind)
     decision = decide(risks, threshold, surface, inp.surface_wind_limit_mph, inp.advice_rule) if risks else None
     if decision and decision.verdict == "undecided" and decision.driver.model.ensemble and setup.has_ensemble:
         warnings += ensemble_floor_note(len(ensemble.members), threshold)
     return Result(inp, wind, run_seed, error_model, convergence, outcomes, warnings, wind_source, combined, decision,
-                  surface, kept=tuple(zip(risks, kept)) if keep_passes else ())
+                  surface, kept=tuple(zip(risks, kept)))
