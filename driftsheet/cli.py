@@ -18,7 +18,7 @@ from typing import Callable
 
 from . import __version__
 from .errors import DriftsheetError
-from .model.wording import pct_band as band, level_pct
+from .model.wording import pct_band as band, level_pct, counted
 from .progress import Throttle
 from .workbook.safe_io import Signals, Terminated
 
@@ -663,7 +663,7 @@ def window_summary(o) -> str:
     from .model.wording import passes_words
     from .window_command import flown_passes
     combined = any(h.result.combined for h in o.window.hours if h.ok)
-    lines = [f"driftsheet {__version__}: launch window of {len(o.window.hours)} hour(s), "
+    lines = [f"driftsheet {__version__}: launch window of {counted(len(o.window.hours), 'hour')}, "
              f"{passes_words(o.points, flown_passes(o.window.hours))} an hour, "
              f"seed {o.seed}" + ("; P(outside) of all descents, weighted by the failure modes' chances" if combined
                                  else ""),

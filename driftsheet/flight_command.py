@@ -15,6 +15,7 @@ from pathlib import Path
 from .errors import DriftsheetError, InputError
 from .model.tracks import TOP_FT, RecordedFlight, clean_track, recorded_flight
 from .winds.tracks import read_track
+from .model.wording import counted
 
 
 @dataclass(frozen=True)
@@ -45,7 +46,7 @@ def read_tracks(paths: list[Path], top_ft: float = TOP_FT) -> FlightsRead:
 
 
 def summary(read: FlightsRead, out: Path) -> str:
-    lines = [f"{len(read.flights)} recorded flight(s) into {out}; each descent from its first fix under the top, "
+    lines = [f"{counted(len(read.flights), 'recorded flight')} into {out}; each descent from its first fix under the top, "
              f"its winds from its own ascent:",
              "  flight        top ft AMSL  descent s  rate×√(ρ/ρ0) m/s (5/50/95 %)  observed drift m  age h  "
              "F214 rows"]

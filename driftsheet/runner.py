@@ -28,6 +28,7 @@ from .workbook.safe_io import (BookLock, check_readable, check_writable, digest,
 from .workbook.stale import mark_changed_inputs
 from .workbook.writer import ownership_notes, write_plan
 from .workbook.xlsx_reader import BookInputs, read_book_inputs
+from .model.wording import counted
 
 #: How long (s) a run waits for another run of the same book to finish before it stops.
 LOCK_WAIT_S = 0.0
@@ -97,7 +98,7 @@ def open_run(path: Path | str, out: Path | str | None = None, *, points: int | s
             check_writable(real_target(target))  # say so now, not after the passes
             removed = remove_stale_temps(real_target(target), started)
             if removed:
-                notes.append(f"removed {len(removed)} temporary file(s) left beside {target.name} by a run that was "
+                notes.append(f"removed {counted(len(removed), 'temporary file')} left beside {target.name} by a run that was "
                              f"killed while saving")
         book = read_book_inputs(path, data)
         notes += book.notes

@@ -35,6 +35,7 @@ from .workbook.stale import mark_stale
 from .workbook.template import write_inputs
 from .workbook.writer import write_owned_sheets
 from .workbook.xlsx_reader import read_book_inputs
+from .model.wording import counted, were
 
 MAX_HOURS = 72
 ENSEMBLE_TITLE = "The ensemble's members: the deep forecast error of error_model forecast or ensemble"
@@ -103,7 +104,7 @@ def file_hours(profiles: list, time: str | None, hours: int | None, name: str, n
         held = f"{timed[0].valid_time} to {timed[-1].valid_time}" if len(timed) > 1 else timed[0].valid_time
         raise DriftsheetError(f"{name} holds no profile for {', '.join(missing[:4])}"
                               + (f" (and {len(missing) - 4} more)" if len(missing) > 4 else "")
-                              + f"; it holds {len(timed)} hour(s), {held}. Give a --time and --hours inside them")
+                              + f"; it holds {counted(len(timed), 'hour')}, {held}. Give a --time and --hours inside them")
     return [have[t] for t in asked]
 
 
@@ -166,8 +167,8 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                 profile = profiles[0]
                 kind = "University of Wyoming sounding"
                 if meta.get("skipped"):
-                    notes.append(f"{meta['skipped']} level(s) of {path.name} without a height, direction or speed "
-                                 f"were left out")
+                    notes.append(f"{counted(meta['skipped'], 'level')} of {path.name} without a height, direction or "
+                                 f"speed {were(meta['skipped'])} left out")
                 prov = [("Source", kind), ("File", str(path)), ("Station", meta.get("station", "")),
                         ("Valid time (UTC)", profile.valid_time)]
             else:
@@ -230,22 +231,23 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                 prov.append(("Ensemble", f"{ensemble}, {members} members (sheet '{L.ENSEMBLE_SHEET}')"))
         made = f214_rows(profiles[0], site_ft, L.F214_AREA.rows)
         if made.below_ground:
-            notes.append(f"{len(made.below_ground)} level(s) below the launch site ({site_ft:,.0f} ft AMSL) were "
+            notes.append(f"{counted(len(made.below_ground), 'level')} below the launch site ({site_ft:,.0f} ft AMSL) "
+                         f"{were(len(made.below_ground))} "
                          f"left out: {level_names(made.below_ground)}")
         if made.site_level is not None:
             lv = made.site_level
             notes.append(f"the lowest level ({lv.height_m:,.0f} m AMSL, {lv.height_m / FT:,.0f} ft) is taken as the "
                          f"wind at the launch site ({site_ft:,.0f} ft AMSL)")
         if made.above_top:
-            notes.append(f"{len(made.above_top)} level(s) above 60,000 ft were left out")
+            notes.append(f"{counted(len(made.above_top), 'level')} above 60,000 ft {were(len(made.above_top))} left out")
         if made.thinned:
-            notes.append(f"{len(made.thinned)} level(s) were thinned out to fit the F214 Input area's "
+            notes.append(f"{counted(len(made.thinned), 'level')} {were(len(made.thinned))} thinned out to fit the F214 Input area's "
                          f"{L.F214_AREA.rows} rows, the most closely spaced first (never a standard pressure level "
                          f"or the surface): {level_names(made.thinned)}")
         if len(made.rows) < MIN_ROWS:
             when = f" for {profiles[0].valid_time}" if profiles[0].valid_time else ""
             source = path.name if (sounding or csv) else model
-            raise ForecastProblem(f"{source}: only {len(made.rows)} usable level(s) remain above the launch site"
+            raise ForecastProblem(f"{source}: only {counted(len(made.rows), 'usable level')} remain above the launch site"
                                   f" ({site_ft:,.0f} ft AMSL){when}; expected at least {MIN_ROWS}. Nothing was changed")
         prov.append(("F214 rows written", f"{len(made.rows)} (levels above the site, and the 10 m wind at the "
                                           f"site's altitude)" if profiles[0].surface else f"{len(made.rows)}"))
@@ -289,8 +291,8 @@ def ground_notes(fc: om.Forecast, site_m: float) -> list[str]:
     out = []
     grid = fc.grid_elevation_m
     if fc.under_model_ground:
-        out.append(f"{len(fc.under_model_ground)} level(s) under the model's own ground (its grid cell averages "
-                   f"{grid:,.0f} m AMSL) were left out, being its extrapolation below the terrain: "
+        out.append(f"{counted(len(fc.under_model_ground), 'level')} under the model's own ground (its grid cell "
+                   f"averages {grid:,.0f} m AMSL) {were(len(fc.under_model_ground))} left out, being its extrapolation below the terrain: "
                    f"{level_names(fc.under_model_ground)}")
     if grid is not None and abs(grid - site_m) > GRID_MISMATCH_M:
         out.append(f"the model's grid cell averages {grid:,.0f} m AMSL, the launch site is at {site_m:,.0f} m "

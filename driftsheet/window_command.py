@@ -20,7 +20,7 @@ from .model.montecarlo import new_seed
 from .model.profiles import MIN_ROWS, Ensemble, WindSource, f214_rows
 from .model.simulate import simulate
 from .model.window import Hour, Window, window
-from .model.wording import passes_words
+from .model.wording import passes_words, counted
 from .runner import open_run
 from . import utc
 from .utc import hour_text, parse_utc, past_note
@@ -164,7 +164,7 @@ def plan_hours(inp: Inputs, forecast: Stored, ensemble: Stored | None, asked: li
         t = fc[h]
         made = f214_rows(forecast.profiles[t][0], inp.launch_alt_ft, L.F214_AREA.rows)
         if len(made.rows) < MIN_ROWS:
-            out.append(PlannedHour(h, missing=f"only {len(made.rows)} usable level(s) above the launch site"))
+            out.append(PlannedHour(h, missing=f"only {counted(len(made.rows), 'usable level')} above the launch site"))
             continue
         members = None
         if ensemble is not None and h in ens:

@@ -457,7 +457,7 @@ def test_new_takes_the_launch_site_and_writes_any_bundled_example(tmp_path, caps
     # the wind table its Forecast sheet cites is written beside it, as the repository's sample has it
     assert (tmp_path / "launch-window-winds.csv").read_bytes() == (ROOT / "samples" / "launch-window-winds.csv").read_bytes()
     rc, out, err = cli("window", w, "--points", 500, capsys=capsys)
-    assert rc == 0 and "launch window of 12 hour(s)" in out
+    assert rc == 0 and "launch window of 12 hours" in out
     rc, out, err = cli("new", tmp_path / "n.xlsx", "--example", "nope", capsys=capsys)
     assert rc == 1 and "expected one of paper, cpr, motor-ejection, launch-window" in err
 
@@ -595,7 +595,7 @@ def test_window_and_limits_run_with_points_auto(tmp_path, capsys):
     assert json.loads(out)["about"]["Passes an hour, seed"] == f"{said}, seed 1 (the same every hour)"
     rc, out, err = cli(*window, capsys=capsys)
     assert rc == 0, err
-    assert f"launch window of 2 hour(s), {said} an hour, seed 1" in out
+    assert f"launch window of 2 hours, {said} an hour, seed 1" in out
     rc, out, err = cli("limits", book, "--points", "auto", "--no-save", "--json", capsys=capsys)
     assert rc == 0, err
     d = json.loads(out)

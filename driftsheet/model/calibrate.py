@@ -24,6 +24,7 @@ from .moments import landing_moments
 from .montecarlo import SliceNoise, slice_sigmas
 from .rso import apogee_offset_en
 from .stats import Z95
+from .wording import counted
 
 @dataclass(frozen=True)
 class Flight:
@@ -206,7 +207,7 @@ def fit_forecast(flights: list[Flight], *, fit_length: bool = False) -> FitResul
 
 def _enough(flights: list[Flight]) -> None:
     if len(flights) < 2:
-        raise InputError("flights", f"has {len(flights)} flight(s)", "at least 2 recorded flights (20 or more "
+        raise InputError("flights", f"has {counted(len(flights), 'flight')}", "at least 2 recorded flights (20 or more "
                          "for a useful fit)")
 
 

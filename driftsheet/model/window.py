@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from .decision import RANK
 from .decision import VERDICT_WORDS as WORDS
 from .simulate import Result
-from .wording import pct, sentence
+from .wording import pct, sentence, counted
 
 #: The verdict words of a window's table; an hour without a boundary has no verdict.
 VERDICT_WORDS = {**WORDS, None: "no boundary"}
@@ -196,7 +196,7 @@ def safest(hours: list[Hour]) -> tuple[Hour | None, Hour | None, str]:
         best = min(go, key=lambda h: h.rank_key())
         risk = best.risk
         bound = f"{pct(risk.ci_high, best.result.p_places)} ({risk.model.short} model)"
-        lead = f"GO, with the lowest upper bound of P(outside), {bound}, of the {len(go)} GO hour(s)" + _ties(best, go)
+        lead = f"GO, with the lowest upper bound of P(outside), {bound}, of the {counted(len(go), 'GO hour')}" + _ties(best, go)
         return best, None, f"{lead}. {sentence(_detail(best))}"
     within = [h for h in ran if h.wind_within_limit]
     if not within and all(h.wind_within_limit is False for h in ran):

@@ -71,6 +71,17 @@ def latlon_words(lat_deg: float, lon_deg: float) -> str:
             f"{abs(lon_deg):.5f}° {'E' if lon_deg >= 0 else 'W'}")
 
 
+def counted(n: int, noun: str, plural: str | None = None) -> str:
+    """A count and its noun, in the singular only for one: '1 hour', '6 hours', '12,000 levels'
+    (``plural`` where adding an s would not do: 'flight'/'flights' is the default rule)."""
+    return f"{n:,} {noun if n == 1 else (plural or noun + 's')}"
+
+
+def were(n: int) -> str:
+    """The verb for a count of ``n`` things: '1 level was', '3 levels were'."""
+    return "was" if n == 1 else "were"
+
+
 def passes_words(points: int | str, flown: list[int] | tuple[int, ...] = ()) -> str:
     """A run's passes as set: '20,000 passes', or 'auto passes (as many as the tolerances need)',
     with the passes ``flown`` under auto where several runs flew their own: '10,240 to 11,776 flown'."""

@@ -25,6 +25,7 @@ from ..errors import ForecastProblem
 from ..model.profiles import Level, Profile, check_levels
 from ..units import FT, KNOT
 from ..utc import NotWholeHour, hour_text, parse_hour, parse_utc
+from ..model.wording import counted
 
 _MONTHS = {m: i for i, m in enumerate(("Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov",
                                        "Dec"), start=1)}
@@ -89,7 +90,7 @@ def parse_wyoming(text: str, name: str = "the sounding") -> tuple[Profile, dict]
                               f"section or end of the page after it): the file looks cut short; fetch the sounding "
                               f"again")
     if len(levels) < 2:
-        raise ForecastProblem(f"{name}: holds {len(levels)} level(s) with a height, direction and speed; expected "
+        raise ForecastProblem(f"{name}: holds {counted(len(levels), 'level')} with a height, direction and speed; expected "
                               f"the sounding's table of levels")
     meta = {"skipped": skipped}
     title = next((line for line in lines[:head] if "Observations at" in line), "")

@@ -29,6 +29,7 @@ from typing import Any, Callable
 from .. import utc
 from ..errors import ForecastProblem
 from ..model.profiles import Level, Profile
+from ..model.wording import counted
 
 FORECAST_URL = "https://api.open-meteo.com/v1/forecast"
 ENSEMBLE_URL = "https://ensemble-api.open-meteo.com/v1/ensemble"
@@ -266,7 +267,7 @@ def parse(data: dict, req: Request, model: str, fetched: str, ensemble: bool = F
     sometimes = [(p, n) for p, n in sorted(empty_levels.items(), reverse=True) if n < total]
     skipped = []
     if missing and keep:
-        skipped.append(f"{len(missing)} of {len(times)} hour(s) asked for are not in the forecast (the model may not "
+        skipped.append(f"{len(missing)} of the {counted(len(times), 'hour')} asked for {'is' if len(missing) == 1 else 'are'} not in the forecast (the model may not "
                        f"reach that far ahead): {', '.join(missing)}")
     if never:
         skipped.append(f"no data at {', '.join(f'{p}' for p in never)} hPa (levels this model does not serve); "

@@ -24,6 +24,7 @@ from ..errors import ForecastProblem
 from ..units import FT
 from ..utc import parse_utc
 from .files import read_text
+from ..model.wording import counted
 
 RADIOSONDY = ("STATION", "SONDE", "DateTime", "Latitude", "Longitude")
 ALTITUDES = {"altitude_m": 1.0, "alt_m": 1.0, "altitude_ft": FT, "alt_ft": FT}
@@ -91,7 +92,7 @@ def read_track(path: Path) -> tuple[str, np.ndarray, np.ndarray, np.ndarray, np.
         if not row or not "".join(row).strip():
             continue
         if len(row) < width:
-            raise ForecastProblem(f"{path.name}: line {line}: has {len(row)} field(s); expected {width} or more "
+            raise ForecastProblem(f"{path.name}: line {line}: has {counted(len(row), 'field')}; expected {width} or more "
                                   f"(a line cut short?)")
         t.append(_time(path, line, row[cols["t"]]))
         lat.append(_number(path, line, "the latitude", row[cols["lat"]], -90, 90))

@@ -30,6 +30,7 @@ from .names import BadReference, reference
 from .package import Package
 from .record import TITLE, Record, fingerprint, first_row, read_record, results_cells, signature_matches
 from .sheetxml import extent
+from ..model.wording import counted
 
 Pos = tuple[int, int]
 #: At most this many different moves of the result names are followed (an insert of rows
@@ -182,11 +183,11 @@ def results_claim(record: Record, writes: Iterable[Pos], current: dict[Pos, obje
     out.taken = sorted(q for q in writes if not _blank(current.get(q)) and q not in ours and q not in inputs)
     out.on_inputs = sorted(q for q in writes if q in inputs)
     if outside:
-        out.notes.append(f"the record of what driftsheet owns claims {len(outside):,} cell(s) of '{L.MAIN_SHEET}' "
+        out.notes.append(f"the record of what driftsheet owns claims {counted(len(outside), 'cell')} of '{L.MAIN_SHEET}' "
                          f"outside driftsheet's Results area (such as {', '.join(L.ref(*p) for p in outside[:3])}); "
                          f"the claim was ignored and those cells left as they are")
     if on_inputs:
-        out.notes.append(f"the record of what driftsheet owns claims {len(on_inputs):,} input cell(s) (such as "
+        out.notes.append(f"the record of what driftsheet owns claims {counted(len(on_inputs), 'input cell')} (such as "
                          f"{', '.join(L.ref(*p) for p in on_inputs[:3])}); driftsheet never clears an input, so they "
                          f"were left as they are")
     return out
@@ -202,7 +203,7 @@ def claim_problem(claim: ResultsClaim, current: dict[Pos, object], book: str, in
                 f"(Formulas > Name Manager) and {again}; nothing was changed")
     if claim.taken:
         r, c = claim.taken[0]
-        more = f" (and {len(claim.taken) - 1} more cell(s) near it)" if len(claim.taken) > 1 else ""
+        more = f" (and {counted(len(claim.taken) - 1, 'more cell')} near it)" if len(claim.taken) > 1 else ""
         value = current[(r, c)]
         text = repr(value if not isinstance(value, str) or len(value) <= 60 else value[:60] + "...")
         return (f"{book}: cell '{L.MAIN_SHEET}'!{L.ref(r, c)} holds {text}{more}, which is not what driftsheet "

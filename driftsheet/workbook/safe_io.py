@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..errors import FileProblem
+from ..model.wording import counted
 
 #: True on Windows: no fcntl, no chown, no SIGHUP; msvcrt locks; no fsync of a folder.
 WINDOWS = os.name == "nt"
@@ -242,7 +243,7 @@ def hard_link_note(target: Path) -> str | None:
         return None
     if n > 1:
         return (f"{target.name} has {n} hard links: the results are saved as a new file in its place, so the other "
-                f"{n - 1} link(s) still show the book as it was")
+                f"{counted(n - 1, 'link')} still {'shows' if n == 2 else 'show'} the book as it was")
     return None
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..model.verify import LEVELS, Verification
-from ..model.wording import level_pct, pct_interval, sentence
+from ..model.wording import level_pct, pct_interval, sentence, counted
 from ..outputs.style import IDEAL_COLOUR, MODEL_COLOURS
 from . import layout as L
 from .cells import Cell, Chart, Series, Sheet
@@ -90,7 +90,7 @@ VERDICT_COLUMNS = ("miss: from the mean pass's touchdown; along: the miss along 
 
 
 def verification_summary(res: Verification) -> str:
-    lines = [f"Verification on {res.coverage[0].flights} recorded flight(s); each model's landing distribution the "
+    lines = [f"Verification on {counted(res.coverage[0].flights, 'recorded flight')}; each model's landing distribution the "
              f"Gaussian with its exact mean and covariance:",
              "  flight        model        predicted drift m   miss m  miss % of it   along m   cross m      z"]
     for v in res.verdicts:

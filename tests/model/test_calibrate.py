@@ -202,7 +202,7 @@ def test_too_few_flights_is_one_line_naming_the_file(tmp_path, capsys):
     assert cli("flight", tmp_path / "R3320833.csv", "-o", tmp_path / "one.xlsx", "-q", capsys=capsys)[0] == 0
     rc, out, err = cli("calibrate", tmp_path / "one.xlsx", "-o", tmp_path / "c.xlsx", capsys=capsys)
     assert (rc, out) == (1, "") and not (tmp_path / "c.xlsx").exists()
-    assert err == ("driftsheet: error: one.xlsx: has 1 flight(s); expected at least 2 recorded flights (20 or more "
+    assert err == ("driftsheet: error: one.xlsx: has 1 flight; expected at least 2 recorded flights (20 or more "
                    "for a useful fit)\n")
 
 

@@ -64,7 +64,7 @@ def test_flight_then_verify_on_the_shared_descents(tmp_path, capsys):
     book = tmp_path / "real.xlsx"
     rc, out, err = cli("flight", *sorted(REAL.glob("*.csv")), "-o", book, capsys=capsys)
     assert rc == 0, err
-    assert "2 recorded flight(s)" in out and "left out: T2940341.csv: is not a steady parachute descent" in out
+    assert "2 recorded flights" in out and "left out: T2940341.csv: is not a steady parachute descent" in out
     rc, out, err = cli("verify", book, "--json", capsys=capsys)
     assert rc == 0, err
     d = json.loads(out)

@@ -118,3 +118,10 @@ def test_a_sentence_never_turns_sigma_into_a_sum():
     assert sentence("σ m: the RMS") == "σ m: the RMS" and sentence("λ = 0") == "λ = 0"
     assert sentence("miss: from the mean pass") == "Miss: from the mean pass" and sentence("") == ""
     assert sentence("99.7 % of landings") == "99.7 % of landings"
+
+
+def test_a_count_takes_the_singular_only_for_one():
+    from driftsheet.model.wording import counted, were
+    assert [counted(n, "hour") for n in (0, 1, 2, 12_000)] == ["0 hours", "1 hour", "2 hours", "12,000 hours"]
+    assert counted(1, "GO hour") == "1 GO hour" and counted(3, "analysis", "analyses") == "3 analyses"
+    assert (were(1), were(0), were(2)) == ("was", "were", "were")

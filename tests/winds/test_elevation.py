@@ -24,7 +24,7 @@ def test_a_low_site_under_a_higher_grid_cell(tmp_path, capsys, open_meteo):
     assert q["elevation"] == f"{site_ft * FT:.1f}" and grid["elevation"] == "nan"
     # 1000 hPa (111 m) lies above the site but under the model's 120 m ground: not a row
     assert synthetic.height_m(1000) > site_ft * FT and synthetic.height_m(1000) < synthetic.ELEVATION
-    assert "level(s) under the model's own ground (its grid cell averages 120 m AMSL) were left out" in err
+    assert "1 level under the model's own ground (its grid cell averages 120 m AMSL) was left out" in err
     assert "1000 hPa" in err
     inp = Inputs.from_dict(read_book_inputs(path, path.read_bytes()).values)
     rows = sorted(inp.f214_input, key=lambda r: r.alt_kft)

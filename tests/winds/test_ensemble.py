@@ -158,7 +158,7 @@ def test_hours_the_model_does_not_reach_are_one_note(tmp_path, capsys, open_mete
     assert rc == 0, err
     lines = [line for line in err.splitlines() if "warning" in line]
     assert sum("are not in the forecast" in line for line in lines) == 1
-    assert "3 of 5 hour(s) asked for are not in the forecast" in err
+    assert "3 of the 5 hours asked for are not in the forecast" in err
     assert "2026-12-14T12:00Z, 2026-12-14T13:00Z, 2026-12-14T14:00Z" in err
     assert not any("came back empty" in line for line in lines)
     assert "the 10 m wind is empty for 2026-12-14T11:00Z" in err

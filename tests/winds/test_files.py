@@ -55,7 +55,7 @@ def test_a_csv_table_gives_the_hour_asked_for(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("args,words", [
-    (("--time", "2027-06-13T12:00Z"), "holds no profile for 2027-06-13T12:00Z; it holds 12 hour(s), "
+    (("--time", "2027-06-13T12:00Z"), "holds no profile for 2027-06-13T12:00Z; it holds 12 hours, "
                                       "2027-06-12T08:00Z to 2027-06-12T19:00Z"),
     (("--time", "2027-06-12T18:00Z", "--hours", 3), "holds no profile for 2027-06-12T20:00Z"),
     (("--atmosphere",), "--atmosphere applies to the forecast"),
@@ -272,4 +272,4 @@ def test_too_few_levels_name_the_file_and_the_site_not_an_empty_hour(tmp_path, c
     src.write_text("height_ft,direction_deg,speed_kt\n1000,180,6\n3000,190,9\n")
     book = new_book(tmp_path)
     err = fails(capsys, "wind", book, "--csv", src, book=book)
-    assert "w.csv: only 2 usable level(s) remain above the launch site (750 ft AMSL); expected at least 3" in err
+    assert "w.csv: only 2 usable levels remain above the launch site (750 ft AMSL); expected at least 3" in err

@@ -352,7 +352,7 @@ def test_a_time_outside_what_the_model_covers(tmp_path, capsys, open_meteo):
 def test_too_few_levels_left_is_an_error(tmp_path, capsys, open_meteo, monkeypatch):
     monkeypatch.setattr(synthetic, "NOT_SERVED", set(om.LEVELS_HPA) - {500})
     err = fails(tmp_path, capsys, "--time", TIME)
-    assert "only 2 usable level(s) remain" in err
+    assert "only 2 usable levels remain" in err
 
 
 @pytest.mark.parametrize("args,words", [(("--lat", "91", "--lon", "0"), "latitude 91 is out of range"),
@@ -433,7 +433,7 @@ def test_the_readmes_everyday_use_runs_as_written(tmp_path, open_meteo, capsys, 
     for c in commands:
         rc, out, err = cli(*c[1:], capsys=capsys)
         assert rc == 0, (c, err)
-    assert "launch window of 6 hour(s)" in out
+    assert "launch window of 6 hours" in out
 
 
 def test_winds_fetched_a_day_ahead_make_the_run_say_the_age_is_too_short(tmp_path, open_meteo, capsys):

@@ -117,7 +117,7 @@ def test_a_record_claiming_the_inputs_never_clears_them(tmp_path, capsys):
     before = {p: v for p, v in values(path).items() if p[1] < 7}
     rc, err = run(path, capsys)
     assert rc == 0
-    assert "claims" in err and "input cell(s)" in err and "outside driftsheet's Results area" in err
+    assert "claims" in err and re.search(r"claims [\d,]+ input cells \(such as", err) and "outside driftsheet's Results area" in err
     after = values(path)
     assert {p: v for p, v in after.items() if p[1] < 7} == before
     assert after[(500, 26)] == "the user's note"
