@@ -61,8 +61,11 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
         run_seed = run.inp.seed if run.inp.seed is not None else new_seed()
         inp = run.inp.replace(seed=run_seed)
         if inp.range_radius_m is None and not inp.range_polygon:
-            raise DriftsheetError(f"{name}: has no range boundary (a radius or a polygon): the limit is where "
-                                  f"P(outside) reaches the threshold, so it needs one")
+            place = run.book.locator.place
+            raise DriftsheetError(f"{name}: {place('range_radius_m')} is blank and so is the "
+                                  f"{place('range_polygon')}: the limits are where P(outside) reaches the threshold, "
+                                  f"so they need the range's radius (m from the pad) or its boundary polygon. "
+                                  f"Nothing was written")
         cautious = inp.advice_rule == "cautious"
         plans = []
         if hours or start or end:

@@ -343,3 +343,18 @@ def test_an_undecided_trial_reports_the_passes_it_flew_and_stops_when_passes_do_
     lim = apogee_limit(flight(points=1000), fly, 1_000.0, risk=lambda r: (0.0, 0.0, 0.2588, "ensemble"))
     assert "(the interval straddles the threshold, and more passes do not narrow it: the ensemble's few members " \
            "bound it)" in lim.describe()
+
+
+def test_limits_without_a_range_boundary_name_the_cells_to_type(tmp_path, capsys):
+    """No radius and no polygon: one line naming both places, exit 1, the book untouched."""
+    from helpers import cli, digest, new_book
+    from driftsheet.workbook import layout as L
+    path = new_book(tmp_path)
+    before = digest(path)
+    rc, out, err = cli("limits", path, capsys=capsys)
+    radius = L.input_cell("range_radius_m")
+    table = L.span(L.RANGE_AREA.data_range())
+    assert rc == 1 and len(err.strip().splitlines()) == 1, err
+    assert (f"cell {radius} (Range radius around the pad) is blank and so is the sheet 'Input & Output' cell "
+            f"{L.ref(table[0], table[1])} (Range boundary polygon, the table from here)") in err
+    assert err.rstrip().endswith("Nothing was written") and digest(path) == before
