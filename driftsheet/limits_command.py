@@ -71,7 +71,7 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
         if hours or start or end:
             forecast, ensemble = stored_hours(run, "the limits by hour fly")
             asked = hours_asked(forecast, start, end, now, name)
-            past = past_note(asked, now or utc.now())
+            past = past_note(asked, now or utc.now(), source=forecast.provenance.get("Source"))
             if past:
                 run.notes.append(past)
             for p in plan_hours(inp, forecast, ensemble, asked):

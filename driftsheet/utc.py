@@ -45,19 +45,34 @@ def now() -> _dt.datetime:
 PAST_SLACK_H = 1.0
 
 
-def past_note(times: list[str], at: _dt.datetime, fix: str | None = None) -> str | None:
+#: What winds of a past hour are, by their source (the Forecast sheet's "Source"): a sounding
+#: is an observation of its hour, not a forecast of it; a table may be either.
+PAST_WORDS = {"forecast": ("a forecast of a past hour", "forecasts of past hours"),
+              "sounding": ("a sounding (an observation) of a past hour", "soundings of past hours"),
+              "table": ("a table's winds of a past hour", "a table's winds of past hours")}
+
+
+def past_kind(source: str | None) -> str:
+    """The key of :data:`PAST_WORDS` for a source's name ("University of Wyoming sounding",
+    "CSV table", "Open-Meteo forecast"): forecast where it names neither of the others."""
+    words = (source or "").lower()
+    return "sounding" if "sounding" in words else "table" if "table" in words else "forecast"
+
+
+def past_note(times: list[str], at: _dt.datetime, fix: str | None = None, source: str | None = None) -> str | None:
     """Why winds valid at ``times`` (UTC) are not a forecast for a launch at ``at``: the
     hours that lie more than :data:`PAST_SLACK_H` before it; or None. ``fix``: what to do
-    instead (by default, fetch the winds again)."""
+    instead (by default, fetch the winds again); ``source``: where the winds came from, which
+    names what they are (see :func:`past_kind`)."""
     past = sorted(t for t in times if (at - parse_utc(t)).total_seconds() > PAST_SLACK_H * 3600.0)
     if not past:
         return None
+    one, many = PAST_WORDS[past_kind(source)]
     ago = (at - parse_utc(past[-1])).total_seconds() / 3600.0
     when = at.astimezone(UTC).strftime("%Y-%m-%dT%H:%MZ")
     fix = fix or "fetch the winds again with `driftsheet wind`, unless this replays a past day"
     if len(times) == 1:
-        return (f"the winds are valid at {past[0]}, {ago:,.1f} h before this run ({when}): a forecast of a past hour, "
-                f"not of a launch now; {fix}")
+        return f"the winds are valid at {past[0]}, {ago:,.1f} h before this run ({when}): {one}, not of a launch now; {fix}"
     span = past[0] + (f" to {past[-1]}" if len(past) > 1 else "")
     return (f"{len(past)} of the {len(times)} hours ({span}) lie {ago:,.1f} h or more before this run ({when}): "
-            f"forecasts of past hours, not of a launch now; {fix}")
+            f"{many}, not of a launch now; {fix}")

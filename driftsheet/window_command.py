@@ -228,7 +228,7 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
         run_seed = run.inp.seed if run.inp.seed is not None else new_seed()
         inp = run.inp.replace(seed=run_seed)
         planned = plan_hours(inp, forecast, ensemble, hours_asked(forecast, start, end, now, name))
-        past = past_note([p.hour for p in planned], now or utc.now())
+        past = past_note([p.hour for p in planned], now or utc.now(), source=forecast.provenance.get("Source"))
         if past:
             run.notes.append(past)
         if inp.surface_wind_kt is not None:

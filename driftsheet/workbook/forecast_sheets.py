@@ -182,7 +182,7 @@ def winds_of_book(path: Path, data: bytes, inp: Inputs, loc: Locator,
     ensemble = None
     ens = read_stored(path, data, L.ENSEMBLE_SHEET, names)
     valid = source.valid_time  # the F214's own valid time: None for rows typed or edited by hand
-    past = past_note([valid], at or utc.now()) if valid else None
+    past = past_note([valid], at or utc.now(), source=source.kind) if valid else None
     if past:
         notes.append(past)
     stale = stale_note(ens)

@@ -256,13 +256,18 @@ def test_winds_of_a_past_hour_are_said_to_be_past(tmp_path, capsys):
     assert cli("wind", book, "--csv", csv, "-q", capsys=capsys)[0] == 0    # every hour; the F214 takes 06:00Z
     rc, out, err = cli(book, "--points", 500, "--seed", 1, capsys=capsys)
     assert rc == 0, err
-    note = "the winds are valid at 2026-12-14T06:00Z, 3.0 h before this run (2026-12-14T09:00Z)"
+    note = ("the winds are valid at 2026-12-14T06:00Z, 3.0 h before this run (2026-12-14T09:00Z): a table's winds "
+            "of a past hour")    # a table may hold observations: not called a forecast
     assert note in err
     assert any(note in str(c.value) for row in openpyxl.load_workbook(book)["Input & Output"].iter_rows()
                for c in row if c.value)
     rc, out, err = cli("window", book, "--points", 300, "--no-save", capsys=capsys)
     assert rc == 0 and ("2 of the 5 hours (2026-12-14T06:00Z to 2026-12-14T07:00Z) lie 2.0 h or more before this "
-                        "run (2026-12-14T09:00Z)") in err
+                        "run (2026-12-14T09:00Z): a table's winds of past hours") in err
+    # a sounding is an observation of its hour, and is said to be one
+    assert past_note(["2026-12-14T00:00Z"], TODAY, source="University of Wyoming sounding").startswith(
+        "the winds are valid at 2026-12-14T00:00Z, 9.0 h before this run (2026-12-14T09:00Z): a sounding (an "
+        "observation) of a past hour, not of a launch now")
 
 
 def test_too_few_levels_name_the_file_and_the_site_not_an_empty_hour(tmp_path, capsys):
