@@ -220,9 +220,11 @@ class Inputs:
         return Inputs.from_dict(d)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready mapping of every input key (the inverse of :meth:`from_dict`)."""
+        """JSON-ready mapping of every input key (the inverse of :meth:`from_dict`), but the
+        legacy keys: ``use_ensemble`` = False beside an ensemble run would read as if the run
+        flew no members, where ``error_model`` says what it flew."""
         out: dict[str, Any] = {}
-        for s in SPECS:
+        for s in BOOK_SPECS:
             v = getattr(self, s.key)
             if s.key == "f214_input":
                 v = [[r.alt_kft, "VRB" if r.heading_vrb else r.heading_deg, int(r.variable), r.speed_kt]
@@ -338,7 +340,7 @@ BOOK_SPECS: tuple[Spec, ...] = tuple(s for s in SPECS if s.key not in LEGACY_INP
 def paper_example() -> dict[str, Any]:
     """The paper's worked example (Figures 7-11) as an input mapping, with rho0 = 1.225 and 10,000
     points (the paper ran 200, which its own statistics cannot rest on)."""
-    d = {s.key: s.default for s in SPECS if not s.required}
+    d = {s.key: s.default for s in BOOK_SPECS if not s.required}
     d.update(f214_input=[list(r) for r in PAPER_F214], apogee_ft=24000.0, main_ft=1000.0, mass_kg=8.0,
              body_diameter_in=3.0, body_length_in=70.0, fin_area_sqin=18.0, drogue_diameter_in=0.0,
              drogue_cd=1.5, main_diameter_in=60.0, main_cd=2.0, points=10_000, launch_alt_ft=750.0)

@@ -118,3 +118,13 @@ def test_an_old_book_without_error_model_runs_its_model_and_warns(tmp_path, caps
     d = json.loads(out)
     assert d["inputs"]["error_model"] == "paper" and "independent slices" in d["model"]
     assert any("predates driftsheet 0.3" in w and "read as error_model = paper" in w for w in d["warnings"])
+
+
+def test_the_inputs_as_written_out_hold_no_legacy_key_and_read_back_the_same():
+    """`--json` and the window's record list the inputs a run flew: error_model says which
+    model, and the 0.2 books' use_ensemble (False beside an ensemble run) is not among them."""
+    from driftsheet.model.inputs import LEGACY_INPUTS, SPEC_BY_KEY
+    inp = Inputs.from_dict(dict(paper_example(), error_model="ensemble"))
+    d = inp.to_dict()
+    assert not LEGACY_INPUTS & set(d) and set(d) == set(SPEC_BY_KEY) - LEGACY_INPUTS
+    assert Inputs.from_dict(d) == inp and d["error_model"] == "ensemble"
