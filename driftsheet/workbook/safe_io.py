@@ -29,7 +29,6 @@ from pathlib import Path
 from typing import Callable
 
 from ..errors import FileProblem
-from ..model.wording import counted
 
 #: True on Windows: no fcntl, no chown, no SIGHUP; msvcrt locks; no fsync of a folder.
 WINDOWS = os.name == "nt"
@@ -242,8 +241,9 @@ def hard_link_note(target: Path) -> str | None:
     except OSError:
         return None
     if n > 1:
-        return (f"{target.name} has {n} hard links: the results are saved as a new file in its place, so the other "
-                f"{counted(n - 1, 'link')} still {'shows' if n == 2 else 'show'} the book as it was")
+        others = "the other link still shows" if n == 2 else f"the other {n - 1:,} links still show"
+        return (f"{target.name} has {n} hard links: the results are saved as a new file in its place, so {others} "
+                f"the book as it was")
     return None
 
 

@@ -296,7 +296,7 @@ def test_a_book_with_hard_links_says_the_save_splits_them(tmp_path, capsys):
     other = tmp_path / "other.xlsx"
     os.link(path, other)
     err = run_ok(path, capsys)
-    assert "2 hard links" in err and "still show the book as it was" in err
+    assert "2 hard links" in err and "so the other link still shows the book as it was" in err
     assert digest(other) != digest(path)
 
 
