@@ -24,7 +24,8 @@ from .window_command import age_words, hours_asked, plan_hours, said_facts, said
 from .workbook import layout as L
 from .workbook.forecast_sheets import winds_of_book
 from .workbook.limits_sheet import limits_sheet
-from .workbook.stale import HOURLY_KEYS, flown_inputs
+from .workbook.flown import HOURLY_KEYS, flown_inputs
+from .workbook.stale import mark_changed_inputs
 from .workbook.writer import write_owned_sheets
 
 
@@ -153,6 +154,7 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
         about = said_facts(about)
         run.notes += write_owned_sheets(run.pkg, [limits_sheet(rows, about, best)], name,
                                         flown={L.LIMITS_SHEET: flown_inputs(inp, HOURLY_KEYS if hourly else ())})
+        run.notes += mark_changed_inputs(run.pkg, inp, run.write)   # Results, a window, limits of other inputs
         run.save()
     return LimitsOutcome(rows, best, best_limit, run.target if write else None, run_seed, run.notes,
                          result if area.kind != "none" else None, area if area.kind != "none" else None, about)

@@ -29,7 +29,8 @@ from .workbook import layout as L
 from .workbook.forecast_sheets import (Stored, edited_words, f214_as_stored, foreign_sheet_notes, read_stored,
                                        stale_note)
 from .workbook.window_sheet import window_sheet
-from .workbook.stale import HOURLY_KEYS, flown_inputs
+from .workbook.flown import HOURLY_KEYS, flown_inputs
+from .workbook.stale import mark_changed_inputs
 from .workbook.writer import write_owned_sheets
 
 HOUR = _dt.timedelta(hours=1)
@@ -260,5 +261,6 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
         about = said_facts(about)   # a table's winds were read, not fetched: no empty "Fetched"
         run.notes += write_owned_sheets(run.pkg, [window_sheet(win, about)], name,
                                         flown={L.WINDOW_SHEET: flown_inputs(inp, HOURLY_KEYS)})
+        run.notes += mark_changed_inputs(run.pkg, inp, run.write)   # Results, a window, limits of other inputs
         run.save()
     return WindowOutcome(win, run.target if write else None, run_seed, inp.points, run.notes, about)

@@ -225,7 +225,7 @@ def write_plan(book, rep: WritePlan, native_charts: bool = False) -> list[str]:
     for run in _runs([c for c in rep.results_cells if c.fmt not in ("General", "@") and c.value is not None],
                      key=lambda c: c.fmt):
         main.range((run[0].row, run[0].col), (run[-1].row, run[-1].col)).number_format = run[0].fmt
-    record_written(record, rep.results_anchor, rep.results_cells)
+    record_written(record, rep.results_anchor, rep.results_cells, rep.flown)
 
     last = book.sheets[-1]
     for sheet in rep.sheets:
@@ -400,7 +400,7 @@ def _mark_changed_inputs(book, inp) -> list[str]:
     record = read_record(book, results_anchor(book))
     names = [s.name for s in book.sheets]
     notes = []
-    for name, what, command, shown in changed_sheets(record, inp):
+    for name, what, command, shown in changed_sheets(record, inp, results=False):   # the Results: this run's
         if name not in names or not is_ours(name, record, _first_row(book, name)):
             continue
         cell = book.sheets[name].range("A1")

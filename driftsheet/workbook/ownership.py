@@ -212,10 +212,15 @@ def claim_problem(claim: ResultsClaim, current: dict[Pos, object], book: str, in
     return None
 
 
-def record_written(record: Record, anchor: Pos, cells: list[Cell]) -> None:
+def record_written(record: Record, anchor: Pos, cells: list[Cell], flown: str = "") -> None:
     """The record after a run: the cells it wrote on the main sheet, each with what it wrote,
-    and where the Results area was written from."""
+    where the Results area was written from, and the inputs it flew (``flown``), by which a
+    later command tells whether the Results are of the inputs the book holds then."""
     record.cells[L.MAIN_SHEET] = {(c.row, c.col): fingerprint(c.value) for c in cells}
+    if flown:
+        record.flown[L.MAIN_SHEET] = flown
+    else:
+        record.flown.pop(L.MAIN_SHEET, None)
     record.anchor = anchor
     record.legacy = False
     record.version = 2

@@ -23,6 +23,7 @@ from ..outputs.style import COLOURS, DIRECTION_LIMITS
 from ..units import KNOT
 from . import layout as L
 from .cells import Cell, Chart, Series, Sheet, Table, series_of
+from .flown import flown_inputs
 from .report_sheet import report_sheet
 from .scatter import scatter_chart
 
@@ -37,6 +38,7 @@ class WritePlan:
     sheets: list[Sheet]
     main_charts: list[Chart]
     run: L.RunInfo
+    flown: str = ""     # the inputs the run flew, for the record (:func:`flown.flown_inputs`)
 
     def series_values(self, s: Series) -> tuple[np.ndarray, np.ndarray]:
         """The x and y values of a chart series, from the plan's own tables."""
@@ -63,7 +65,7 @@ def build_plan(result: Result, results_anchor: tuple[int, int] | None = None,
     if report:
         sheets.append(report_sheet(result, run.at))
     return WritePlan(results_anchor=layout.title(), results_cells=cells, names=names, sheets=sheets,
-                     main_charts=[scatter], run=run)
+                     main_charts=[scatter], run=run, flown=flown_inputs(result.inputs))
 
 
 # ---------------------------------------------------------------------- results area

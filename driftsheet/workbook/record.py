@@ -108,7 +108,7 @@ class Record:
                 cells.append(Cell(r, 3, "marked", "@", "label"))
             r += 1
         for name, text in sorted(self.flown.items()):
-            if name in self.sheets:
+            if name in self.sheets or (name == L.MAIN_SHEET and self.cells.get(L.MAIN_SHEET)):
                 cells += [Cell(r, 1, "flown", "@", "label"), Cell(r, 2, name, "@", "label"),
                           Cell(r, 3, text, "@", "label")]
                 r += 1
@@ -250,7 +250,7 @@ def record_from_values(values: dict[tuple[int, int], object]) -> Record:
             else:
                 rec.problems.append(f"{_where(r)} claims the sheet '{name}', which is not one of driftsheet's; the "
                                     f"claim was ignored and the sheet left as it is")
-        elif kind == "flown" and name in L.OWNED_SHEETS:
+        elif kind == "flown" and (name in L.OWNED_SHEETS or name == L.MAIN_SHEET):   # the Results' own
             rec.flown[name] = str(values.get((r, 3)) or "")
         elif kind == "results at" and name == L.MAIN_SHEET:
             try:

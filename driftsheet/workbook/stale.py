@@ -7,8 +7,9 @@ advice as today's. So the Results area's title and its advice, and the first lin
 Report, Launch Window and Limits sheets, say that they are stale, from which run and why,
 until the command that writes them runs again.
 
-A launch window and limits record the inputs they were made from; a later run on inputs
-edited by hand (in Excel, say) marks them stale too, naming the inputs that changed.
+A run, a launch window and limits record the inputs they were made from
+(:mod:`driftsheet.workbook.flown`); the next of these commands on inputs edited by hand (in
+Excel, say) marks the others stale too, naming the inputs that changed.
 
 Only cells driftsheet wrote and nobody has changed since are touched (the record's
 fingerprints, :mod:`driftsheet.workbook.ownership`), and the record learns what they hold
@@ -22,6 +23,7 @@ from . import layout as L
 from .names import BadReference, cell_block, reference
 from .ownership import owns_sheet
 from .package import Package
+from .flown import flown_inputs
 from .record import fingerprint, read_record
 from .sheetxml import cell_xml
 from .writer import StylesPart, patch_sheet, write_record
@@ -47,9 +49,13 @@ AND_BEFORE = ", and before "
 _TITLE_END = ". Run driftsheet on this book again before relying on them"
 
 
+#: How the Results area's title starts while its results are stale.
+STALE_TITLE = f"Results ±3σ — {STALE}"
+
+
 def title_words(run_at: str, why: str) -> str:
     """The Results area's title while its results are stale (``why``: every change since)."""
-    return f"Results ±3σ — {STALE}: of the run at {run_at} UTC, before {why}{_TITLE_END}"
+    return f"{STALE_TITLE}: of the run at {run_at} UTC, before {why}{_TITLE_END}"
 
 
 def _subject(why: str) -> str:
@@ -76,9 +82,10 @@ SHEETS = ((L.WINDOW_SHEET, "this launch window was flown", "driftsheet window"),
           (L.LIMITS_SHEET, "these limits were found", "driftsheet limits"))
 
 
-def _mark_results(pkg: Package, why: str, styles: StylesPart) -> str | None:
+def _mark_results(pkg: Package, why: str, styles: StylesPart, unless_stale: bool = False) -> str | None:
     """Mark the Results area's title and advice stale; the run's time, or None where the
-    book holds no run's results (or the cells are the user's now)."""
+    book holds no run's results (or the cells are the user's now). ``unless_stale``: leave a
+    title already marked as it is (and return None)."""
     where = {n: _cell_of(pkg, n) for n in (L.RESULTS_NAME, "result_advice", "result_run_at")}
     if None in where.values() or {w[0] for w in where.values()} != {L.MAIN_SHEET}:
         return None
@@ -92,6 +99,8 @@ def _mark_results(pkg: Package, why: str, styles: StylesPart) -> str | None:
     if not run_at:
         return None
     title_at, advice_at = where["results"][1:], where["result_advice"][1:]
+    if unless_stale and str(values.get(title_at) or "").startswith(STALE_TITLE):
+        return None
     advice = str(values.get(advice_at) or "")
     if advice.startswith(STALE):
         advice = advice.split(": ", 1)[1] if ": " in advice else ""
@@ -130,13 +139,11 @@ def mark_stale(pkg: Package, why: str) -> list[str]:
     record = read_record(pkg, L.rc(L.RESULTS.anchor))
     styles = StylesPart(pkg)
     notes = []
-    run_at = _mark_results(pkg, why, styles)
-    titles = list(SHEETS)
+    run_at = _mark_run(pkg, why, styles, record)
     if run_at:
         notes.append(f"the results in the book are of the run at {run_at} UTC and are marked stale: run driftsheet "
                      f"on it again")
-        titles.insert(0, (L.REPORT_SHEET, f"this report is of the run at {run_at} UTC,", "driftsheet"))
-    for name, what, command in titles:
+    for name, what, command in SHEETS:
         part = pkg.sheet_part(name)
         if part is None or not owns_sheet(pkg, name, record):
             continue
@@ -147,19 +154,14 @@ def mark_stale(pkg: Package, why: str) -> list[str]:
     return notes
 
 
-#: Inputs a run sets for itself (the command line's passes and seed), left out of what a
-#: sheet records it was made from.
-RUN_KEYS = ("points", "seed")
-#: What a launch window, or limits by hour, take from each stored hour instead of the book:
-#: its F214 rows and its own forecast surface wind.
-HOURLY_KEYS = ("f214_input", "surface_wind_kt", "surface_wind_from_deg")
-
-
-def flown_inputs(inp, leave_out: tuple[str, ...] = ()) -> str:
-    """The inputs a sheet is made from, as canonical JSON for the record (``inp``: the
-    model's Inputs), without the run's own keys and those in ``leave_out``."""
-    d = {k: v for k, v in inp.to_dict().items() if k not in RUN_KEYS + tuple(leave_out)}
-    return json.dumps(d, sort_keys=True, ensure_ascii=False, separators=(",", ":"))
+def _mark_run(pkg: Package, why: str, styles: StylesPart, record, unless_stale: bool = False) -> str | None:
+    """Mark a run's Results area (:func:`_mark_results`) and its Report sheet stale; the
+    run's time, or None where nothing was marked."""
+    run_at = _mark_results(pkg, why, styles, unless_stale)
+    part = pkg.sheet_part(L.REPORT_SHEET)
+    if run_at and part is not None and owns_sheet(pkg, L.REPORT_SHEET, record):
+        _mark_sheet(pkg, part, f"this report is of the run at {run_at} UTC,", "driftsheet", why, styles)
+    return run_at
 
 
 def changed_inputs(recorded: str, inp) -> list[str]:
@@ -172,11 +174,16 @@ def changed_inputs(recorded: str, inp) -> list[str]:
     return [k for k in sorted(then) if k in now and then[k] != now[k]]
 
 
-def changed_sheets(record, inp) -> list[tuple[str, str, str, str]]:
-    """The sheets of :data:`SHEETS` whose recorded inputs differ from ``inp``: (sheet, what it
-    holds, the command that makes it again, the inputs that changed in words)."""
+#: The Results area of a run, as :func:`changed_sheets` names it beside :data:`SHEETS`.
+RESULTS = (L.MAIN_SHEET, "the results of a run were found", "driftsheet")
+
+
+def changed_sheets(record, inp, results: bool = True) -> list[tuple[str, str, str, str]]:
+    """The Results area (``results``) and the sheets of :data:`SHEETS` whose recorded inputs
+    differ from ``inp``: (sheet, what it holds, the command that makes it again, the inputs
+    that changed in words)."""
     out = []
-    for name, what, command in SHEETS:
+    for name, what, command in ((RESULTS,) if results else ()) + SHEETS:
         text = record.flown.get(name)
         keys = changed_inputs(text, inp) if text else []
         if keys:
@@ -185,17 +192,22 @@ def changed_sheets(record, inp) -> list[tuple[str, str, str, str]]:
     return out
 
 
-def changed_note(name: str, command: str, shown: str, marked: bool = True) -> str:
-    """What a run says of a sheet of other inputs (``marked``: and marked it, in what it saves)."""
-    return (f"the '{name}' sheet was made before {shown} changed" + (", and is marked stale" if marked else "")
+def changed_note(name: str, command: str, shown: str, marked: bool = True, run_at: str | None = None) -> str:
+    """What a command says of a sheet of other inputs (``marked``: and marked it, in what it
+    saves); of the Results area, the run's time ``run_at``."""
+    what = (f"the results in the book (of the run at {run_at} UTC) were found" if name == L.MAIN_SHEET
+            else f"the '{name}' sheet was made")
+    return (f"{what} before {shown} changed" + (", and are marked stale" if marked and name == L.MAIN_SHEET else
+                                                ", and is marked stale" if marked else "")
             + f": run {command} on the book again")
 
 
 def mark_changed_inputs(pkg: Package, inp, saved: bool = True) -> list[str]:
-    """After a run on ``inp``: mark stale each of driftsheet's sheets whose recorded inputs
-    differ (a launch window or limits found before an input was edited by hand), naming the
-    inputs that changed. Returns a note for the user of each (``saved``: the marks will be
-    saved; with --no-save they are only said)."""
+    """After a command on ``inp`` (a run, a window, the limits) has written its own: mark
+    stale what else the book holds of other inputs (Results found, or a launch window or
+    limits made, before an input was edited by hand), naming the inputs that changed.
+    Results already marked stale keep their mark. Returns a note for the user of each
+    (``saved``: the marks will be saved; with --no-save they are only said)."""
     record = read_record(pkg, L.rc(L.RESULTS.anchor))
     changed = changed_sheets(record, inp)
     if not changed:
@@ -203,6 +215,11 @@ def mark_changed_inputs(pkg: Package, inp, saved: bool = True) -> list[str]:
     notes = []
     styles = StylesPart(pkg)
     for name, what, command, shown in changed:
+        if name == L.MAIN_SHEET:
+            run_at = _mark_run(pkg, changed_why(shown), styles, record, unless_stale=True)
+            if run_at:
+                notes.append(changed_note(name, command, shown, saved, run_at))
+            continue
         part = pkg.sheet_part(name)
         if part is None or not owns_sheet(pkg, name, record):
             continue

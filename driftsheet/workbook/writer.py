@@ -247,7 +247,7 @@ def write_plan(pkg: Package, plan: WritePlan, book: str = "the workbook", extra_
         writes[(c.row, c.col)] = cell_xml(L.ref(c.row, c.col), c.value, styles.xf(c.style, c.fmt))
     had = bool(record.claimed(L.MAIN_SHEET))
     patch_sheet(pkg, main_part, writes, claim.clear)
-    record_written(record, plan.results_anchor, plan.results_cells)
+    record_written(record, plan.results_anchor, plan.results_cells, plan.flown)
     if plan.main_charts or record.legacy or had:
         write_main_charts(pkg, main_part, plan.main_charts)
 

@@ -160,3 +160,59 @@ def test_a_run_on_inputs_edited_by_hand_marks_a_launch_window_and_limits_of_the_
     rc, out, err = cli(book, "--points", 500, capsys=capsys)
     assert "'Launch Window' sheet was made before" not in err and "'Limits' sheet was made before" in err
     assert openpyxl.load_workbook(book)[L.WINDOW_SHEET]["A1"].value == titles[L.WINDOW_SHEET]
+
+
+def test_a_window_or_limits_on_inputs_edited_by_hand_mark_the_results_of_the_old_ones(tmp_path, capsys):
+    """The record keeps the inputs a run flew. A launch window or limits flown after an input
+    was edited in Excel would leave beside them Results of the old mass: they mark the Results
+    and the Report stale, naming the inputs that changed, and the next run clears the marks.
+    Results already marked stale (by new winds) keep their one mark."""
+    from helpers import digest
+    from driftsheet.workbook.package import Package
+    from driftsheet.workbook.record import read_record
+    from driftsheet.workbook.flown import flown_inputs
+    from driftsheet import Inputs
+    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    book = tmp_path / "day.xlsx"
+    shutil.copy(ROOT / "samples" / "launch-window.xlsx", book)
+    assert cli(book, "--points", 500, "--seed", 1, "-q", capsys=capsys)[0] == 0
+    wb = openpyxl.load_workbook(book)
+    run_at, advice = named_value(wb, "result_run_at"), named_value(wb, "result_advice")
+    # the record holds what the run flew, the run's own passes and seed left out
+    inp = Inputs.from_dict(read_book_inputs(book, book.read_bytes()).values)
+    record = read_record(Package.from_bytes(book.read_bytes()), L.rc(L.RESULTS.anchor))
+    assert record.flown[L.MAIN_SHEET] == flown_inputs(inp) and '"points"' not in record.flown[L.MAIN_SHEET]
+    # other passes or another seed for the window change nothing
+    window = ("window", book, "--from", "2027-06-12T11:00Z", "--to", "2027-06-12T12:00Z", "--points", 300)
+    rc, out, err = cli(*window, "--seed", 5, "-q", capsys=capsys)
+    assert rc == 0 and "stale" not in err
+    assert named_value(openpyxl.load_workbook(book), L.RESULTS_NAME).startswith("Results ±3σ — landings")
+    set_cell(book, "mass_kg", 9.5)
+    before = digest(book)
+    rc, out, err = cli(*window, "--no-save", capsys=capsys)
+    assert rc == 0 and digest(book) == before
+    assert (f"the results in the book (of the run at {run_at} UTC) were found before mass_kg changed: run "
+            f"driftsheet on the book again") in err
+    rc, out, err = cli(*window, capsys=capsys)
+    assert rc == 0 and (f"the results in the book (of the run at {run_at} UTC) were found before mass_kg changed, "
+                        f"and are marked stale: run driftsheet on the book again") in err
+    wb = openpyxl.load_workbook(book)
+    why = "inputs were changed (mass_kg)"
+    assert named_value(wb, L.RESULTS_NAME) == (f"Results ±3σ — STALE: of the run at {run_at} UTC, before {why}. Run "
+                                               f"driftsheet on this book again before relying on them")
+    assert named_value(wb, "result_advice") == f"STALE (see the title): {advice}"
+    assert wb[L.REPORT_SHEET]["A1"].value == (f"STALE: this report is of the run at {run_at} UTC, before {why}; run "
+                                              f"driftsheet on this book again")
+    assert not str(wb[L.WINDOW_SHEET]["A1"].value).startswith("STALE")    # the window is of these inputs
+    # the next run is of the book's inputs: no mark
+    assert cli(book, "--points", 500, "--seed", 1, "-q", capsys=capsys)[0] == 0
+    wb = openpyxl.load_workbook(book)
+    assert named_value(wb, L.RESULTS_NAME) == "Results ±3σ — landings relative to the sub-apogee point"
+    # new winds mark the Results; the limits on the edited mass after them add no second reason
+    assert cli("wind", book, "--csv", ROOT / "samples" / "launch-window-winds.csv", "--time", "2027-06-12T12:00Z",
+               "-q", capsys=capsys)[0] == 0
+    marked = named_value(openpyxl.load_workbook(book), L.RESULTS_NAME)
+    set_cell(book, "mass_kg", 9.0)
+    rc, out, err = cli("limits", book, "--points", 300, capsys=capsys)
+    assert rc == 0 and "were found before" not in err
+    assert named_value(openpyxl.load_workbook(book), L.RESULTS_NAME) == marked
