@@ -31,8 +31,8 @@ def read_tracks(paths: list[Path], top_ft: float = TOP_FT) -> FlightsRead:
         name, t, lat, lon, alt = read_track(path)
         try:
             track = clean_track(t, lat, lon, alt)
-            done = ([f"{track.merged:,} fix(es) of a second already reported merged"] if track.merged else []) + (
-                [f"{track.outliers:,} outlier fix(es) dropped (a jump no balloon makes)"] if track.outliers else [])
+            done = ([f"{counted(track.merged, 'fix', 'fixes')} of a second already reported merged"] if track.merged else []) + (
+                [f"{counted(track.outliers, 'outlier fix', 'outlier fixes')} dropped (a jump no balloon makes)"] if track.outliers else [])
             if done:
                 cleaning.append(f"{Path(path).name}: " + ", ".join(done))
             flights.append(recorded_flight(name, track, top_ft))

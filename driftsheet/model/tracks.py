@@ -33,7 +33,7 @@ from ..errors import InputError
 from .geo import to_east_north
 from .inputs import Inputs
 from .stats import quantiles
-from .wording import level_pct, pct
+from .wording import counted, level_pct, pct
 from ..units import FT, KNOT
 
 MAX_HORIZONTAL_MS = 150.0   # no balloon or parachute moves faster across the ground (a jet stream is ~100 m/s)
@@ -65,7 +65,7 @@ def clean_track(t_s, lat, lon, alt_m) -> Track:
     t = np.asarray(t_s, float)
     cols = [np.asarray(c, float) for c in (lat, lon, alt_m)]
     if t.size < 3:
-        raise InputError("track", f"has {t.size} fix(es)", "a track of at least a few hundred fixes")
+        raise InputError("track", f"has {counted(t.size, 'fix', 'fixes')}", "a track of at least a few hundred fixes")
     ut, inv = np.unique(t, return_inverse=True)
     count = np.bincount(inv)
     merged = [np.bincount(inv, c) / count for c in cols]

@@ -101,7 +101,7 @@ def read_track(path: Path) -> tuple[str, np.ndarray, np.ndarray, np.ndarray, np.
         if radiosondy:
             names.add(row[head.index("SONDE")].strip())
     if len(t) < 3:
-        raise ForecastProblem(f"{path.name}: holds {len(t)} fix(es); expected a whole flight's track")
+        raise ForecastProblem(f"{path.name}: holds {counted(len(t), 'fix', 'fixes')}; expected a whole flight's track")
     if len(names) > 1:
         raise ForecastProblem(f"{path.name}: holds the tracks of {len(names)} sondes ({', '.join(sorted(names))}); "
                               f"expected one flight per file")
