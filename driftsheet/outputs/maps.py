@@ -31,6 +31,20 @@ def counterclockwise(coords: list[list[float]]) -> list[list[float]]:
     return coords[::-1] if area < 0 else coords
 
 
+def map_facts(result) -> list[tuple[str, str]]:
+    """What a map is of, in words, as the Results area states it: the advice, the error model
+    whose ellipses it draws, where the winds came from and when they are valid, the passes
+    and seed, and the frame. A map opened on its own says which run it is."""
+    seed = result.inputs.seed
+    return [("Advice", result.advice),
+            ("Error model", result.model),
+            ("Winds", result.wind_source.describe()),
+            ("Passes", f"{result.points:,}, seed {seed}" if seed is not None else f"{result.points:,}"),
+            ("Frame", "WGS84 latitude and longitude; the ellipses are around the scatter mean, the containment "
+                      "circles around the pad"),
+            ("Caution", "advice from an experimental model, not a guarantee: the RSO decides")]
+
+
 def _features(result, best=None, area=None):
     inp = result.inputs
     if not inp.has_site:
@@ -56,10 +70,11 @@ def _features(result, best=None, area=None):
     st = rso.pad_stats
     for el in st.ellipses:
         oe, on = el.outline(st.mean_east_m, st.mean_north_m, 73)
-        polygons.append((f"{level_pct(el.probability)} ellipse", "ellipse", ring(oe, on)))
+        polygons.append((f"{level_pct(el.probability)} ellipse (around the scatter mean)", "ellipse", ring(oe, on)))
     t = np.linspace(0, 2 * math.pi, 73)
     for p, r in rso.radii.items():
-        polygons.append((f"{level_pct(p)} containment circle ({r:,.0f} m)", "circle", ring(r * np.sin(t), r * np.cos(t))))
+        polygons.append((f"{level_pct(p)} containment circle ({r:,.0f} m around the pad)", "circle",
+                         ring(r * np.sin(t), r * np.cos(t))))
     be, bn = rso.boundary.outline(73)
     if be.size:
         polygons.append((f"Range boundary ({rso.boundary.describe()})", "boundary", ring(be, bn)))
@@ -91,7 +106,8 @@ def geojson(result, best=None, area=None) -> str:
     for name, kind, coords in landings:
         feats.append(dict(type="Feature", properties=dict(name=f"{name} ({len(coords):,} of {result.points:,})",
                                                           kind=kind), geometry=dict(type="MultiPoint", coordinates=coords)))
-    return json.dumps(dict(type="FeatureCollection", features=feats))
+    # RFC 7946 (6.1) allows foreign members: the map's facts, for a reader of the file alone
+    return json.dumps(dict(type="FeatureCollection", driftsheet=dict(map_facts(result)), features=feats))
 
 
 KML_STYLES = {"pad": "ff00c0ff", "origin": "ff000000", "mean_pass": "ff0000c0", "mean": "ff50b000",
@@ -106,8 +122,8 @@ def kml(result, name: str = "driftsheet", best=None, area=None) -> str:
     coords = lambda cs: " ".join(f"{c[0]},{c[1]},0" for c in cs)
     out = ['<?xml version="1.0" encoding="UTF-8"?>', '<kml xmlns="http://www.opengis.net/kml/2.2">', "<Document>",
            f"<name>{escape(name)}</name>",
-           "<description>Landing scatter from driftsheet: advice from an experimental model, not a guarantee."
-           "</description>"]
+           "<description>" + escape("Landing scatter from driftsheet. " + "; ".join(
+               f"{k}: {v}" for k, v in map_facts(result))) + "</description>"]
     for kind, colour in KML_STYLES.items():
         out.append(f'<Style id="{kind}"><LineStyle><color>{colour}</color><width>2</width></LineStyle>'
                    f"<PolyStyle><fill>0</fill></PolyStyle><IconStyle><color>{colour}</color></IconStyle></Style>")

@@ -132,6 +132,24 @@ def test_geojson_places_the_boundary_where_it_was_given(tmp_path, capsys):
     assert {f["properties"]["kind"] for f in d["features"]} >= {"ellipse", "circle", "mean_pass", "origin"}
 
 
+def test_a_map_says_which_run_it_is_of(tmp_path, capsys):
+    """A map opened on its own states the run's advice, the error model whose ellipses it
+    draws, the winds, the passes and seed and its frame, as the run printed them."""
+    import xml.etree.ElementTree as ET
+    path = rso_book(tmp_path)
+    gj, km = tmp_path / "map.geojson", tmp_path / "map.kml"
+    rc, out, err = cli(path, "--geojson", gj, "--kml", km, "--json", "--no-save", "--seed", 4, capsys=capsys)
+    assert rc == 0, err
+    run = json.loads(out)
+    facts = json.loads(gj.read_text())["driftsheet"]
+    assert facts["Advice"] == run["advice"] and facts["Error model"] == run["model"]
+    assert facts["Winds"] == "F214, typed" and facts["Passes"] == f"{run['scatter']['points']:,}, seed 4"
+    assert "ellipses are around the scatter mean" in facts["Frame"]
+    about = ET.parse(km).getroot().find("{http://www.opengis.net/kml/2.2}Document/"
+                                        "{http://www.opengis.net/kml/2.2}description").text
+    assert f"Advice: {run['advice']}" in about and f"Error model: {run['model']}" in about
+
+
 def _shoelace(ring) -> float:
     return sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(ring, ring[1:])) / 2
 
