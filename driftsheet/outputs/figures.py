@@ -1,6 +1,8 @@
 """Matplotlib figures of a result (no files: callers save them)."""
 from __future__ import annotations
 
+import re
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -99,6 +101,22 @@ def wind_axes(ax, result: Result, legend: dict | None = None) -> None:
               **(legend or dict(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3, fontsize=7, frameon=False)))
 
 
+def model_words(result: Result) -> str:
+    """A run's error model in its first words, for a title: 'forecast error (RMS vector σ deep
+    ...)' -> 'forecast error', 'ensemble: each pass one of ...' -> 'ensemble (11 members of
+    ecmwf_ifs025)'."""
+    ws = result.wind_source
+    words = re.split(r"[:(]", result.model, maxsplit=1)[0].strip()
+    return words + (f" ({ws.members} members of {ws.ensemble_model or 'the ensemble'})"
+                    if words == "ensemble" and ws.members else "")
+
+
+def winds_words(ws) -> str:
+    """Where a run's winds came from and the hour they are valid, for a title (the Results
+    area gives the fetch time too)."""
+    return ws.kind + (f" {ws.model}" if ws.model else "") + (f", valid {ws.valid_time}" if ws.valid_time else "")
+
+
 def overview_figure(result: Result, title: str = ""):
     """Scatter and wind profile side by side (the README picture)."""
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 5.6), gridspec_kw=dict(width_ratios=[1.25, 1]))
@@ -108,8 +126,9 @@ def overview_figure(result: Result, title: str = ""):
     a2.set_title("F214 wind profile", fontsize=10, pad=28)
     mp = result.mean_pass
     fig.suptitle(title or f"{result.points:,} passes, seed {result.seed}: mean-pass touchdown "
-                 f"{np.hypot(mp.landing_east_m, mp.landing_north_m):,.0f} m, descent {mp.descent_time_s:.0f} s, "
-                 f"landing {mp.landing_speed_ms:.1f} m/s ({mp.landing_energy_j:.0f} J)", fontsize=11)
+                 f"{np.hypot(mp.landing_east_m, mp.landing_north_m):,.0f} m from the sub-apogee point, descent "
+                 f"{mp.descent_time_s:.0f} s, landing {mp.landing_speed_ms:.1f} m/s ({mp.landing_energy_j:.0f} J)\n"
+                 f"error model: {model_words(result)}; winds: {winds_words(result.wind_source)}", fontsize=11)
     fig.tight_layout()
     return fig
 

@@ -125,8 +125,27 @@ def test_the_overview_picture_keeps_its_legends_off_the_data_and_its_markers_ins
         for e, n in [(0.0, 0.0), (r.mean_pass.landing_east_m, r.mean_pass.landing_north_m)]:
             assert x0 + 0.03 * (x1 - x0) < e < x1 - 0.03 * (x1 - x0) and y0 + 0.03 * (y1 - y0) < n < y1 - 0.03 * (y1 - y0)
         assert overlapping_texts(fig) == []
+        # the title says the frame of its distance, the error model and whose winds of which hour
+        top, second = fig._suptitle.get_text().split("\n")
+        assert top.startswith(f"5,000 passes, seed 1: mean-pass touchdown "
+                              f"{np.hypot(r.mean_pass.landing_east_m, r.mean_pass.landing_north_m):,.0f} m from the "
+                              f"sub-apogee point")
+        assert second == "error model: forecast error; winds: F214, typed"
+        fig.canvas.draw()
+        assert fig._suptitle.get_window_extent(renderer).width < fig.bbox.width     # not cut at the edges
     finally:
         plt.close(fig)
+
+
+def test_the_overview_titles_name_an_ensemble_and_a_forecasts_hour():
+    from driftsheet.model.profiles import WindSource
+    from driftsheet.outputs.figures import model_words, winds_words
+    r = simulate(sample_inputs("paper-example.xlsx"), points=200, seed=1)
+    ws = WindSource("Open-Meteo forecast", "ukmo_seamless", "2026-12-16T19:00Z", "2026-12-16T18:52:15Z", 11,
+                    ensemble_model="ecmwf_ifs025")
+    r.model, r.wind_source = "ensemble: each pass one of the 11 members ...", ws
+    assert model_words(r) == "ensemble (11 members of ecmwf_ifs025)"
+    assert winds_words(ws) == "Open-Meteo forecast ukmo_seamless, valid 2026-12-16T19:00Z"
 
 
 def test_with_failure_modes_drawn_the_ellipses_say_they_are_the_nominal_landings():
