@@ -183,7 +183,7 @@ def parse_polygon(rows: Any, columns: Sequence[CellRule], expected: str, key: st
         return ()
     if isinstance(rows, (str, bytes)) or not isinstance(rows, Iterable):
         raise InputError(key, f"is {quote(rows)}", expected)
-    out = []
+    out, at = [], []
     for i, row in enumerate(rows):
         cells = _cells(key, row, i, 4, "east, north, latitude, longitude")
         if cells is None:
@@ -198,6 +198,59 @@ def parse_polygon(rows: Any, columns: Sequence[CellRule], expected: str, key: st
             col = 0 if not all(en) and any(en) else 2
             raise InputError(key, f"row {i + 1} is incomplete", "either east and north metres, or "
                              "latitude and longitude (not a mixture)", i, col)
+        at.append(i)
     if 0 < len(out) < 3:
         raise InputError(key, f"has {len(out)} vertices", "at least 3 vertices", len(out) - 1)
+    if out and len({len(v) for v in out}) == 1:   # one kind of vertex: checked in its own plane
+        _check_outline(key, out, at)
     return tuple(out)
+
+
+def _plane(vertices: list[tuple]) -> list[tuple[float, float]]:
+    """Vertices as x, y in one plane: east/north metres as they are; latitude/longitude as
+    longitude × cos(mean latitude), latitude (a local projection keeps which edges cross)."""
+    if len(vertices[0]) == 2:
+        return [(float(e), float(n)) for e, n in vertices]
+    k = math.cos(math.radians(sum(v[2] for v in vertices) / len(vertices)))
+    return [(float(v[3]) * k, float(v[2])) for v in vertices]
+
+
+def _orient(a, b, c) -> float:
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def _meet(p1, p2, q1, q2) -> bool:
+    """Do the segments p1-p2 and q1-q2 share a point (crossing, touching or overlapping)?"""
+    d1, d2, d3, d4 = _orient(q1, q2, p1), _orient(q1, q2, p2), _orient(p1, p2, q1), _orient(p1, p2, q2)
+    if d1 * d2 < 0 and d3 * d4 < 0:   # each crosses the other's line: a proper crossing
+        return True
+
+    def on(a, b, c, d):   # c on the segment a-b, given collinear
+        return d == 0 and min(a[0], b[0]) <= c[0] <= max(a[0], b[0]) and min(a[1], b[1]) <= c[1] <= max(a[1], b[1])
+    return on(q1, q2, p1, d1) or on(q1, q2, p2, d2) or on(p1, p2, q1, d3) or on(p1, p2, q2, d4)
+
+
+def _check_outline(key: str, vertices: list[tuple], rows: list[int]) -> None:
+    """A boundary is a simple polygon: its corners typed in order round it, so that no edge
+    meets another but its neighbours at their shared corners, and it encloses an area. A
+    bow-tie (two corners swapped) would be read as two triangles; the run refuses it."""
+    pts = _plane(vertices)
+    n = len(pts)
+    for i in range(n):
+        if pts[i] == pts[i - 1]:
+            raise InputError(key, f"row {rows[i] + 1} repeats the corner of row {rows[i - 1] + 1}",
+                             "each corner once, in order round the boundary", rows[i])
+    edge = lambda i: f"the edge from row {rows[i] + 1} to row {rows[(i + 1) % n] + 1}"
+    for i in range(n):
+        for j in range(i + 1, n):
+            if j == i + 1 or (i == 0 and j == n - 1):
+                continue   # neighbours share a corner
+            if _meet(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n]):
+                raise InputError(key, f"has edges that cross: {edge(i)} meets {edge(j)}",
+                                 "the corners in order round the boundary, each edge meeting only its two "
+                                 "neighbours", rows[j])
+    area = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1])) / 2
+    scale = max(max(x for x, _ in pts) - min(x for x, _ in pts), max(y for _, y in pts) - min(y for _, y in pts))
+    if scale == 0 or abs(area) <= 1e-9 * scale * scale:
+        raise InputError(key, "encloses no area (its corners lie on one line)", "at least 3 corners round the "
+                         "boundary", rows[0])

@@ -128,3 +128,45 @@ def test_the_inputs_as_written_out_hold_no_legacy_key_and_read_back_the_same():
     d = inp.to_dict()
     assert not LEGACY_INPUTS & set(d) and set(d) == set(SPEC_BY_KEY) - LEGACY_INPUTS
     assert Inputs.from_dict(d) == inp and d["error_model"] == "ensemble"
+
+
+# ---------------------------------------------------------------------- a boundary is a simple polygon
+SQUARE = [[-3000, -3000, None, None], [3000, -3000, None, None], [3000, 3000, None, None], [-3000, 3000, None, None]]
+
+
+def _polygon_error(rows, key="range_polygon", base=None):
+    with pytest.raises(InputError) as e:
+        Inputs.from_dict(dict(base or paper_example(), **{key: rows}))
+    return e.value
+
+
+def test_a_polygon_with_two_corners_swapped_is_refused_naming_the_crossing_edges():
+    """A bow-tie (corners 3 and 4 swapped) would be read as two triangles by the even-odd
+    rule: a point in its middle 'outside'. It is refused, naming the edges as typed (blank
+    rows between corners counted, as the user sees them)."""
+    bow = [SQUARE[0], SQUARE[1], SQUARE[3], [None] * 4, SQUARE[2]]
+    e = _polygon_error(bow)
+    assert e.problem == "has edges that cross: the edge from row 2 to row 3 meets the edge from row 5 to row 1"
+    assert e.row == 4 and "corners in order round the boundary" in e.expected
+    # the same corners in order, and a concave outline, are kept
+    assert len(Inputs.from_dict(dict(paper_example(), range_polygon=SQUARE)).range_polygon) == 4
+    arrow = [[0, 3000], [3000, -3000], [0, -1000], [-3000, -3000]]
+    assert len(Inputs.from_dict(dict(paper_example(), range_polygon=[r + [None, None] for r in arrow])).range_polygon) == 4
+
+
+def test_a_polygon_on_one_line_or_with_a_corner_twice_is_refused():
+    line = [[0, 0, None, None], [1000, 1000, None, None], [2000, 2000, None, None]]
+    assert _polygon_error(line).problem == "encloses no area (its corners lie on one line)"
+    twice = [SQUARE[0], SQUARE[1], SQUARE[1], SQUARE[2]]
+    assert _polygon_error(twice, "launch_area_polygon").problem == "row 3 repeats the corner of row 2"
+
+
+def test_a_latitude_longitude_polygon_is_checked_in_its_own_plane():
+    """At 53° N a degree of longitude is 0.6 of a degree of latitude: the crossing test
+    scales it, so a thin quadrilateral whose order is right in metres is kept."""
+    ok = [[None, None, 53.00, -1.00], [None, None, 53.00, -0.99], [None, None, 53.01, -0.99], [None, None, 53.01, -1.00]]
+    d = dict(paper_example(), launch_lat_deg=53.0, launch_lon_deg=-1.0)
+    assert len(Inputs.from_dict(dict(d, range_polygon=ok)).range_polygon) == 4
+    swapped = [ok[0], ok[2], ok[1], ok[3]]
+    assert _polygon_error(swapped, base=d).problem == ("has edges that cross: the edge from row 1 to row 2 meets "
+                                                       "the edge from row 3 to row 4")
