@@ -9,6 +9,7 @@ writes, saves atomically and leaves the book untouched on any failure.
 from __future__ import annotations
 
 import datetime as _dt
+import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -169,7 +170,9 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                 if meta.get("skipped"):
                     notes.append(f"{counted(meta['skipped'], 'level')} of {path.name} without a height, direction or "
                                  f"speed {were(meta['skipped'])} left out")
-                prov = [("Source", kind), ("File", str(path)), ("Station", meta.get("station", "")),
+                where, said = station_words(meta, _input(values, loc, "launch_lat_deg", book.name),
+                                            _input(values, loc, "launch_lon_deg", book.name))
+                prov = [("Source", kind), ("File", str(path)), ("Station", meta.get("station", ""))] + where + [
                         ("Valid time (UTC)", profile.valid_time)]
             else:
                 profiles = file_hours(wfiles.parse_csv(text, path.name, site_ft if heights_agl else None), time,
@@ -182,7 +185,7 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                 if heights_agl:
                     prov.append(("Heights", f"AGL in the file, the launch site's {site_ft:,.0f} ft AMSL added"))
             times = [p.valid_time for p in profiles]
-            model_name = None
+            model_name = said if sounding else None
             forecast_rows = [[p] for p in profiles]
         else:
             lat = lat if lat is not None else _input(values, loc, "launch_lat_deg", book.name)
@@ -302,6 +305,26 @@ def ground_notes(fc: om.Forecast, site_m: float) -> list[str]:
         out.append(f"Open-Meteo answered for an elevation of {fc.elevation_m:,.0f} m, not the launch site's "
                    f"{site_m:,.0f} m: its 10 m wind and 2 m temperature are for that height")
     return out
+
+
+def station_words(meta: dict, lat: float | None, lon: float | None) -> tuple[list[tuple[str, str]], str | None]:
+    """Where a sounding's balloon went up, from its station information, and how far that is
+    from the launch site (WGS84 geodesic): the Forecast sheet's rows, and the words the
+    console adds to the source ('of 03354 Nottingham Watnall (8.7 km, bearing 310° true from
+    the launch site)'). A sounding is the winds over its station, not over the site."""
+    slat, slon, elev = (meta.get(f"station_{k}") for k in ("latitude", "longitude", "elevation"))
+    name = meta.get("station") or "its station"
+    if slat is None or slon is None:
+        return [], f"of {name}" if meta.get("station") else None
+    rows = [("Station (lat, lon, m AMSL)", f"{slat:.5f}, {slon:.5f}" + (f", {elev:,.0f}" if elev is not None else ""))]
+    if lat is None or lon is None:
+        rows.append(("Station from the launch site", "not known: the book has no launch site latitude and longitude"))
+        return rows, f"of {name} (how far from the launch site is not known: the book has no launch site)"
+    from .model.geo import to_east_north
+    e, n = (float(x[0]) for x in to_east_north(lat, lon, slat, slon))
+    far = f"{math.hypot(e, n) / 1000.0:,.1f} km, bearing {math.degrees(math.atan2(e, n)) % 360:.0f}° true"
+    rows.append(("Station from the launch site", far))
+    return rows, f"of {name} ({far} from the launch site)"
 
 
 def level_names(levels) -> str:

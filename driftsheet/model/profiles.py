@@ -51,13 +51,13 @@ class WindSource:
     valid_time: str | None = None
     fetched: str | None = None
     members: int | None = None   # ensemble members used as the forecast error, if any
-    detail: str = ""
+    detail: str = ""             # a sounding's station: "of 03354 Nottingham Watnall"
     ensemble_model: str | None = None
 
     def describe(self) -> str:
         if self.kind == TYPED.kind:
             return self.kind
-        parts = [self.kind + (f" {self.model}" if self.model else "")]
+        parts = [self.kind + (f" {self.model}" if self.model else "") + (f" {self.detail}" if self.detail else "")]
         if self.valid_time:
             parts.append(f"valid {self.valid_time}")
         if self.fetched:
@@ -68,7 +68,7 @@ class WindSource:
 
     def to_dict(self) -> dict:
         return dict(kind=self.kind, model=self.model, valid_time=self.valid_time, fetched=self.fetched,
-                    members=self.members, ensemble_model=self.ensemble_model)
+                    members=self.members, ensemble_model=self.ensemble_model, detail=self.detail or None)
 
 
 TYPED = WindSource("F214, typed")

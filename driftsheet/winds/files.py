@@ -100,6 +100,10 @@ def parse_wyoming(text: str, name: str = "the sounding") -> tuple[Profile, dict]
         meta["station"] = f"{m.group(1)} {m.group(2) or ''}".strip()
         valid = f"{m.group(6)}-{_MONTHS.get(m.group(5), 1):02d}-{int(m.group(4)):02d}T{m.group(3)}:00Z"
     meta["valid_time"] = valid
+    for line in lines[i:]:   # the station information after the table: where the balloon went up
+        m = re.match(r"^\s*Station (latitude|longitude|elevation):\s*(-?\d+(?:\.\d*)?)\s*$", line)
+        if m:
+            meta[f"station_{m.group(1)}"] = float(m.group(2))
     return Profile(valid, tuple(levels), None), meta
 
 

@@ -175,8 +175,9 @@ def winds_of_book(path: Path, data: bytes, inp: Inputs, loc: Locator,
     first_time, same = f214_as_stored(stored, inp)
     if same:
         prov = stored.provenance
+        station = prov.get("Station")   # a sounding's: the winds over it, not over the site
         source = WindSource(str(prov.get("Source") or "forecast"), prov.get("Model"), first_time,
-                            prov.get("Fetched (UTC)"))
+                            prov.get("Fetched (UTC)"), detail=f"of {station}" if station else "")
     elif same is False:
         notes.append(f"{edited_words(first_time)}: the wind source is stated as typed")
     ensemble = None

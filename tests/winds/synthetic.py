@@ -138,6 +138,10 @@ SOUNDING = """<HTML>
 </PRE><H3>Station information and sounding indices</H3><PRE>
                          Station identifier: EGNX
                              Station number: 03354
+                           Observation time: 261214/1200
+                           Station latitude: 53.00
+                          Station longitude: -1.25
+                          Station elevation: 117.0
 </PRE>
 </BODY></HTML>
 """

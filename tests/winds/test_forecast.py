@@ -285,6 +285,38 @@ def test_a_wyoming_sounding_gives_the_rows_it_holds(tmp_path, capsys):
     assert prov.get("Valid time (UTC)") == "2026-12-14T12:00Z"
 
 
+def test_a_sounding_says_where_its_station_is_and_how_far_from_the_launch_site(tmp_path, capsys):
+    """A sounding is the winds over its station. Its station information gives where the
+    balloon went up; the Forecast sheet, the console and a run's Winds line say which station,
+    and how far it is from the site: here checked against a flat-earth estimate at 53° N
+    (0.05° of latitude and 0.10° of longitude, within 0.5 %)."""
+    import math
+    src = tmp_path / "sounding.txt"
+    src.write_text(synthetic.SOUNDING)
+    path = book(tmp_path, launch_alt_ft=0.0, launch_lat_deg=52.95, launch_lon_deg=-1.15)
+    rc, out, err = cli("wind", path, "--sounding", src, capsys=capsys)
+    assert rc == 0, err
+    prov = read_stored(path, path.read_bytes(), L.FORECAST_SHEET).provenance
+    assert prov.get("Station (lat, lon, m AMSL)") == "53.00000, -1.25000, 117"
+    north = 0.05 * math.pi / 180 * 6_371_000
+    east = -0.10 * math.pi / 180 * 6_371_000 * math.cos(math.radians(52.975))
+    km, bearing = prov.get("Station from the launch site").split(" km, bearing ")
+    assert float(km) == pytest.approx(math.hypot(east, north) / 1000, rel=5e-3)
+    assert bearing == f"{math.degrees(math.atan2(east, north)) % 360:.0f}° true"
+    assert f"sounding of 03354 Nottingham Watnall ({km} km, bearing {bearing} from the launch site) for" in out
+    rc, out, err = cli(path, "--points", 200, "--seed", 1, "--no-save", capsys=capsys)
+    assert "Winds       University of Wyoming sounding of 03354 Nottingham Watnall, valid 2026-12-14T12:00Z" in out
+    # without a launch site the distance is said to be unknown; without station information nothing is guessed
+    from driftsheet.wind_command import station_words
+    meta = dict(station="03354 X", station_latitude=53.0, station_longitude=-1.25)
+    assert station_words(meta, None, None) == ([("Station (lat, lon, m AMSL)", "53.00000, -1.25000"),
+                                                ("Station from the launch site", "not known: the book has no launch "
+                                                 "site latitude and longitude")],
+                                               "of 03354 X (how far from the launch site is not known: the book has "
+                                               "no launch site)")
+    assert station_words(dict(station="2963"), 53.0, -1.0) == ([], "of 2963")
+
+
 def test_a_csv_table_gives_the_rows_it_holds(tmp_path, capsys):
     src = tmp_path / "winds.csv"
     src.write_text(synthetic.CSV_TABLE)
