@@ -180,8 +180,7 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                 kind = "CSV table"
                 prov = [("Source", kind), ("File", str(path)), ("Valid time (UTC)", profiles[0].valid_time)]
                 if len(profiles) > 1:
-                    prov.append(("Hours stored", f"{len(profiles)}: {profiles[0].valid_time} to "
-                                                 f"{profiles[-1].valid_time}"))
+                    prov.append(("Hours stored", hours_words([p.valid_time for p in profiles])))
                 if heights_agl:
                     prov.append(("Heights", f"AGL in the file, the launch site's {site_ft:,.0f} ft AMSL added"))
             times = [p.valid_time for p in profiles]
@@ -210,8 +209,9 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
             profiles = [row[0] for row in fc.profiles]
             prov = [("Source", kind), ("Model", model), ("Request", fc.request.public_url()),
                     ("Fetched (UTC)", fc.fetched), ("Valid time (UTC)", times[0]),
-                    ("Hours stored", f"{len(times)}: {times[0]} to {times[-1]}"),
+                    ("Hours stored", hours_words(times)),
                     ("Grid point (lat, lon)", f"{fc.latitude:.4f}, {fc.longitude:.4f}"),
+                    ("Grid point from the launch site", distance_words(lat, lon, fc.latitude, fc.longitude)),
                     ("Surface values for (m AMSL)", fc.elevation_m),
                     ("Model grid cell's ground (m AMSL)", fc.grid_elevation_m),
                     ("Launch site (lat, lon, ft AMSL)", f"{lat:.5f}, {lon:.5f}, {site_ft:g}")]
@@ -226,8 +226,10 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                 eprov = Provenance([("Source", "Open-Meteo ensemble"), ("Model", ensemble),
                                     ("Request", ens.request.public_url()), ("Fetched (UTC)", ens.fetched),
                                     ("Valid time (UTC)", ens.times[0]), ("Members", members),
-                                    ("Hours stored", f"{len(ens.times)}: {ens.times[0]} to {ens.times[-1]}"),
+                                    ("Hours stored", hours_words(ens.times)),
                                     ("Grid point (lat, lon)", f"{ens.latitude:.4f}, {ens.longitude:.4f}"),
+                                    ("Grid point from the launch site",
+                                     distance_words(lat, lon, ens.latitude, ens.longitude)),
                                     ("Surface values for (m AMSL)", ens.elevation_m),
                                     ("Model grid cell's ground (m AMSL)", ens.grid_elevation_m)])
                 sheets.append(forecast_sheet(L.ENSEMBLE_SHEET, ENSEMBLE_TITLE, eprov, ens.profiles))
@@ -307,6 +309,19 @@ def ground_notes(fc: om.Forecast, site_m: float) -> list[str]:
     return out
 
 
+def hours_words(times: list[str]) -> str:
+    """The hours a sheet stores: '6: 2026-12-16T19:00Z to 2026-12-17T00:00Z', or '1: 2026-12-16T19:00Z'."""
+    return f"{len(times)}: {times[0]}" + (f" to {times[-1]}" if len(times) > 1 else "")
+
+
+def distance_words(lat: float, lon: float, lat2: float, lon2: float) -> str:
+    """How far (lat2, lon2) is from (lat, lon), along the WGS84 geodesic, and its bearing
+    from there: '8.7 km, bearing 310° true'."""
+    from .model.geo import to_east_north
+    e, n = (float(x[0]) for x in to_east_north(lat, lon, lat2, lon2))
+    return f"{math.hypot(e, n) / 1000.0:,.1f} km, bearing {math.degrees(math.atan2(e, n)) % 360:.0f}° true"
+
+
 def station_words(meta: dict, lat: float | None, lon: float | None) -> tuple[list[tuple[str, str]], str | None]:
     """Where a sounding's balloon went up, from its station information, and how far that is
     from the launch site (WGS84 geodesic): the Forecast sheet's rows, and the words the
@@ -320,9 +335,7 @@ def station_words(meta: dict, lat: float | None, lon: float | None) -> tuple[lis
     if lat is None or lon is None:
         rows.append(("Station from the launch site", "not known: the book has no launch site latitude and longitude"))
         return rows, f"of {name} (how far from the launch site is not known: the book has no launch site)"
-    from .model.geo import to_east_north
-    e, n = (float(x[0]) for x in to_east_north(lat, lon, slat, slon))
-    far = f"{math.hypot(e, n) / 1000.0:,.1f} km, bearing {math.degrees(math.atan2(e, n)) % 360:.0f}° true"
+    far = distance_words(lat, lon, slat, slon)
     rows.append(("Station from the launch site", far))
     return rows, f"of {name} ({far} from the launch site)"
 

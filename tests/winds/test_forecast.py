@@ -124,6 +124,12 @@ def test_the_forecast_sheet_keeps_where_the_winds_came_from(tmp_path, capsys, op
     assert prov.get("Request").startswith(open_meteo.url + "/v1/forecast?latitude=53.00000")
     assert prov.get("Grid point (lat, lon)") == "53.0123, -0.9877" and prov.get("Surface values for (m AMSL)") == 228.6
     assert prov.get("Model grid cell's ground (m AMSL)") == synthetic.ELEVATION
+    # the grid point the model answered for, 0.0123° north and east of the site: 1.6 km at 31° on a flat earth
+    import math
+    north, east = 0.0123 * math.pi / 180 * 6_371_000, 0.0123 * math.pi / 180 * 6_371_000 * math.cos(math.radians(53))
+    assert prov.get("Grid point from the launch site") == (f"{math.hypot(east, north) / 1000:.1f} km, bearing "
+                                                           f"{math.degrees(math.atan2(east, north)):.0f}° true")
+    assert prov.get("Hours stored") == "4: 2026-12-14T10:00Z to 2026-12-14T13:00Z"
     assert stored.times == ["2026-12-14T10:00Z", "2026-12-14T11:00Z", "2026-12-14T12:00Z", "2026-12-14T13:00Z"]
     # the table of levels as received, hour by hour
     p = stored.profiles["2026-12-14T12:00Z"][0]
@@ -315,6 +321,8 @@ def test_a_sounding_says_where_its_station_is_and_how_far_from_the_launch_site(t
                                                "of 03354 X (how far from the launch site is not known: the book has "
                                                "no launch site)")
     assert station_words(dict(station="2963"), 53.0, -1.0) == ([], "of 2963")
+    from driftsheet.wind_command import hours_words
+    assert hours_words(["2026-12-14T10:00Z"]) == "1: 2026-12-14T10:00Z"      # not "from 10:00Z to 10:00Z"
 
 
 def test_a_csv_table_gives_the_rows_it_holds(tmp_path, capsys):
