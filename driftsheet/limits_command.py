@@ -11,6 +11,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from .errors import DriftsheetError, InputError
+from .model.decision import configured_model
 from .model.geo import to_east_north, to_latlon
 from .model.limits import TRIAL_START_POINTS, BestPad, Limit, apogee_limit, best_pad, risk_of
 from .model.montecarlo import new_seed
@@ -20,7 +21,8 @@ from .model.surface import over_limit_wind
 from . import utc
 from .runner import open_run
 from .utc import past_note
-from .window_command import age_words, hours_asked, plan_hours, said_facts, said_once, stored_hours
+from .window_command import (age_at_launch, age_words, hours_asked, plan_hours, said_facts, said_once,
+                             stored_hours, unused_age)
 from .workbook import layout as L
 from .workbook.forecast_sheets import winds_of_book
 from .workbook.limits_sheet import limits_sheet
@@ -145,8 +147,8 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
                                                                           if inp.motor_ejection else
                                                                           " (at apogee in trials below it)")
                   + ", the chutes, the winds; steps of " f"{step_ft:,.0f} ft, then bisected to 100 ft")]
-        about.append(("Forecast age", age_words(inp, forecast) if hourly else
-                      f"{inp.forecast_age_h:g} h at launch (forecast_age_h)"))
+        about.append(("Forecast age", age_words(inp, forecast, ensemble) if hourly else
+                      age_at_launch(inp) + unused_age(configured_model(inp, ensemble is not None).key)))
         if best_limit is not None:
             about.append(("Limit at the best pad", best_limit.describe()))
         if run.notes:

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Callable
 
 from .errors import DriftsheetError, InputError
+from .model.decision import configured_model
 from .model.failures import any_failure
 from .model.inputs import SPEC_BY_KEY, Inputs
 from .model.montecarlo import new_seed
@@ -137,10 +138,24 @@ def book_forecast_hour(forecast: Stored) -> str:
         return hour_text(parse_utc(forecast.times[0]))
 
 
-def age_words(inp: Inputs, forecast: Stored) -> str:
-    """How old each hour's forecast is taken to be, for a window's or the limits' facts."""
-    return (f"{inp.forecast_age_h:g} h at {book_forecast_hour(forecast)} (the book's hour), an hour more for each hour "
-            f"after it")
+def age_words(inp: Inputs, forecast: Stored, ensemble: Stored | None = None) -> str:
+    """How old each hour's forecast is taken to be, for a window's or the limits' facts; and,
+    where the book's error model is not the forecast model (the ensemble's members, or the
+    paper's model), that only the forecast model's figures use it."""
+    out = age_at_launch(inp, f"at {book_forecast_hour(forecast)} (the book's hour), an hour more for each hour after it")
+    return out + unused_age(configured_model(inp, ensemble is not None).key)
+
+
+def age_at_launch(inp: Inputs, when: str = "at launch (forecast_age_h)") -> str:
+    return f"{inp.forecast_age_h:g} h {when}"
+
+
+def unused_age(key: str) -> str:
+    """Under any model but the forecast error's, the forecast age changes none of its figures."""
+    if key == "forecast":
+        return ""
+    which = "the ensemble's members carry the deep error" if key == "ensemble" else "the paper's model has no age"
+    return f"; only the forecast model's figures use it ({which})"
 
 
 def hour_age(book_age_h: float, book_hour: str, hour: str) -> float:
@@ -254,7 +269,7 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
                  ("Passes an hour, seed", f"{passes_words(inp.points, flown_passes(hours))}, seed {run_seed} "
                                           f"(the same every hour)"),
                  ("Error model (the first hour's)", next((h.result.model for h in hours if h.ok), "")),
-                 ("Forecast age", age_words(inp, forecast)),
+                 ("Forecast age", age_words(inp, forecast, ensemble)),
                  ("Failure modes", "set: P(outside) is combined over them" if any_failure(inp) else "none set")]
         if run.notes:
             about.append(("Notes", "; ".join(run.notes)))

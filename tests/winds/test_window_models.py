@@ -136,3 +136,15 @@ def test_the_hours_warnings_are_said_once_naming_the_hours_that_give_them():
     hours = [hour("2027-06-12T08:00Z", "top of the winds", "gusty"), hour("2027-06-12T09:00Z", "top of the winds"),
              Hour("2027-06-12T10:00Z", missing="no profile"), hour("2027-06-12T11:00Z", "top of the winds", "gusty")]
     assert hour_warnings(hours) == ["top of the winds", "2027-06-12T08:00Z, 2027-06-12T11:00Z: gusty"]
+
+
+def test_the_forecast_age_is_said_to_change_nothing_under_a_model_that_has_no_age():
+    """The window's and the limits' 'Forecast age' fact: the forecast model's σ deep grows with
+    it; the ensemble's members and the paper's model do not use it, and the fact says so."""
+    from driftsheet import Inputs
+    from driftsheet.model.inputs import paper_example
+    from driftsheet.window_command import age_at_launch, unused_age
+    inp = Inputs.from_dict(paper_example())
+    assert age_at_launch(inp) + unused_age("forecast") == "6 h at launch (forecast_age_h)"
+    assert unused_age("ensemble") == "; only the forecast model's figures use it (the ensemble's members carry the deep error)"
+    assert unused_age("paper") == "; only the forecast model's figures use it (the paper's model has no age)"
