@@ -9,7 +9,6 @@ writes, saves atomically and leaves the book untouched on any failure.
 from __future__ import annotations
 
 import datetime as _dt
-import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -17,6 +16,7 @@ from typing import Any
 from .errors import DriftsheetError, ForecastProblem, InputError
 from .excel.xlsm import drop_macros
 from .model.atmosphere import sea_level_from_site
+from .model.geo import distance_words
 from .model.inputs import SPEC_BY_KEY
 from .model.profiles import MIN_ROWS, f214_rows
 from .units import FT
@@ -25,7 +25,7 @@ from .utc import UTC, NotWholeHour, hour_text, parse_hour, parse_utc, past_note
 from .winds import files as wfiles
 from .winds import openmeteo as om
 from .workbook import layout as L
-from .workbook.forecast_sheets import Provenance, forecast_sheet, marked_stale, read_stored, stale_note
+from .workbook.forecast_sheets import SITE_ALT_FACT, SITE_FACT, Provenance, forecast_sheet, marked_stale, read_stored, stale_note
 from .workbook.ownership import owned_sheet_names
 from .workbook.package import Package
 from .workbook.reader import Locator
@@ -184,6 +184,7 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                 if heights_agl:
                     prov.append(("Heights", f"AGL in the file, the launch site's {site_ft:,.0f} ft AMSL added"))
             times = [p.valid_time for p in profiles]
+            prov.append((SITE_ALT_FACT, f"{site_ft:g}"))   # the rows are those above it
             model_name = said if sounding else None
             forecast_rows = [[p] for p in profiles]
         else:
@@ -214,7 +215,7 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                     ("Grid point from the launch site", distance_words(lat, lon, fc.latitude, fc.longitude)),
                     ("Surface values for (m AMSL)", fc.elevation_m),
                     ("Model grid cell's ground (m AMSL)", fc.grid_elevation_m),
-                    ("Launch site (lat, lon, ft AMSL)", f"{lat:.5f}, {lon:.5f}, {site_ft:g}")]
+                    (SITE_FACT, f"{lat:.5f}, {lon:.5f}, {site_ft:g}")]
             if atmosphere:
                 atmos = _atmosphere(fc.surface[0], values, loc, book.name, site_ft)
                 prov.append(("Atmosphere set from the forecast", atmosphere_words(atmos, times)))
@@ -312,14 +313,6 @@ def ground_notes(fc: om.Forecast, site_m: float) -> list[str]:
 def hours_words(times: list[str]) -> str:
     """The hours a sheet stores: '6: 2026-12-16T19:00Z to 2026-12-17T00:00Z', or '1: 2026-12-16T19:00Z'."""
     return f"{len(times)}: {times[0]}" + (f" to {times[-1]}" if len(times) > 1 else "")
-
-
-def distance_words(lat: float, lon: float, lat2: float, lon2: float) -> str:
-    """How far (lat2, lon2) is from (lat, lon), along the WGS84 geodesic, and its bearing
-    from there: '8.7 km, bearing 310° true'."""
-    from .model.geo import to_east_north
-    e, n = (float(x[0]) for x in to_east_north(lat, lon, lat2, lon2))
-    return f"{math.hypot(e, n) / 1000.0:,.1f} km, bearing {math.degrees(math.atan2(e, n)) % 360:.0f}° true"
 
 
 def station_words(meta: dict, lat: float | None, lon: float | None) -> tuple[list[tuple[str, str]], str | None]:

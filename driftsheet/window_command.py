@@ -27,7 +27,7 @@ from . import utc
 from .utc import hour_text, parse_utc, past_note
 from .wind_command import parse_time
 from .workbook import layout as L
-from .workbook.forecast_sheets import (Stored, edited_words, f214_as_stored, foreign_sheet_notes, read_stored,
+from .workbook.forecast_sheets import (Stored, edited_words, f214_as_stored, foreign_sheet_notes, read_stored, site_note,
                                        stale_note)
 from .workbook.window_sheet import window_sheet
 from .workbook.flown import HOURLY_KEYS, flown_inputs
@@ -79,6 +79,9 @@ def stored_hours(run, flies: str) -> tuple[Stored, Stored | None]:
     hour, same = f214_as_stored(forecast, run.inp)
     if same is False:
         run.notes.append(f"{edited_words(hour)}: {flies} each hour's stored profile, not the edited rows")
+    elsewhere = site_note(forecast, run.inp, name)
+    if elsewhere:
+        run.notes.append(elsewhere)
     return forecast, ensemble
 
 

@@ -36,3 +36,10 @@ def to_east_north(lat0: float, lon0: float, lat, lon) -> tuple[np.ndarray, np.nd
     az = np.radians(np.asarray(az))
     dist = np.asarray(dist)
     return dist * np.sin(az), dist * np.cos(az)
+
+
+def distance_words(lat: float, lon: float, lat2: float, lon2: float) -> str:
+    """How far (lat2, lon2) is from (lat, lon) along the WGS84 geodesic, and its bearing from
+    there: '8.7 km, bearing 310° true'."""
+    e, n = (float(x[0]) for x in to_east_north(lat, lon, lat2, lon2))
+    return f"{np.hypot(e, n) / 1000.0:,.1f} km, bearing {np.degrees(np.arctan2(e, n)) % 360:.0f}° true"

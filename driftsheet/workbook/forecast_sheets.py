@@ -157,6 +157,58 @@ def foreign_sheet_notes(sheets: set[str], owned: set[str]) -> list[str]:
             if n in sheets and n not in owned]
 
 
+#: The Forecast sheet's facts of the launch site the winds were fetched (or read) for: the
+#: forecast's (latitude, longitude and altitude), a file's (its altitude: the rows above it).
+SITE_FACT = "Launch site (lat, lon, ft AMSL)"
+SITE_ALT_FACT = "Launch site altitude (ft AMSL)"
+#: A site this far (m) from the one the winds were fetched for, or this much higher or lower
+#: (ft), is another site: the five decimals a site is written to are about a metre.
+SITE_MOVED_M, SITE_RAISED_FT = 10.0, 1.0
+
+
+def stored_site(stored: "Stored | None") -> tuple[float | None, float | None, float | None]:
+    """The launch site's latitude, longitude (None for a file's winds) and altitude (ft AMSL)
+    that the stored winds were written for; all None where the sheet does not say (a sheet
+    of driftsheet 0.3.0 and before, for a file)."""
+    prov = stored.provenance if stored else None
+    for fact, n in ((SITE_FACT, 3), (SITE_ALT_FACT, 1)):
+        text = str(prov.get(fact) or "") if prov else ""
+        try:
+            values = [float(x) for x in text.split(",")]
+        except ValueError:
+            continue
+        if len(values) == n:
+            return (values[0], values[1], values[2]) if n == 3 else (None, None, values[0])
+    return None, None, None
+
+
+def site_note(stored: "Stored | None", inp: Inputs, book: str) -> str | None:
+    """Why the stored winds are of another place than the book's launch site (its latitude,
+    longitude or altitude typed again since `driftsheet wind` wrote them), or None: the
+    forecast's grid point, and the rows above the site, are then the old site's."""
+    lat, lon, alt = stored_site(stored)
+    if alt is None:
+        return None
+    moved, away = False, ""
+    if lat is not None:
+        moved = not inp.has_site
+        if inp.has_site:
+            from ..model.geo import distance_words, to_east_north
+            e, n = (float(x[0]) for x in to_east_north(lat, lon, inp.launch_lat_deg, inp.launch_lon_deg))
+            moved = (e * e + n * n) ** 0.5 > SITE_MOVED_M
+            away = f" ({distance_words(lat, lon, inp.launch_lat_deg, inp.launch_lon_deg)} from it)" if moved else ""
+    if not moved and abs(alt - inp.launch_alt_ft) <= SITE_RAISED_FT:
+        return None
+    if lat is None:
+        return (f"the '{L.FORECAST_SHEET}' sheet's winds were read for a launch site at {alt:,.0f} ft AMSL; the "
+                f"book's site is now at {inp.launch_alt_ft:,.0f} ft AMSL, so the F214 rows (the levels above the site "
+                f"and its surface row) are of the old site. Read them again with `driftsheet wind {book}`")
+    now = f"{inp.launch_lat_deg:.5f}, {inp.launch_lon_deg:.5f}" if inp.has_site else "blank"
+    return (f"the '{L.FORECAST_SHEET}' sheet's winds were fetched for the launch site at {lat:.5f}, {lon:.5f}, "
+            f"{alt:,.0f} ft AMSL; the book's site is now {now}, {inp.launch_alt_ft:,.0f} ft AMSL{away}: they are "
+            f"another place's winds. Fetch them again with `driftsheet wind {book}`")
+
+
 def winds_of_book(path: Path, data: bytes, inp: Inputs, loc: Locator,
                   names: set[str] | None = None, at=None) -> tuple[WindSource, Ensemble | None, list]:
     """Where the book's winds came from, and its ensemble members: those error_model ensemble
@@ -173,6 +225,9 @@ def winds_of_book(path: Path, data: bytes, inp: Inputs, loc: Locator,
     stored = read_stored(path, data, L.FORECAST_SHEET, names)
     source = TYPED
     first_time, same = f214_as_stored(stored, inp)
+    elsewhere = site_note(stored, inp, path.name) if same else None   # the rows flown are the forecast's
+    if elsewhere:
+        notes.append(elsewhere)
     if same:
         prov = stored.provenance
         station = prov.get("Station")   # a sounding's: the winds over it, not over the site
@@ -228,14 +283,16 @@ def winds_of_book(path: Path, data: bytes, inp: Inputs, loc: Locator,
 
 def f214_as_stored(stored: Stored | None, inp: Inputs) -> tuple[str | None, bool | None]:
     """The book's hour (the first stored) and whether the F214 rows are the ones ``driftsheet
-    wind`` wrote for it (compared to a thousandth): None where no profile is stored for it."""
+    wind`` wrote for it (compared to a thousandth), above the site it wrote them for (a site
+    moved since is :func:`site_note`'s): None where no profile is stored for it."""
     if not stored or not stored.times:
         return None, None
     first_time = _hour(stored.provenance.get("Valid time (UTC)"), stored.times[0])
     profile = stored.profiles.get(first_time, [None])[0]
     if profile is None:
         return first_time, None
-    want = f214_rows(profile, inp.launch_alt_ft, L.F214_AREA.rows).rows
+    alt = stored_site(stored)[2]   # the rows were written above the site of then
+    want = f214_rows(profile, inp.launch_alt_ft if alt is None else alt, L.F214_AREA.rows).rows
     have = [[r.alt_kft, r.heading_deg, int(r.variable), r.speed_kt] for r in inp.f214_input]
     return first_time, _same_rows(want, have)
 

@@ -11,7 +11,7 @@ from driftsheet.workbook import layout as L
 from driftsheet.workbook.forecast_sheets import read_stored
 from driftsheet.workbook.xlsx_reader import read_book_inputs
 
-from helpers import ROOT, cli, digest, named_value, new_book
+from helpers import ROOT, cli, digest, named_value, new_book, set_cell
 
 WINDOW_CSV = ROOT / "samples" / "launch-window-winds.csv"
 
@@ -278,3 +278,20 @@ def test_too_few_levels_name_the_file_and_the_site_not_an_empty_hour(tmp_path, c
     book = new_book(tmp_path)
     err = fails(capsys, "wind", book, "--csv", src, book=book)
     assert "w.csv: only 2 usable levels remain above the launch site (750 ft AMSL); expected at least 3" in err
+
+
+def test_a_tables_winds_read_for_another_site_altitude_say_so_not_edited(tmp_path, capsys):
+    """A file's rows are the levels above the site it was read for, with its surface row
+    there. A site altitude typed again since is said, and the rows are not called edited."""
+    csv = tmp_path / "w.csv"
+    csv.write_text("height_ft,direction_deg,speed_kt\n760,270,8\n3000,270,12\n10000,280,20\n30000,285,40\n")
+    book = new_book(tmp_path)
+    assert cli("wind", book, "--csv", csv, "-q", capsys=capsys)[0] == 0
+    rc, out, err = cli(book, "--points", 300, "--seed", 1, "--no-save", capsys=capsys)
+    assert rc == 0 and "were read for a launch site" not in err and "edited by hand" not in err
+    set_cell(book, "launch_alt_ft", 500.0)
+    rc, out, err = cli(book, "--points", 300, "--seed", 1, "--no-save", capsys=capsys)
+    assert ("the 'Forecast' sheet's winds were read for a launch site at 750 ft AMSL; the book's site is now at "
+            "500 ft AMSL, so the F214 rows (the levels above the site and its surface row) are of the old site. Read "
+            "them again with `driftsheet wind book.xlsx`") in err
+    assert "edited by hand" not in err

@@ -506,3 +506,27 @@ def _warning_cells(wb):
     ws = wb[L.MAIN_SHEET]
     w0 = r + L.ResultsLayout.WARN_AT + 1
     return [ws.cell(w0 + i, c).value for i in range(L.WARNING_ROWS)]
+
+
+def test_winds_fetched_for_another_launch_site_are_said_to_be_another_places(tmp_path, capsys, open_meteo):
+    """The Forecast sheet keeps the site the winds were fetched for. A site typed again since
+    (another field, or a typo mended) would fly the old place's winds under the forecast's
+    name: a run and the window say so, with how far the sites lie apart; the same site
+    (to its five written decimals) says nothing."""
+    path = book(tmp_path)
+    assert cli("wind", path, "--time", TIME, "--hours", 2, "-q", capsys=capsys)[0] == 0
+    rc, out, err = cli(path, "--points", 300, "--seed", 1, "--no-save", capsys=capsys)
+    assert rc == 0 and "another place's winds" not in err
+    set_cell(path, "launch_lat_deg", 53.1)
+    rc, out, err = cli(path, "--points", 300, "--seed", 1, "--no-save", capsys=capsys)
+    # 0.1° of latitude at 53° N: 11.13 km on WGS84 (111.25 km a degree there), due north
+    assert ("the 'Forecast' sheet's winds were fetched for the launch site at 53.00000, -1.00000, 750 ft AMSL; the "
+            "book's site is now 53.10000, -1.00000, 750 ft AMSL (11.1 km, bearing 0° true from it): they are another "
+            "place's winds. Fetch them again with `driftsheet wind book.xlsx`") in err
+    rc, out, err = cli("window", path, "--points", 300, "--no-save", capsys=capsys)
+    assert rc == 0 and "another place's winds" in err
+    set_cell(path, "launch_lat_deg", 53.0)
+    set_cell(path, "launch_alt_ft", 900.0)
+    rc, out, err = cli(path, "--points", 300, "--seed", 1, "--no-save", capsys=capsys)
+    assert "the book's site is now 53.00000, -1.00000, 900 ft AMSL: they are another place's winds" in err
+    assert "edited by hand" not in err     # the rows are as written, for the site of then
