@@ -192,7 +192,8 @@ def site_note(stored: "Stored | None", inp: Inputs, book: str) -> str | None:
     moved, away = False, ""
     if lat is not None:
         moved = not inp.has_site
-        if inp.has_site:
+        same = inp.has_site and f"{lat:.5f}, {lon:.5f}" == f"{inp.launch_lat_deg:.5f}, {inp.launch_lon_deg:.5f}"
+        if inp.has_site and not same:   # the geodesy (pyproj) only for a site typed again
             from ..model.geo import distance_words, to_east_north
             e, n = (float(x[0]) for x in to_east_north(lat, lon, inp.launch_lat_deg, inp.launch_lon_deg))
             moved = (e * e + n * n) ** 0.5 > SITE_MOVED_M
