@@ -147,8 +147,40 @@ def _inset(ax, clouds, outlines, rso, legend_corner: str, renderer, xy) -> None:
         if legend is not None and reach.overlaps(legend.get_window_extent(renderer)):
             continue
         if _points_in(reach, ax.transData.transform(xy)) == 0:
-            make(x0, y0)
+            _clear_labels(ax, make(x0, y0), renderer, xy)
             return
+
+
+def _clear_labels(ax, inset, renderer, xy) -> None:
+    """Move a circle's label ("50 %: 3,875 m") that the inset covers to another point of its
+    circle (below, above, left, right, then the diagonals) clear of the inset, the legend,
+    the other labels and the landings; it stays where it is if no point is."""
+    from matplotlib.transforms import Bbox
+    ins_box = inset.get_tightbbox(renderer)
+    legend = ax.get_legend()
+    for text in ax.texts:
+        if not text.get_window_extent(renderer).overlaps(ins_box):
+            continue
+        x, y = text.xy
+        ha, va = text.get_ha(), text.get_va()
+        r = math.hypot(x, y)
+        others = [t.get_window_extent(renderer) for t in ax.texts if t is not text]
+        for deg, ha, va in ((180, "center", "top"), (0, "center", "bottom"), (270, "right", "center"),
+                            (90, "left", "center"), (225, "right", "top"), (135, "left", "top"),
+                            (315, "right", "bottom"), (45, "left", "bottom")):
+            text.xy = (r * math.sin(math.radians(deg)), r * math.cos(math.radians(deg)))
+            text.set_ha(ha)
+            text.set_va(va)
+            box = text.get_window_extent(renderer)
+            if (not box.overlaps(ins_box) and not any(box.overlaps(o) for o in others)
+                    and (legend is None or not box.overlaps(legend.get_window_extent(renderer)))
+                    and _points_in(Bbox(box.get_points()), ax.transData.transform(xy)) == 0
+                    and ax.bbox.contains(box.x0, box.y0) and ax.bbox.contains(box.x1, box.y1)):
+                break
+        else:   # nowhere free: where it was
+            text.xy = (x, y)
+            text.set_ha(ha)
+            text.set_va(va)
 
 
 def _rows(ax, title: str, rows: list[tuple[str, str]], size: float = 7.5) -> None:

@@ -279,3 +279,29 @@ def test_the_reports_legend_covers_no_landing(sample):
         assert not any(line.get_linestyle() == "--" for line in ax.get_lines())
     finally:
         plt.close(fig)
+
+
+def test_the_zoomed_inset_covers_no_circle_label():
+    """Without a boundary the 50 % and 99.7 % circles carry their radii as labels. The inset
+    set in a corner free of landings covered the 50 % label ("% 3,875 m") on a long drift:
+    a label it would cover moves round its circle, and none lies under the inset."""
+    from driftsheet.outputs.figures import plt
+    from driftsheet.outputs.rso_page import report_figure
+    from driftsheet.model.inputs import paper_example
+    d = paper_example()   # a strong westerly: the landings far east, small against the circles
+    d.update(f214_input=[[0.75, 250, 0, 30], [10, 250, 0, 45], [24, 260, 0, 60]], launch_alt_ft=750.0)
+    r = simulate(Inputs.from_dict(d), points=2000, seed=1)
+    fig = report_figure(r, "2026-01-01 00:00:00", "far.xlsx")
+    try:
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        ax = next(a for a in fig.axes if a.get_title().startswith("Where it lands"))
+        insets = [c for c in ax.child_axes]
+        assert len(insets) == 1, "the landings are small against the axes: an inset is drawn"
+        box = insets[0].get_tightbbox(renderer)
+        labels = [t for t in ax.texts if " m" in t.get_text()]
+        assert [t.get_text().split(":")[0] for t in labels] == ["50 %", "99.7 %"]
+        assert not any(t.get_window_extent(renderer).overlaps(box) for t in labels)
+        assert all(ax.bbox.contains(*t.get_window_extent(renderer).p0) for t in labels)
+    finally:
+        plt.close(fig)
