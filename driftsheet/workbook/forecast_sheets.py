@@ -3,7 +3,8 @@ received, kept in the book so that a run, an ensemble run or a launch window nee
 network later.
 
 Each sheet has its provenance as label/value rows from the top, then from
-:data:`~driftsheet.workbook.layout.FORECAST_TABLE_ROW` a table of levels, one row per valid
+:data:`~driftsheet.workbook.layout.FORECAST_TABLE_ROW` (or the row after the last fact, where
+there are more: :func:`table_row`; a reader finds the header) a table of levels, one row per valid
 time, member and level: height (m and kft AMSL), the direction the wind blows FROM and the
 speed in knots. The surface row is the 10 m wind.
 """
@@ -60,10 +61,16 @@ def forecast_sheet(name: str, title: str, provenance: Provenance, profiles: list
                 for j, v in enumerate((p.valid_time, m, label, lv.height_m, lv.height_m / FT / 1000.0, lv.from_deg,
                                        lv.speed_kt)):
                     cols[j].append(v)
-    table = Table(L.FORECAST_TABLE_ROW, 1, HEADER, UNITS, cols, ["@", "0", "@", "0.0", "0.000", "0.0", "0.0"])
+    at = table_row(len(provenance.items))
+    table = Table(at, 1, HEADER, UNITS, cols, ["@", "0", "@", "0.0", "0.000", "0.0", "0.0"])
     return Sheet(name, cells, [table], widths={1: 30, 2: 48, 3: 10, 4: 11, 5: 11, 6: 14, 7: 10},
-                 freeze_rows=0, print_setup=L.PrintSetup(True, 1, 0, None, f"{L.FORECAST_TABLE_ROW}:"
-                                                                          f"{L.FORECAST_TABLE_ROW + 1}"))
+                 freeze_rows=0, print_setup=L.PrintSetup(True, 1, 0, None, f"{at}:{at + 1}"))
+
+
+def table_row(facts: int) -> int:
+    """The row of the table of levels' header: :data:`~driftsheet.workbook.layout.FORECAST_TABLE_ROW`,
+    or, where the facts above it (rows 2 on) need the room, the row after the last."""
+    return max(L.FORECAST_TABLE_ROW, 2 + facts)
 
 
 @dataclass
@@ -106,14 +113,18 @@ def read_stored(path: Path, data: bytes, sheet: str, owned: set[str] | None = No
         if sheet not in wb.sheetnames:
             return None
         ws = wb[sheet]
+        rows = list(ws.iter_rows())
+        # the table's header: at FORECAST_TABLE_ROW, or lower below more facts (table_row)
+        head = next((r for r, row in enumerate(rows, start=1) if r >= L.FORECAST_TABLE_ROW and len(row) >= 2
+                     and [str(v) for v in row[:2]] == HEADER[:2]), L.FORECAST_TABLE_ROW)
         prov = Provenance()
         levels: dict[str, dict[int, list[Level]]] = {}
         surfaces: dict[tuple[str, int], Level] = {}
         order: list[str] = []
-        for r, row in enumerate(ws.iter_rows(), start=1):
-            if 2 <= r < L.FORECAST_TABLE_ROW and row and row[0]:
+        for r, row in enumerate(rows, start=1):
+            if 2 <= r < head and row and row[0]:
                 prov.items.append((str(row[0]), row[1] if len(row) > 1 else None))
-            elif r >= L.FORECAST_TABLE_ROW + 2 and row and any(v is not None for v in row[:7]):
+            elif r >= head + 2 and row and any(v is not None for v in row[:7]):
                 t, m, level, h_m, _kft, from_deg, kt = (list(row) + [None] * 7)[:7]
                 try:  # a table without times (a CSV of one profile) stores none
                     t = "" if t is None or not str(t).strip() else hour_text(parse_utc(str(t)))

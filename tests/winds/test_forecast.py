@@ -530,3 +530,26 @@ def test_winds_fetched_for_another_launch_site_are_said_to_be_another_places(tmp
     rc, out, err = cli(path, "--points", 300, "--seed", 1, "--no-save", capsys=capsys)
     assert "the book's site is now 53.00000, -1.00000, 900 ft AMSL: they are another place's winds" in err
     assert "edited by hand" not in err     # the rows are as written, for the site of then
+
+
+def test_every_fact_of_a_forecast_sheet_fits_above_its_table(tmp_path, capsys, open_meteo):
+    """With --atmosphere and --ensemble the Forecast sheet states more facts than the rows
+    above FORECAST_TABLE_ROW hold: the table moves down below them (it stopped the command
+    with 'cell A16 lies on the table'), and reads back whole, as a sheet whose table is at the
+    old row still does."""
+    from driftsheet.workbook.forecast_sheets import table_row
+    assert [table_row(n) for n in (0, 13, 14, 15, 20)] == [L.FORECAST_TABLE_ROW] * 3 + [17, 22]
+    path = book(tmp_path)
+    rc, out, err = cli("wind", path, "--time", TIME, "--hours", 2, "--atmosphere", "--ensemble", "ecmwf_ifs025",
+                       capsys=capsys)
+    assert rc == 0, err
+    stored = read_stored(path, path.read_bytes(), L.FORECAST_SHEET)
+    labels = [k for k, _ in stored.provenance.items]
+    assert {"Atmosphere set from the forecast", "Ensemble", "Grid point from the launch site", "Notes"} <= set(labels)
+    assert stored.times == ["2026-12-14T10:00Z", "2026-12-14T11:00Z"]
+    ws = openpyxl.load_workbook(path)[L.FORECAST_SHEET]
+    head = table_row(len(labels))
+    assert head > L.FORECAST_TABLE_ROW and [ws.cell(head, c).value for c in (1, 2)] == ["Valid time", "Member"]
+    assert [ws.cell(r, 1).value for r in range(2, 2 + len(labels))] == labels      # every fact, above the table
+    rc, out, err = cli(path, "--points", 300, "--seed", 1, "--no-save", capsys=capsys)
+    assert rc == 0 and "Open-Meteo forecast ukmo_seamless, valid 2026-12-14T10:00Z" in out
