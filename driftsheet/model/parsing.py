@@ -235,6 +235,8 @@ def _check_outline(key: str, vertices: list[tuple], rows: list[int]) -> None:
     meets another but its neighbours at their shared corners, and it encloses an area. A
     bow-tie (two corners swapped) would be read as two triangles; the run refuses it."""
     pts = _plane(vertices)
+    if len(pts) > 3 and pts[-1] == pts[0]:   # a closed ring (as KML and GeoJSON write one): its last row is its first
+        pts, rows = pts[:-1], rows[:-1]
     n = len(pts)
     for i in range(n):
         if pts[i] == pts[i - 1]:

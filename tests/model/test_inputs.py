@@ -159,6 +159,10 @@ def test_a_polygon_on_one_line_or_with_a_corner_twice_is_refused():
     assert _polygon_error(line).problem == "encloses no area (its corners lie on one line)"
     twice = [SQUARE[0], SQUARE[1], SQUARE[1], SQUARE[2]]
     assert _polygon_error(twice, "launch_area_polygon").problem == "row 3 repeats the corner of row 2"
+    # a closed ring, its first corner typed again as its last (as KML and GeoJSON write one), is kept
+    closed = SQUARE + [SQUARE[0]]
+    assert len(Inputs.from_dict(dict(paper_example(), range_polygon=closed)).range_polygon) == 5
+    assert "has edges that cross" in _polygon_error([SQUARE[0], SQUARE[2], SQUARE[1], SQUARE[3], SQUARE[0]]).problem
 
 
 def test_a_latitude_longitude_polygon_is_checked_in_its_own_plane():
