@@ -264,6 +264,10 @@ def check_warnings(inp: Inputs, wind: WindProfile) -> list[str]:
     if inp.main_ft > inp.apogee_ft:
         out.append(f"Main chute altitude {inp.main_ft:,.0f} ft is above apogee {inp.apogee_ft:,.0f} ft: treated "
                    f"as motor ejection (the whole descent under the main chute)")
+    if inp.main_ft == 0 and inp.main_diameter_in > 0:
+        out.append("Main chute altitude is 0 ft AGL: the main would open at the ground, so the whole descent is "
+                   "flown without it (under the drogue, or the body alone). Type the altitude it deploys at, or 0 in "
+                   "main_diameter_in if the rocket has no main")
     sw = surface_wind(inp, wind)
     if not sw.known:
         out.append(f"No surface wind is known ({sw.source}): the safety code's {inp.surface_wind_limit_mph:g} mph "

@@ -133,6 +133,21 @@ def test_motor_ejection_is_all_under_main(paper):
     assert r.inputs.motor_ejection and any("motor ejection" in w for w in r.warnings)
 
 
+def test_a_main_at_0_ft_never_opens_and_a_warning_says_so(paper):
+    """A main at 0 ft AGL opens at the ground: the whole descent is the body's (no drogue
+    here), at its own terminal speed, and the run says why; 30 ft is a main that opens."""
+    paper.update(main_ft=0.0)
+    r = simulate(paper, points=10, seed=1)
+    prof = mean_pass(r.inputs)
+    assert np.all(prof.phase == 1) and r.mean_pass.landing_speed_ms > 30
+    assert any(w.startswith("Main chute altitude is 0 ft AGL: the main would open at the ground") for w in r.warnings)
+    paper.update(main_ft=30.0)
+    r = simulate(paper, points=10, seed=1)
+    assert r.mean_pass.landing_speed_ms < 7 and not any("0 ft AGL" in w for w in r.warnings)
+    paper.update(main_ft=0.0, main_diameter_in=0.0, drogue_diameter_in=24.0)     # no main at all: nothing to say
+    assert not any("Main chute altitude is 0" in w for w in simulate(paper, points=10, seed=1).warnings)
+
+
 def test_altitudes_are_offset_by_launch_site(paper):
     paper.update(launch_alt_ft=2000.0)
     prof = mean_pass(Inputs.from_dict(paper))
