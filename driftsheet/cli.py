@@ -174,8 +174,9 @@ def _flights_command(a, copy_name: str, work, save, summary, sheet: str) -> int:
         res = work(flights)
     except InputError as e:   # about the flights as a whole (too few of them): name the file
         raise DriftsheetError(f"{a.flights.name}: {e.problem}; expected {e.expected}") from None
-    if target:
-        save(res, a.flights if book else None, target)
+    if target:   # the book's other sheet, of other flights, is marked and said
+        for note in save(res, a.flights if book else None, target, flights):
+            print(f"driftsheet: warning: {note}", file=sys.stderr)
     if a.json:
         d = res.to_dict()
         d["output"] = str(target) if target else None

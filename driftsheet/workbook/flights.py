@@ -21,7 +21,9 @@ from ..model.wording import sentence
 from . import layout as L
 from .package import Package
 from .cells import Cell, Sheet
+from .flown import flights_flown
 from .safe_io import read_workbook_bytes, save_atomic
+from .stale import mark_changed_flights
 from .template import book_with_sheets, package_bytes
 from .writer import write_owned_sheets
 from .xlsx_reader import open_book
@@ -236,13 +238,16 @@ def calibration_sheet(res: FitResult) -> Sheet:
                  print_setup=L.PrintSetup(True, 1, 0))
 
 
-def save_calibration(res: FitResult, source: Path | None, target: Path) -> None:
+def save_calibration(res: FitResult, source: Path | None, target: Path, flights=()) -> list[str]:
     """Write the Calibration sheet into a copy of the flights workbook ``source`` (or a fresh
     flights layout when the flights came from JSON), saved atomically to ``target``: only
     that sheet (and what it needs) changes."""
     pkg = Package.from_bytes(read_workbook_bytes(source)) if source else flights_package()
-    write_owned_sheets(pkg, [calibration_sheet(res)], (source or target).name)
+    flown = flights_flown(flights)
+    write_owned_sheets(pkg, [calibration_sheet(res)], (source or target).name, flown={L.CALIBRATION_SHEET: flown})
+    notes = mark_changed_flights(pkg, flown, L.CALIBRATION_SHEET)   # the other sheet, of other flights
     save_atomic(pkg.write, target)
+    return notes
 
 
 #: What the per-flight columns of a fit are, in the console and on the Calibration sheet.

@@ -23,7 +23,7 @@ from . import layout as L
 from .names import BadReference, cell_block, reference
 from .ownership import owns_sheet
 from .package import Package
-from .flown import flown_inputs
+from .flown import changed_flights, flown_inputs
 from .record import fingerprint, read_record
 from .sheetxml import cell_xml
 from .writer import StylesPart, patch_sheet, write_record
@@ -231,3 +231,32 @@ def mark_changed_inputs(pkg: Package, inp, saved: bool = True) -> list[str]:
 
 def changed_why(shown: str) -> str:
     return f"inputs were changed ({shown})"
+
+
+#: driftsheet's sheets of a flights book: what each holds, and the command that writes it again.
+FLIGHT_SHEETS = ((L.CALIBRATION_SHEET, "this calibration was fitted", "driftsheet calibrate"),
+                 (L.VERIFICATION_SHEET, "this verification was made", "driftsheet verify"))
+
+
+def mark_changed_flights(pkg: Package, flights: str, written: str) -> list[str]:
+    """After calibrate or verify wrote the sheet ``written`` from ``flights`` (the record's
+    text, :func:`~driftsheet.workbook.flown.flights_flown`): mark the flights book's other
+    sheet stale where it was made from other flights (a row edited, added or taken out
+    since), naming them. Returns a note for the user of each."""
+    record = read_record(pkg, L.rc(L.RESULTS.anchor))
+    styles = StylesPart(pkg)
+    notes = []
+    for name, what, command in FLIGHT_SHEETS:
+        then = record.flown.get(name)
+        part = pkg.sheet_part(name)
+        if name == written or not then or part is None or not owns_sheet(pkg, name, record):
+            continue
+        names = changed_flights(then, flights)
+        if names:
+            shown = ", ".join(names[:6]) + (f" and {len(names) - 6} more" if len(names) > 6 else "")
+            _mark_sheet(pkg, part, what, command, f"the flights changed ({shown})", styles)
+            which = f"flight {shown}" if len(names) == 1 else f"flights {shown}"
+            notes.append(f"the '{name}' sheet was made before {which} changed, and is marked stale: run "
+                         f"{command} on the book again")
+    styles.save()
+    return notes

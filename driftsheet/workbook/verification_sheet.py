@@ -11,8 +11,10 @@ from ..outputs.style import IDEAL_COLOUR, MODEL_COLOURS
 from . import layout as L
 from .cells import Cell, Chart, Series, Sheet
 from .flights import flights_package
+from .flown import flights_flown
 from .package import Package
 from .safe_io import read_workbook_bytes, save_atomic
+from .stale import mark_changed_flights
 from .writer import write_owned_sheets
 
 COVERAGE_ROW = 3        # the coverage table's header
@@ -75,12 +77,15 @@ def verification_sheet(res: Verification) -> Sheet:
                  print_setup=L.PrintSetup(True, 1, 0))
 
 
-def save_verification(res: Verification, source: Path | None, target: Path) -> None:
+def save_verification(res: Verification, source: Path | None, target: Path, flights=()) -> list[str]:
     """The Verification sheet into a copy of the flights workbook ``source`` (or a fresh
     flights layout when the flights came from JSON), saved atomically to ``target``."""
     pkg = Package.from_bytes(read_workbook_bytes(source)) if source else flights_package()
-    write_owned_sheets(pkg, [verification_sheet(res)], (source or target).name)
+    flown = flights_flown(flights)
+    write_owned_sheets(pkg, [verification_sheet(res)], (source or target).name, flown={L.VERIFICATION_SHEET: flown})
+    notes = mark_changed_flights(pkg, flown, L.VERIFICATION_SHEET)   # the other sheet, of other flights
     save_atomic(pkg.write, target)
+    return notes
 
 
 #: What the per-flight columns are, in the console and on the sheet.

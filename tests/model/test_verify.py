@@ -122,3 +122,44 @@ def test_an_ellipse_of_hundredths_of_a_square_km_is_not_shown_as_zero(tmp_path, 
     row = next(r for r in ws.iter_rows(min_row=COVERAGE_ROW + 1) if r[0].value == "paper")
     cell = row[heads.index("Median 95 % ellipse km²")]
     assert cell.value == pytest.approx(area, rel=1e-9) and cell.number_format == AREA_FORMAT
+
+
+def test_a_calibration_or_verification_of_other_flights_is_marked_stale(tmp_path, capsys):
+    """Each of the flights book's sheets records the flights it was made from (a name and a
+    fingerprint each). A flight row edited since, and the other command run: the sheet of the
+    old flights is marked stale, naming the flight, and the next run of its own command
+    clears the mark."""
+    import shutil
+
+    import openpyxl
+
+    from driftsheet.workbook import layout as L
+    from helpers import ROOT, cli
+    book = tmp_path / "flights.xlsx"
+    shutil.copy(ROOT / "samples" / "flights-synthetic.xlsx", book)
+    assert cli("calibrate", book, "-q", capsys=capsys)[0] == 0
+    assert cli("verify", book, "-q", capsys=capsys)[0] == 0
+    titles = {s: openpyxl.load_workbook(book)[s]["A1"].value for s in (L.CALIBRATION_SHEET, L.VERIFICATION_SHEET)}
+    rc, out, err = cli("calibrate", book, "-q", capsys=capsys)     # the same flights: nothing to say
+    assert rc == 0 and "stale" not in err
+    wb = openpyxl.load_workbook(book)
+    ws = wb[L.FLIGHTS_SHEET]
+    col = [c.value for c in ws[2]].index("landed_east_m") + 1
+    ws.cell(3, col).value = float(ws.cell(3, col).value) + 25.0      # flight S01 lands 25 m further east
+    wb.save(book)
+    rc, out, err = cli("calibrate", book, "-q", capsys=capsys)
+    assert rc == 0 and ("the 'Verification' sheet was made before flight S01 changed, and is marked stale: run "
+                        "driftsheet verify on the book again") in err
+    wb = openpyxl.load_workbook(book)
+    assert wb[L.VERIFICATION_SHEET]["A1"].value == ("STALE: this verification was made before the flights changed "
+                                                    "(S01); run driftsheet verify on this book again")
+    assert wb[L.CALIBRATION_SHEET]["A1"].value == titles[L.CALIBRATION_SHEET]
+    rc, out, err = cli("verify", book, "-q", capsys=capsys)
+    assert rc == 0 and "stale" not in err
+    assert openpyxl.load_workbook(book)[L.VERIFICATION_SHEET]["A1"].value == titles[L.VERIFICATION_SHEET]
+
+
+def test_the_flights_that_changed_are_those_edited_added_or_taken_out():
+    from driftsheet.workbook.flown import changed_flights
+    assert changed_flights("S01:1a\nS02:2b\nS03:3c", "S01:1a\nS02:ff\nS04:4d") == ["S02", "S03", "S04"]
+    assert changed_flights("My flight: 2 May:1a", "My flight: 2 May:1a") == []     # a name with colons and spaces
