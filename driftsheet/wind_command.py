@@ -25,7 +25,8 @@ from .utc import UTC, NotWholeHour, hour_text, parse_hour, parse_utc, past_note
 from .winds import files as wfiles
 from .winds import openmeteo as om
 from .workbook import layout as L
-from .workbook.forecast_sheets import SITE_ALT_FACT, SITE_FACT, Provenance, forecast_sheet, marked_stale, read_stored, stale_note
+from .workbook.forecast_sheets import (SITE_ALT_FACT, SITE_FACT, STATION_FACT, Provenance, forecast_sheet, marked_stale,
+                                       read_stored, stale_note)
 from .workbook.ownership import owned_sheet_names
 from .workbook.package import Package
 from .workbook.reader import Locator
@@ -324,7 +325,7 @@ def station_words(meta: dict, lat: float | None, lon: float | None) -> tuple[lis
     name = meta.get("station") or "its station"
     if slat is None or slon is None:
         return [], f"of {name}" if meta.get("station") else None
-    rows = [("Station (lat, lon, m AMSL)", f"{slat:.5f}, {slon:.5f}" + (f", {elev:,.0f}" if elev is not None else ""))]
+    rows = [(STATION_FACT, f"{slat:.5f}, {slon:.5f}" + (f", {elev:,.0f}" if elev is not None else ""))]
     if lat is None or lon is None:
         rows.append(("Station from the launch site", "not known: the book has no launch site latitude and longitude"))
         return rows, f"of {name} (how far from the launch site is not known: the book has no launch site)"

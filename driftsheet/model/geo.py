@@ -40,6 +40,8 @@ def to_east_north(lat0: float, lon0: float, lat, lon) -> tuple[np.ndarray, np.nd
 
 def distance_words(lat: float, lon: float, lat2: float, lon2: float) -> str:
     """How far (lat2, lon2) is from (lat, lon) along the WGS84 geodesic, and its bearing from
-    there: '8.7 km, bearing 310° true'."""
+    there: '8.7 km, bearing 310° true'; under 50 m, 'less than 0.1 km' (no bearing to speak of)."""
     e, n = (float(x[0]) for x in to_east_north(lat, lon, lat2, lon2))
+    if np.hypot(e, n) < 50.0:
+        return "less than 0.1 km"
     return f"{np.hypot(e, n) / 1000.0:,.1f} km, bearing {np.degrees(np.arctan2(e, n)) % 360:.0f}° true"

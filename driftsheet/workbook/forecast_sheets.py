@@ -221,6 +221,27 @@ def site_note(stored: "Stored | None", inp: Inputs, book: str) -> str | None:
             f"another place's winds. Fetch them again with `driftsheet wind {book}`")
 
 
+#: The Forecast sheet's fact of where a sounding's balloon went up (`driftsheet wind --sounding`).
+STATION_FACT = "Station (lat, lon, m AMSL)"
+
+
+def station_detail(prov: "Provenance", inp: Inputs) -> str:
+    """A sounding's station for the results' Winds line, and how far it is from the book's
+    launch site as it is now: 'of 03354 Nottingham Watnall (8.7 km, bearing 310° true from the
+    launch site)'; "" for winds that are not a sounding's."""
+    station = prov.get("Station")
+    if not station:
+        return ""
+    try:
+        lat, lon = (float(x) for x in str(prov.get(STATION_FACT) or "").split(",")[:2])
+    except ValueError:
+        return f"of {station}"
+    if not inp.has_site:
+        return f"of {station}"
+    from ..model.geo import distance_words
+    return f"of {station} ({distance_words(inp.launch_lat_deg, inp.launch_lon_deg, lat, lon)} from the launch site)"
+
+
 def winds_of_book(path: Path, data: bytes, inp: Inputs, loc: Locator,
                   names: set[str] | None = None, at=None) -> tuple[WindSource, Ensemble | None, list]:
     """Where the book's winds came from, and its ensemble members: those error_model ensemble
@@ -242,9 +263,8 @@ def winds_of_book(path: Path, data: bytes, inp: Inputs, loc: Locator,
         notes.append(elsewhere)
     if same:
         prov = stored.provenance
-        station = prov.get("Station")   # a sounding's: the winds over it, not over the site
         source = WindSource(str(prov.get("Source") or "forecast"), prov.get("Model"), first_time,
-                            prov.get("Fetched (UTC)"), detail=f"of {station}" if station else "")
+                            prov.get("Fetched (UTC)"), detail=station_detail(prov, inp))
     elif same is False:
         notes.append(f"{edited_words(first_time)}: the wind source is stated as typed")
     ensemble = None

@@ -311,7 +311,13 @@ def test_a_sounding_says_where_its_station_is_and_how_far_from_the_launch_site(t
     assert bearing == f"{math.degrees(math.atan2(east, north)) % 360:.0f}° true"
     assert f"sounding of 03354 Nottingham Watnall ({km} km, bearing {bearing} from the launch site) for" in out
     rc, out, err = cli(path, "--points", 200, "--seed", 1, "--no-save", capsys=capsys)
-    assert "Winds       University of Wyoming sounding of 03354 Nottingham Watnall, valid 2026-12-14T12:00Z" in out
+    assert ("Winds       University of Wyoming sounding of 03354 Nottingham Watnall (8.7 km, bearing 310° true from "
+            "the launch site), valid 2026-12-14T12:00Z") in out
+    # the distance is the book's site's as it is now: a site typed again is measured from again
+    set_cell(path, "launch_lat_deg", 53.0)
+    set_cell(path, "launch_lon_deg", -1.25)
+    rc, out, err = cli(path, "--points", 200, "--seed", 1, "--no-save", capsys=capsys)
+    assert "sounding of 03354 Nottingham Watnall (less than 0.1 km from the launch site), valid" in out
     # without a launch site the distance is said to be unknown; without station information nothing is guessed
     from driftsheet.wind_command import station_words
     meta = dict(station="03354 X", station_latitude=53.0, station_longitude=-1.25)
