@@ -28,7 +28,7 @@ from .utc import hour_text, parse_utc, past_note
 from .wind_command import parse_time
 from .workbook import layout as L
 from .workbook.forecast_sheets import (Stored, edited_words, f214_as_stored, foreign_sheet_notes, read_stored, site_note,
-                                       stale_note)
+                                       stale_note, station_detail)
 from .workbook.window_sheet import window_sheet
 from .workbook.flown import HOURLY_KEYS, flown_inputs
 from .workbook.stale import mark_changed_inputs
@@ -209,7 +209,8 @@ def plan_hours(inp: Inputs, forecast: Stored, ensemble: Stored | None, asked: li
         except InputError as e:
             out.append(PlannedHour(h, missing=f"its profile does not make valid F214 rows ({e})"))
             continue
-        out.append(PlannedHour(h, hour_inp, members, WindSource(kind, model, t, fetched)))
+        out.append(PlannedHour(h, hour_inp, members, WindSource(kind, model, t, fetched,
+                                                                detail=station_detail(forecast.provenance, inp))))
     return out
 
 
@@ -266,8 +267,9 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
                 progress(i + 1, len(planned))
         run.notes += hour_warnings(hours)
         win = window(hours)
-        about = [("Book", name), ("Winds", f"{forecast.provenance.get('Source') or 'forecast'} "
-                                           f"{forecast.provenance.get('Model') or ''}".strip()),
+        about = [("Book", name), ("Winds", " ".join(x for x in (forecast.provenance.get("Source") or "forecast",
+                                                                 forecast.provenance.get("Model"),
+                                                                 station_detail(forecast.provenance, inp)) if x)),
                  ("Fetched (UTC)", forecast.provenance.get("Fetched (UTC)") or ""),
                  ("Passes an hour, seed", f"{passes_words(inp.points, flown_passes(hours))}, seed {run_seed} "
                                           f"(the same every hour)"),

@@ -313,6 +313,9 @@ def test_a_sounding_says_where_its_station_is_and_how_far_from_the_launch_site(t
     rc, out, err = cli(path, "--points", 200, "--seed", 1, "--no-save", capsys=capsys)
     assert ("Winds       University of Wyoming sounding of 03354 Nottingham Watnall (8.7 km, bearing 310° true from "
             "the launch site), valid 2026-12-14T12:00Z") in out
+    rc, out, err = cli("window", path, "--points", 200, "--no-save", "--json", capsys=capsys)   # the window too
+    assert rc == 0 and json.loads(out)["about"]["Winds"] == ("University of Wyoming sounding of 03354 Nottingham "
+                                                              "Watnall (8.7 km, bearing 310° true from the launch site)")
     # the distance is the book's site's as it is now: a site typed again is measured from again
     set_cell(path, "launch_lat_deg", 53.0)
     set_cell(path, "launch_lon_deg", -1.25)
