@@ -9,6 +9,7 @@ writes, saves atomically and leaves the book untouched on any failure.
 from __future__ import annotations
 
 import datetime as _dt
+import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -219,7 +220,7 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
                     (SITE_FACT, f"{lat:.5f}, {lon:.5f}, {site_ft:g}")]
             if atmosphere:
                 atmos = _atmosphere(fc.surface[0], values, loc, book.name, site_ft)
-                prov.append(("Atmosphere set from the forecast", atmosphere_words(atmos, times)))
+                prov.append((ATMOSPHERE_FACT, atmosphere_words(atmos, times)))
             if ensemble:
                 ens = om.get("ensemble", lat, lon, start, hours, ensemble, False, now, opener, elevation_m=site_m)
                 notes += [f"{ensemble}: {s}" for s in ens.skipped] + [f"{ensemble}: {n}" for n in
@@ -256,6 +257,14 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
             source = path.name if (sounding or csv) else model
             raise ForecastProblem(f"{source}: only {counted(len(made.rows), 'usable level')} remain above the launch site"
                                   f" ({site_ft:,.0f} ft AMSL){when}; expected at least {MIN_ROWS}. Nothing was changed")
+        if not atmos:
+            kept = kept_atmosphere(book, data, values, loc)
+            if kept:   # carried to the new sheet, so that the next fetch can say it too; said if of another hour
+                words, fact, hour = kept
+                if hour != times[0]:
+                    notes.append(words + (": add --atmosphere to set it from this forecast, or type it" if not
+                                          (sounding or csv) else ": type it for these winds' day"))
+                prov.append((ATMOSPHERE_FACT, fact if KEPT in fact else f"{fact}{KEPT}"))
         prov.append(("F214 rows written", f"{len(made.rows)} (levels above the site, and the 10 m wind at the "
                                           f"site's altitude)" if profiles[0].surface else f"{len(made.rows)}"))
         if notes:
@@ -337,6 +346,36 @@ def station_words(meta: dict, lat: float | None, lon: float | None) -> tuple[lis
 def level_names(levels) -> str:
     """Levels in words: their pressure, or their height where they have none."""
     return ", ".join(f"{lv.pressure_hpa:g} hPa" if lv.pressure_hpa else f"{lv.height_m:,.0f} m" for lv in levels)
+
+
+ATMOSPHERE_FACT = "Atmosphere set from the forecast"
+
+
+#: What a later fetch adds to the fact it carries over from the sheet before.
+KEPT = "; kept since by a fetch without --atmosphere: not of the winds below"
+
+
+def kept_atmosphere(book: Path, data: bytes, values: dict, loc: Locator) -> tuple[str, str, str | None] | None:
+    """Where the book's density model still holds what an earlier `wind --atmosphere` set
+    (every value as the Forecast sheet says it set them), which new winds without
+    --atmosphere leave as they are: the words that say of which hour they are, the fact as
+    the sheet holds it, and that hour; else None."""
+    old = read_stored(book, data, L.FORECAST_SHEET)
+    text = str(old.provenance.get(ATMOSPHERE_FACT) or "") if old else ""
+    pairs = dict(re.findall(r"(\w+) = (-?[\d.]+)", text.split(" (sea level)")[0]))
+    if not pairs:
+        return None
+    for key, value in pairs.items():
+        try:
+            have = _input(values, loc, key, book.name)
+        except DriftsheetError:
+            return None
+        if have is None or abs(float(have) - float(value)) > 1e-9 * max(1.0, abs(float(value))):
+            return None   # typed again since: the user's own
+    valid = re.search(r"valid (\d{4}-\d\d-\d\dT\d\d:\d\dZ)", text)
+    hour = valid.group(1) if valid else None
+    return (f"the Atmospheric Density Model still holds the P₀, T₀ and ρ₀ that --atmosphere set from the forecast "
+            f"valid {hour or 'at an earlier fetch'}, not from these winds' hour"), text, hour
 
 
 def atmosphere_words(atmos: dict, times: list[str]) -> str:

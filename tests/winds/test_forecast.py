@@ -562,3 +562,28 @@ def test_every_fact_of_a_forecast_sheet_fits_above_its_table(tmp_path, capsys, o
     assert [ws.cell(r, 1).value for r in range(2, 2 + len(labels))] == labels      # every fact, above the table
     rc, out, err = cli(path, "--points", 300, "--seed", 1, "--no-save", capsys=capsys)
     assert rc == 0 and "Open-Meteo forecast ukmo_seamless, valid 2026-12-14T10:00Z" in out
+
+
+def test_density_values_of_an_earlier_forecasts_hour_are_said_to_be_kept(tmp_path, capsys, open_meteo):
+    """`wind --atmosphere` sets P0, T0 and rho0 from one hour's forecast. New winds fetched
+    without it (another hour, or a sounding) leave those cells as they are: the command says
+    from which hour they are, and the new Forecast sheet carries the fact on, so a later fetch
+    says it too. The same hour again, or values typed since, say nothing."""
+    from driftsheet.wind_command import ATMOSPHERE_FACT, KEPT
+    path = book(tmp_path)
+    assert cli("wind", path, "--time", TIME, "--atmosphere", "-q", capsys=capsys)[0] == 0
+    rc, out, err = cli("wind", path, "--time", TIME, "-q", capsys=capsys)          # the same hour: nothing to say
+    assert rc == 0 and "still holds" not in err
+    fact = read_stored(path, path.read_bytes(), L.FORECAST_SHEET).provenance.get(ATMOSPHERE_FACT)
+    assert fact.endswith(KEPT) and f"valid {TIME}" in fact
+    rc, out, err = cli("wind", path, "--time", "2026-12-14T12:00Z", "-q", capsys=capsys)
+    assert ("the Atmospheric Density Model still holds the P₀, T₀ and ρ₀ that --atmosphere set from the forecast "
+            f"valid {TIME}, not from these winds' hour: add --atmosphere to set it from this forecast, or type it") in err
+    src = tmp_path / "sounding.txt"
+    src.write_text(synthetic.SOUNDING)
+    rc, out, err = cli("wind", path, "--sounding", src, "-q", capsys=capsys)        # carried on through a file
+    assert f"forecast valid {TIME}, not from these winds' hour: type it for these winds' day" in err
+    set_cell(path, "pressure_mb", 1005.0)                                            # typed since: the user's
+    rc, out, err = cli("wind", path, "--time", TIME, "-q", capsys=capsys)
+    assert rc == 0 and "still holds" not in err
+    assert read_stored(path, path.read_bytes(), L.FORECAST_SHEET).provenance.get(ATMOSPHERE_FACT) is None
