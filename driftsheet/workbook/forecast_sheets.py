@@ -345,11 +345,13 @@ STALE = "Stale"
 
 
 def stale_note(stored: Stored | None) -> str | None:
-    """Why a stored ensemble is stale (the F214 rows were fetched again without it), or None."""
+    """Why a stored ensemble is stale (the F214 rows were fetched again without it), or None:
+    the sheet's "Stale" row without its "yes: ", which reads as a flag on the sheet but not
+    inside a sentence ("is stale (the F214 rows were fetched again ...)")."""
     if stored is None:
         return None
     why = stored.provenance.get(STALE)
-    return str(why) if why else None
+    return str(why).removeprefix("yes: ") if why else None
 
 
 def marked_stale(stored: Stored, why: str, title: str) -> Sheet:

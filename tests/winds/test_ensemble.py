@@ -182,7 +182,7 @@ def test_the_window_and_the_limits_by_hour_both_say_a_stale_ensemble_is_not_flow
     path = book(tmp_path, apogee_ft=5000)
     assert cli("wind", path, "--time", TIME, "--hours", 2, "--ensemble", "ecmwf_ifs025", capsys=capsys)[0] == 0
     assert cli("wind", path, "--time", TIME, "--hours", 2, capsys=capsys)[0] == 0   # fetched again, no members
-    said = "the 'Ensemble Winds' sheet is stale ("
+    said = "the 'Ensemble Winds' sheet is stale (the F214 rows were fetched again ("    # no "yes: " in a sentence
     for command in (("window",), ("limits", "--hours")):
         rc, out, err = cli(*command, path, "--points", 300, "--no-save", "--json", capsys=capsys)
         assert rc == 0, err
