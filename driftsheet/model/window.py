@@ -196,7 +196,9 @@ def safest(hours: list[Hour]) -> tuple[Hour | None, Hour | None, str]:
         best = min(go, key=lambda h: h.rank_key())
         risk = best.risk
         bound = f"{pct(risk.ci_high, best.result.p_places)} ({risk.model.short} model)"
-        lead = f"GO, with the lowest upper bound of P(outside), {bound}, of the {counted(len(go), 'GO hour')}" + _ties(best, go)
+        lead = (f"GO, the only GO hour: the upper bound of its P(outside) is {bound}" if len(go) == 1 else
+                f"GO, with the lowest upper bound of P(outside), {bound}, of the {counted(len(go), 'GO hour')}"
+                + _ties(best, go))
         return best, None, f"{lead}. {sentence(_detail(best))}"
     within = [h for h in ran if h.wind_within_limit]
     if not within and all(h.wind_within_limit is False for h in ran):

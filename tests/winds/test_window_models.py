@@ -101,6 +101,10 @@ def test_a_go_hour_is_best():
     w = window([fake_hour("2027-06-12T08:00Z", "no-go"), fake_hour("2027-06-12T09:00Z", "go", p_high=0.004)])
     assert w.best.valid_time == "2027-06-12T09:00Z" and w.least_bad is None
     assert json.loads(json.dumps(w.to_dict()))["best_hour"] == "2027-06-12T09:00Z"
+    # one GO hour is the only one, not "the lowest ... of the 1 GO hour"
+    assert w.why.startswith("GO, the only GO hour: the upper bound of its P(outside) is 0.40 % (")
+    two = window([fake_hour("2027-06-12T08:00Z", "go", p_high=0.006), fake_hour("2027-06-12T09:00Z", "go", p_high=0.004)])
+    assert two.why.startswith("GO, with the lowest upper bound of P(outside), 0.40 % (") and "of the 2 GO hours" in two.why
 
 
 def test_the_window_charts_tick_on_whole_hours_and_never_run_past_100_percent(tmp_path, capsys):
