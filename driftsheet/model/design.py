@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 from ..errors import InputError
 from ..units import FT, INCH
+from .plane import signed_area
 
 AUTO_CD = 0.8        # OpenRocket's parachute Cd when the file says "auto"
 APOGEE_EVENTS = ("apogee", "ejection")   # deployments at (or about) apogee
@@ -91,7 +92,7 @@ def _fin_area(fs) -> float:
     if fs.tag == "ellipticalfinset":
         return math.pi / 4.0 * (_num(fs, "rootchord") or 0.0) * (_num(fs, "height") or 0.0)
     pts = [(float(p.get("x")), float(p.get("y"))) for p in fs.iter("point")]
-    return 0.5 * abs(sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1])))
+    return abs(signed_area(pts))
 
 
 def _children(el):

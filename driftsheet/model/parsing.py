@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Any, Iterable, Protocol, Sequence
 
 from ..errors import InputError
+from .plane import segments_meet, signed_area
 
 def blank(v: Any) -> bool:
     """Nothing typed: an empty cell or only spaces."""
@@ -215,21 +216,6 @@ def _plane(vertices: list[tuple]) -> list[tuple[float, float]]:
     return [(float(v[3]) * k, float(v[2])) for v in vertices]
 
 
-def _orient(a, b, c) -> float:
-    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-
-
-def _meet(p1, p2, q1, q2) -> bool:
-    """Do the segments p1-p2 and q1-q2 share a point (crossing, touching or overlapping)?"""
-    d1, d2, d3, d4 = _orient(q1, q2, p1), _orient(q1, q2, p2), _orient(p1, p2, q1), _orient(p1, p2, q2)
-    if d1 * d2 < 0 and d3 * d4 < 0:   # each crosses the other's line: a proper crossing
-        return True
-
-    def on(a, b, c, d):   # c on the segment a-b, given collinear
-        return d == 0 and min(a[0], b[0]) <= c[0] <= max(a[0], b[0]) and min(a[1], b[1]) <= c[1] <= max(a[1], b[1])
-    return on(q1, q2, p1, d1) or on(q1, q2, p2, d2) or on(p1, p2, q1, d3) or on(p1, p2, q2, d4)
-
-
 def _check_outline(key: str, vertices: list[tuple], rows: list[int]) -> None:
     """A boundary is a simple polygon: its corners typed in order round it, so that no edge
     meets another but its neighbours at their shared corners, and it encloses an area. A
@@ -247,11 +233,11 @@ def _check_outline(key: str, vertices: list[tuple], rows: list[int]) -> None:
         for j in range(i + 1, n):
             if j == i + 1 or (i == 0 and j == n - 1):
                 continue   # neighbours share a corner
-            if _meet(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n]):
+            if segments_meet(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n]):
                 raise InputError(key, f"has edges that cross: {edge(i)} meets {edge(j)}",
                                  "the corners in order round the boundary, each edge meeting only its two "
                                  "neighbours", rows[j])
-    area = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1])) / 2
+    area = signed_area(pts)
     scale = max(max(x for x, _ in pts) - min(x for x, _ in pts), max(y for _, y in pts) - min(y for _, y in pts))
     if scale == 0 or abs(area) <= 1e-9 * scale * scale:
         raise InputError(key, "encloses no area (its corners lie on one line)", "at least 3 corners round the "

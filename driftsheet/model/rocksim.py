@@ -18,6 +18,7 @@ import math
 
 from ..errors import InputError
 from .design import Chute, Design, Simulation
+from .plane import signed_area
 
 MM = 1e-3           # m per RockSim millimetre
 MAX_DEPLOY_M = 30_000   # no chute deploys higher above the site than the winds driftsheet flies reach
@@ -72,7 +73,7 @@ def _fin_area(fs) -> float:
             except ValueError:
                 raise InputError("PointList", f"holds {pair!r} in fin set {_name(fs)!r}",
                                  "points 'x,y' in millimetres, separated by '|'") from None
-    return 0.5 * abs(sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1])))
+    return abs(signed_area(pts))
 
 
 def _events(parent) -> dict[str, tuple[int, float | None]]:

@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import DriftsheetError
 from ..model.geo import to_latlon
+from ..model.plane import signed_area
 from ..model.wording import level_pct
 from .style import COLOURS
 
@@ -27,8 +28,7 @@ MAP_MAX_POINTS = 5000
 
 def counterclockwise(coords: list[list[float]]) -> list[list[float]]:
     """A closed ring of (lon, lat) positions in counterclockwise order (shoelace area > 0)."""
-    area = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(coords, coords[1:]))
-    return coords[::-1] if area < 0 else coords
+    return coords[::-1] if signed_area(coords) < 0 else coords
 
 
 def map_facts(result) -> list[tuple[str, str]]:
