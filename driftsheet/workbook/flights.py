@@ -238,14 +238,21 @@ def calibration_sheet(res: FitResult) -> Sheet:
                  print_setup=L.PrintSetup(True, 1, 0))
 
 
-def save_calibration(res: FitResult, source: Path | None, target: Path, flights=()) -> list[str]:
-    """Write the Calibration sheet into a copy of the flights workbook ``source`` (or a fresh
-    flights layout when the flights came from JSON), saved atomically to ``target``: only
-    that sheet (and what it needs) changes."""
+def save_calibration(res: FitResult, source: Path | None, target: Path, flights: list[Flight]) -> list[str]:
+    """The Calibration sheet into the flights book (:func:`save_flights_sheet`)."""
+    return save_flights_sheet(calibration_sheet(res), source, target, flights)
+
+
+def save_flights_sheet(sheet: Sheet, source: Path | None, target: Path, flights: list[Flight]) -> list[str]:
+    """Write one of driftsheet's sheets of a flights book (Calibration, Verification) into a
+    copy of the flights workbook ``source`` (or a fresh flights layout when the flights came
+    from JSON), saved atomically to ``target``: only that sheet (and what it needs) changes.
+    It records the ``flights`` it was made from, and the book's other such sheet, of other
+    flights, is marked stale; returns the notes that say so."""
     pkg = Package.from_bytes(read_workbook_bytes(source)) if source else flights_package()
     flown = flights_flown(flights)
-    write_owned_sheets(pkg, [calibration_sheet(res)], (source or target).name, flown={L.CALIBRATION_SHEET: flown})
-    notes = mark_changed_flights(pkg, flown, L.CALIBRATION_SHEET)   # the other sheet, of other flights
+    write_owned_sheets(pkg, [sheet], (source or target).name, flown={sheet.name: flown})
+    notes = mark_changed_flights(pkg, flown, sheet.name)
     save_atomic(pkg.write, target)
     return notes
 

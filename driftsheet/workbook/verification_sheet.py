@@ -10,12 +10,7 @@ from ..model.wording import level_pct, pct_interval, sentence, counted
 from ..outputs.style import IDEAL_COLOUR, MODEL_COLOURS
 from . import layout as L
 from .cells import Cell, Chart, Series, Sheet
-from .flights import flights_package
-from .flown import flights_flown
-from .package import Package
-from .safe_io import read_workbook_bytes, save_atomic
-from .stale import mark_changed_flights
-from .writer import write_owned_sheets
+from .flights import save_flights_sheet
 
 COVERAGE_ROW = 3        # the coverage table's header
 #: An ellipse's area in km²: to a tenth, and under 1 km² to a thousandth (the paper's model's
@@ -77,15 +72,9 @@ def verification_sheet(res: Verification) -> Sheet:
                  print_setup=L.PrintSetup(True, 1, 0))
 
 
-def save_verification(res: Verification, source: Path | None, target: Path, flights=()) -> list[str]:
-    """The Verification sheet into a copy of the flights workbook ``source`` (or a fresh
-    flights layout when the flights came from JSON), saved atomically to ``target``."""
-    pkg = Package.from_bytes(read_workbook_bytes(source)) if source else flights_package()
-    flown = flights_flown(flights)
-    write_owned_sheets(pkg, [verification_sheet(res)], (source or target).name, flown={L.VERIFICATION_SHEET: flown})
-    notes = mark_changed_flights(pkg, flown, L.VERIFICATION_SHEET)   # the other sheet, of other flights
-    save_atomic(pkg.write, target)
-    return notes
+def save_verification(res: Verification, source: Path | None, target: Path, flights: list) -> list[str]:
+    """The Verification sheet into the flights book (:func:`~driftsheet.workbook.flights.save_flights_sheet`)."""
+    return save_flights_sheet(verification_sheet(res), source, target, flights)
 
 
 #: What the per-flight columns are, in the console and on the sheet.
