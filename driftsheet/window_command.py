@@ -173,6 +173,7 @@ def plan_hours(inp: Inputs, forecast: Stored, ensemble: Stored | None, asked: li
     fc, ens = _by_hour(forecast), _by_hour(ensemble)
     model = forecast.provenance.get("Model")
     kind = str(forecast.provenance.get("Source") or "forecast")
+    station = station_detail(forecast.provenance, inp)   # a sounding's, the same every hour
     fetched = forecast.provenance.get("Fetched (UTC)")
     book_hour = book_forecast_hour(forecast)
     out = []
@@ -209,8 +210,7 @@ def plan_hours(inp: Inputs, forecast: Stored, ensemble: Stored | None, asked: li
         except InputError as e:
             out.append(PlannedHour(h, missing=f"its profile does not make valid F214 rows ({e})"))
             continue
-        out.append(PlannedHour(h, hour_inp, members, WindSource(kind, model, t, fetched,
-                                                                detail=station_detail(forecast.provenance, inp))))
+        out.append(PlannedHour(h, hour_inp, members, WindSource(kind, model, t, fetched, detail=station)))
     return out
 
 
@@ -267,9 +267,9 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
                 progress(i + 1, len(planned))
         run.notes += hour_warnings(hours)
         win = window(hours)
-        about = [("Book", name), ("Winds", " ".join(x for x in (forecast.provenance.get("Source") or "forecast",
-                                                                 forecast.provenance.get("Model"),
-                                                                 station_detail(forecast.provenance, inp)) if x)),
+        about = [("Book", name), ("Winds", WindSource(forecast.provenance.get("Source") or "forecast",
+                                                      forecast.provenance.get("Model"),
+                                                      detail=station_detail(forecast.provenance, inp)).name),
                  ("Fetched (UTC)", forecast.provenance.get("Fetched (UTC)") or ""),
                  ("Passes an hour, seed", f"{passes_words(inp.points, flown_passes(hours))}, seed {run_seed} "
                                           f"(the same every hour)"),

@@ -54,10 +54,16 @@ class WindSource:
     detail: str = ""             # a sounding's station: "of 03354 Nottingham Watnall"
     ensemble_model: str | None = None
 
+    @property
+    def name(self) -> str:
+        """Whose winds, without their hour: 'Open-Meteo forecast ukmo_seamless', 'University of
+        Wyoming sounding of 03354 Nottingham Watnall (8.7 km, ...)'."""
+        return " ".join(x for x in (self.kind, self.model, self.detail) if x)
+
     def describe(self) -> str:
         if self.kind == TYPED.kind:
             return self.kind
-        parts = [self.kind + (f" {self.model}" if self.model else "") + (f" {self.detail}" if self.detail else "")]
+        parts = [self.name]
         if self.valid_time:
             parts.append(f"valid {self.valid_time}")
         if self.fetched:

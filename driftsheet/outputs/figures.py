@@ -114,7 +114,7 @@ def model_words(result: Result) -> str:
 def winds_words(ws) -> str:
     """Where a run's winds came from and the hour they are valid, for a title (the Results
     area gives the fetch time too)."""
-    return ws.kind + (f" {ws.model}" if ws.model else "") + (f", valid {ws.valid_time}" if ws.valid_time else "")
+    return ws.name + (f", valid {ws.valid_time}" if ws.valid_time else "")
 
 
 def overview_figure(result: Result, title: str = ""):
