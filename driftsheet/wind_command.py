@@ -27,7 +27,7 @@ from .winds import files as wfiles
 from .winds import openmeteo as om
 from .workbook import layout as L
 from .workbook.forecast_sheets import (SITE_ALT_FACT, SITE_FACT, STATION_FACT, Provenance, forecast_sheet, marked_stale,
-                                       read_stored, stale_note)
+                                       read_stored, stale_note, station_phrase)
 from .workbook.ownership import owned_sheet_names
 from .workbook.package import Package
 from .workbook.reader import Locator
@@ -42,6 +42,10 @@ from .model.wording import counted, were
 
 MAX_HOURS = 72
 ENSEMBLE_TITLE = "The ensemble's members: the deep forecast error of error_model forecast or ensemble"
+#: The Forecast sheet's fact of the density model that --atmosphere set, and what a later
+#: fetch without it adds when it carries the fact on (the values are still in the book).
+ATMOSPHERE_FACT = "Atmosphere set from the forecast"
+KEPT = "; kept since by a fetch without --atmosphere: not of the winds below"
 
 
 @dataclass
@@ -340,19 +344,12 @@ def station_words(meta: dict, lat: float | None, lon: float | None) -> tuple[lis
         return rows, f"of {name} (how far from the launch site is not known: the book has no launch site)"
     far = distance_words(lat, lon, slat, slon)
     rows.append(("Station from the launch site", far))
-    return rows, f"of {name} ({far} from the launch site)"
+    return rows, station_phrase(name, far)
 
 
 def level_names(levels) -> str:
     """Levels in words: their pressure, or their height where they have none."""
     return ", ".join(f"{lv.pressure_hpa:g} hPa" if lv.pressure_hpa else f"{lv.height_m:,.0f} m" for lv in levels)
-
-
-ATMOSPHERE_FACT = "Atmosphere set from the forecast"
-
-
-#: What a later fetch adds to the fact it carries over from the sheet before.
-KEPT = "; kept since by a fetch without --atmosphere: not of the winds below"
 
 
 def kept_atmosphere(book: Path, data: bytes, values: dict, loc: Locator) -> tuple[str, str, str | None] | None:

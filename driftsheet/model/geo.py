@@ -38,6 +38,12 @@ def to_east_north(lat0: float, lon0: float, lat, lon) -> tuple[np.ndarray, np.nd
     return dist * np.sin(az), dist * np.cos(az)
 
 
+def distance_m(lat: float, lon: float, lat2: float, lon2: float) -> float:
+    """How far (m) (lat2, lon2) is from (lat, lon) along the WGS84 geodesic."""
+    e, n = (float(x[0]) for x in to_east_north(lat, lon, lat2, lon2))
+    return float(np.hypot(e, n))
+
+
 def distance_words(lat: float, lon: float, lat2: float, lon2: float) -> str:
     """How far (lat2, lon2) is from (lat, lon) along the WGS84 geodesic, and its bearing from
     there: '8.7 km, bearing 310° true'; under 50 m, 'less than 0.1 km' (no bearing to speak of)."""

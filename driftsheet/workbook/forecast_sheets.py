@@ -205,9 +205,8 @@ def site_note(stored: "Stored | None", inp: Inputs, book: str) -> str | None:
         moved = not inp.has_site
         same = inp.has_site and f"{lat:.5f}, {lon:.5f}" == f"{inp.launch_lat_deg:.5f}, {inp.launch_lon_deg:.5f}"
         if inp.has_site and not same:   # the geodesy (pyproj) only for a site typed again
-            from ..model.geo import distance_words, to_east_north
-            e, n = (float(x[0]) for x in to_east_north(lat, lon, inp.launch_lat_deg, inp.launch_lon_deg))
-            moved = (e * e + n * n) ** 0.5 > SITE_MOVED_M
+            from ..model.geo import distance_m, distance_words
+            moved = distance_m(lat, lon, inp.launch_lat_deg, inp.launch_lon_deg) > SITE_MOVED_M
             away = f" ({distance_words(lat, lon, inp.launch_lat_deg, inp.launch_lon_deg)} from it)" if moved else ""
     if not moved and abs(alt - inp.launch_alt_ft) <= SITE_RAISED_FT:
         return None
@@ -239,7 +238,12 @@ def station_detail(prov: "Provenance", inp: Inputs) -> str:
     if not inp.has_site:
         return f"of {station}"
     from ..model.geo import distance_words
-    return f"of {station} ({distance_words(inp.launch_lat_deg, inp.launch_lon_deg, lat, lon)} from the launch site)"
+    return station_phrase(station, distance_words(inp.launch_lat_deg, inp.launch_lon_deg, lat, lon))
+
+
+def station_phrase(station: str, far: str) -> str:
+    """A sounding's station and how far it is from the site, as every line says it."""
+    return f"of {station} ({far} from the launch site)"
 
 
 def winds_of_book(path: Path, data: bytes, inp: Inputs, loc: Locator,

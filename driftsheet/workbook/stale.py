@@ -195,11 +195,10 @@ def changed_sheets(record, inp, results: bool = True) -> list[tuple[str, str, st
 def changed_note(name: str, command: str, shown: str, marked: bool = True, run_at: str | None = None) -> str:
     """What a command says of a sheet of other inputs (``marked``: and marked it, in what it
     saves); of the Results area, the run's time ``run_at``."""
-    what = (f"the results in the book (of the run at {run_at} UTC) were found" if name == L.MAIN_SHEET
-            else f"the '{name}' sheet was made")
-    return (f"{what} before {shown} changed" + (", and are marked stale" if marked and name == L.MAIN_SHEET else
-                                                ", and is marked stale" if marked else "")
-            + f": run {command} on the book again")
+    what, verb = ((f"the results in the book (of the run at {run_at} UTC) were found", "are") if name == L.MAIN_SHEET
+                  else (f"the '{name}' sheet was made", "is"))
+    return f"{what} before {shown} changed" + (f", and {verb} marked stale" if marked else "") + \
+        f": run {command} on the book again"
 
 
 def mark_changed_inputs(pkg: Package, inp, saved: bool = True) -> list[str]:
