@@ -566,11 +566,11 @@ def _limits(argv: list[str]) -> int:
           + (f"{models[0]} model" if len(models) == 1 else
              f"the {' or '.join(models)} model, the most cautious in each trial (advice_rule cautious)" if models
              else "no trial flown"))
-    for key in ("Winds", "Error model", "Forecast age"):
+    for key in ("Winds", "Error model", "Forecast age", *JUDGED_KEYS[:2]):
         if about.get(key):
             print(f"{key:<18} {about[key]}")
     for t, lim in o.rows:
-        print(f"{t or 'the F214 Input':<18} {lim.describe()}")
+        print(f"{t or BOOK_WINDS:<18} {lim.describe()}")
     if o.best:
         print(f"Best pad           {o.best.describe()}{o.best_limit.there()}")
     if o.output:
@@ -657,6 +657,12 @@ def _window(argv: list[str]) -> int:
     return 0
 
 
+#: A limit's label without --hours: the F214 Input area's winds.
+BOOK_WINDS = "the book's winds"
+#: The facts a window's or the limits' verdicts are judged against, printed above them.
+JUDGED_KEYS = ("Threshold", "Range boundary", "Surface wind limit")
+
+
 def window_summary(o) -> str:
     """The window as a table for the terminal."""
     from .model.window import VERDICT_WORDS
@@ -667,8 +673,10 @@ def window_summary(o) -> str:
     lines = [f"driftsheet {__version__}: launch window of {counted(len(o.window.hours), 'hour')}, "
              f"{passes_words(o.points, flown_passes(o.window.hours))} an hour, "
              f"seed {o.seed}" + ("; P(outside) of all descents, weighted by the failure modes' chances" if combined
-                                 else ""),
-             f"{'Valid time (UTC)':<18} {'wind mph':>8} {'touchdown m':>11} {'99.7 % m':>9} {'P(outside) (95 % interval)':>31} "
+                                 else "")]
+    about = dict(o.about)
+    lines += [f"{key:<18} {about[key]}" for key in JUDGED_KEYS if about.get(key)]
+    lines += [f"{'Valid time (UTC)':<18} {'wind mph':>8} {'touchdown m':>11} {'99.7 % m':>9} {'P(outside) (95 % interval)':>31} "
              f"{'model':>8}  advice"]
     for h in o.window.hours:
         if not h.ok:

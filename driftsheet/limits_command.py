@@ -21,7 +21,7 @@ from .model.surface import over_limit_wind
 from . import utc
 from .runner import open_run
 from .utc import past_note
-from .window_command import (age_at_launch, age_words, hours_asked, plan_hours, said_facts, said_once,
+from .window_command import (age_at_launch, age_words, hours_asked, judged_facts, plan_hours, said_facts, said_once,
                              stored_hours, unused_age)
 from .workbook import layout as L
 from .workbook.forecast_sheets import winds_of_book
@@ -139,7 +139,7 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
                                                      if hourly and len(plans) > 1 else "")
                   if plans else ""),
                  ("Error model", _model_fact(models, rows, hourly and len(plans) > 1, cautious)),
-                 ("Threshold", f"{inp.outside_threshold_pct:g} % of landings outside"),
+                 *judged_facts(inp),
                  ("Passes, seed", (f"{inp.points:,} passes a trial" if isinstance(inp.points, int) else
                                    f"{TRIAL_START_POINTS:,} passes a trial to start, as points is {inp.points}")
                   + f" (doubled until it decides), seed {run_seed}"),

@@ -16,9 +16,11 @@ from typing import Callable
 from .errors import DriftsheetError, InputError
 from .model.decision import configured_model
 from .model.failures import any_failure
+from .model.geo import to_east_north
 from .model.inputs import SPEC_BY_KEY, Inputs
 from .model.montecarlo import new_seed
 from .model.profiles import MIN_ROWS, Ensemble, WindSource, f214_rows
+from .model.rso import boundary_from_inputs
 from .model.simulate import simulate
 from .model.window import Hour, Window, window
 from .model.wording import passes_words, counted
@@ -219,6 +221,26 @@ def hour_warnings(hours: list[Hour]) -> list[str]:
     return said_once([(h.valid_time, h.result.warnings) for h in hours if h.ok])
 
 
+#: Where P(outside) is combined over the failure modes, or not, as a fact.
+FAILURE_FACT = {True: "set: P(outside) is of all descents, weighted by their chances",
+                False: "none set: P(outside) is of the nominal descent"}
+
+
+def judged_facts(inp: Inputs) -> list[tuple[str, str]]:
+    """What a window's or the limits' verdicts are judged against, as facts: the threshold,
+    the range boundary, the surface-wind limit and the failure modes. The verdicts follow
+    from them, so a sheet or page read on its own names them, each with its input."""
+    boundary = boundary_from_inputs(inp, to_east_north)
+    where = {"radius": "range_radius_m", "polygon": "range_polygon"}.get(
+        boundary.kind, "range_radius_m and range_polygon are blank: no P(outside), and no advice on the range")
+    return [("Threshold", f"{inp.outside_threshold_pct:g} % of landings outside (outside_threshold_pct): GO where "
+                          f"the whole 95 % interval of P(outside) lies below it, NO-GO where it lies above"),
+            ("Range boundary", f"{boundary.describe()} ({where})"),
+            ("Surface wind limit", f"{inp.surface_wind_limit_mph:g} mph at the pad (surface_wind_limit_mph): no "
+                                   f"launch above it"),
+            ("Failure modes", FAILURE_FACT[any_failure(inp)])]
+
+
 def said_facts(about: list[tuple[str, object]]) -> list[tuple[str, object]]:
     """A sheet's (label, value) facts without those that have nothing to say."""
     return [(k, v) for k, v in about if v not in ("", None)]
@@ -275,7 +297,7 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
                                           f"(the same every hour)"),
                  ("Error model (the first hour's)", next((h.result.model for h in hours if h.ok), "")),
                  ("Forecast age", age_words(inp, forecast, ensemble)),
-                 ("Failure modes", "set: P(outside) is combined over them" if any_failure(inp) else "none set")]
+                 *judged_facts(inp)]
         if run.notes:
             about.append(("Notes", "; ".join(run.notes)))
         about = said_facts(about)   # a table's winds were read, not fetched: no empty "Fetched"

@@ -49,6 +49,7 @@ def within(items: list, room: int, more) -> list:
 
 def facts_footer(fig, y: float, height: float, size: float, about, keys: tuple[str, ...], tail: str):
     """The page's facts (the ``keys`` of ``about``, in its order) and its footer ``tail`` as one
-    block from ``y`` down, so a longer fact pushes the footer down, not over it."""
-    info = "  ".join(f"{k}: {v}" for k, v in about if k in keys)
+    block from ``y`` down, so a longer fact pushes the footer down, not over it. A dot parts
+    the facts: their own text has commas, semicolons and colons."""
+    info = "  ·  ".join(f"{k}: {v}" for k, v in about if k in keys)
     return fit_text(fig, 0.05, y, f"{info}\n{tail}", 0.9, height, size, color="0.3", linespacing=1.25)

@@ -12,7 +12,7 @@ from matplotlib.ticker import PercentFormatter
 from .. import __version__
 from ..model.rso import TAIL
 from ..model.window import VERDICT_WORDS, Window
-from ..model.wording import pct, pct_interval, sentence
+from ..model.wording import level_pct, pct, pct_interval, sentence
 from ..utc import parse_utc
 from .figures import hour_ticks, plt
 from .page_text import facts_footer, fit_text, within
@@ -49,7 +49,7 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
         a1.errorbar(ts, [r.p for r in rs], yerr=[[r.p - r.ci_low for r in rs], [r.ci_high - r.p for r in rs]],
                     fmt="o", color=_c("mean_pass"), ms=4, capsize=2, label="P(outside), 95 % interval")
         threshold = ran[0].result.inputs.outside_threshold_pct / 100
-        a1.axhline(threshold, color="0.3", ls="--", lw=0.8, label="threshold")
+        a1.axhline(threshold, color="0.3", ls="--", lw=0.8, label=f"threshold {level_pct(threshold)}")
         # linear below a tenth of the threshold, logarithmic above: 0 %, 1.1 % and 1.3 % stay apart
         a1.set_yscale("symlog", linthresh=threshold / 10, linscale=0.5)
         a1.set_ylim(0.0, 1.0)
@@ -63,14 +63,14 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
             label="99.7 % radius (each hour's deciding model)")
     radius = ran[0].result.inputs.range_radius_m if ran else None
     if radius:
-        a2.axhline(radius, color=_c("boundary"), ls="--", lw=0.8, label="range radius")
+        a2.axhline(radius, color=_c("boundary"), ls="--", lw=0.8, label=f"range radius {radius:,.0f} m")
     a2.set_ylabel("from the pad (m)", fontsize=8)
     a2.legend(fontsize=6, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, frameon=False)
     a3.plot(times, [np.nan if h.surface_wind_mph is None else h.surface_wind_mph for h in ran], "o-",
              color=_c("profile"), ms=3, label="surface wind")
     if ran:
-        a3.axhline(ran[0].result.inputs.surface_wind_limit_mph, color=_c("mean_pass"), ls="--", lw=0.8,
-                   label="safety-code limit")
+        limit = ran[0].result.inputs.surface_wind_limit_mph
+        a3.axhline(limit, color=_c("mean_pass"), ls="--", lw=0.8, label=f"safety-code limit {limit:g} mph")
     a3.set_ylabel("wind (mph)", fontsize=8)
     a3.legend(fontsize=6, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, frameon=False)
     if times:   # every chart over the window's hours, the one without data (no boundary) too
@@ -86,7 +86,7 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
             ax.axvline(parse_utc(best.valid_time), color=fg, lw=6, alpha=0.15)
     a3.set_xlabel("valid time (UTC)" + (f", {day}" if ran and day else ""), fontsize=8)
 
-    ax = fig.add_axes((0.05, 0.05, 0.9, 0.235))
+    ax = fig.add_axes((0.05, 0.08, 0.9, 0.205))   # the table, the facts below it
     ax.axis("off")
     header = ["Valid time (UTC)", "Wind mph", "Touchdown m", "99.7 % m", "P(outside)", "95 % interval", "Model",
               "Advice"]
@@ -118,7 +118,8 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
     if note:
         ax.text(0, 1.0 - (len(rows) + 1.3) * step, "\n".join(textwrap.wrap(note, 175)), fontsize=5.8, va="top",
                 transform=ax.transAxes)
-    facts_footer(fig, 0.047, 0.042, 6.5, about, ("Winds", "Passes an hour, seed", "Forecast age", "Failure modes"),
+    facts_footer(fig, 0.075, 0.068, 6.5, about, ("Winds", "Threshold", "Range boundary", "Surface wind limit",
+                                                         "Passes an hour, seed", "Forecast age", "Failure modes"),
                  f"driftsheet {__version__}. {TAIL}")
     return fig
 

@@ -45,10 +45,11 @@ FORECAST_SHEET = "Forecast"
 ENSEMBLE_SHEET = "Ensemble Winds"
 #: On those sheets: the provenance from row 1, the table of levels from this header row.
 FORECAST_TABLE_ROW = 16
-#: driftsheet window: the hours of the launch window, their table from this header row,
-#: and its two charts (P(outside), touchdown range against time) beside it.
+#: driftsheet window: the hours of the launch window, their table from this header row (its
+#: facts above it, what the verdicts are judged against among them), and its two charts
+#: (P(outside), touchdown range against time) beside it.
 WINDOW_SHEET = "Launch Window"
-WINDOW_TABLE_ROW = 16
+WINDOW_TABLE_ROW = 20
 WINDOW_CHARTS = ("Q2", "Q24")
 
 #: Every sheet driftsheet may own in a book, and so write whole. A sheet of one of these

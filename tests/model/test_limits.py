@@ -229,7 +229,10 @@ def test_the_limits_say_whose_winds_and_which_error_model_at_its_age(tmp_path, c
     assert lines[2].startswith(f"Error model        forecast error (RMS vector σ deep {deep:.2f} m/s, σ local "
                                f"{inp.sigma_local_ms:.2f} m/s")
     assert lines[3] == f"Forecast age       {inp.forecast_age_h:g} h at launch (forecast_age_h)"
-    assert lines[4].startswith("the F214 Input     GO up to ")
+    assert lines[4].startswith("Threshold          1 % of landings outside (outside_threshold_pct): GO where the "
+                               "whole 95 % interval of P(outside) lies below it")
+    assert lines[5] == "Range boundary     circle of 2,000 m radius around the pad (range_radius_m)"
+    assert lines[6].startswith("the book's winds   GO up to ")
     # the JSON carries the same facts
     rc, out, err = cli("limits", book, "--points", 2000, "--no-save", "--json", capsys=capsys)
     about = json.loads(out)["about"]

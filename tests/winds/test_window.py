@@ -238,6 +238,46 @@ def test_the_windows_facts_say_when_the_winds_were_fetched_and_nothing_for_a_tab
     assert "Fetched (UTC)" not in labels and "Winds" in labels
 
 
+def test_the_window_names_what_its_verdicts_are_judged_against(tmp_path, open_meteo, capsys):
+    """The threshold, the range boundary, the surface-wind limit and the failure modes decide
+    every hour's verdict: the sheet, the console and the page name each, with its input."""
+    path = window_book(tmp_path, open_meteo, outside_threshold_pct=2.5, surface_wind_limit_mph=15.0)
+    rc, out, err = cli("window", path, "--to", "2026-12-15T10:00Z", capsys=capsys)
+    assert rc == 0, err
+    facts = {"Threshold": "2.5 % of landings outside (outside_threshold_pct): GO where the whole 95 % interval of "
+                          "P(outside) lies below it, NO-GO where it lies above",
+             "Range boundary": "circle of 700 m radius around the pad (range_radius_m)",
+             "Surface wind limit": "15 mph at the pad (surface_wind_limit_mph): no launch above it",
+             "Failure modes": "none set: P(outside) is of the nominal descent"}
+    ws = openpyxl.load_workbook(path)[L.WINDOW_SHEET]
+    on_sheet = {ws.cell(r, 1).value: ws.cell(r, 2).value for r in range(2, L.WINDOW_TABLE_ROW)}
+    assert {k: on_sheet[k] for k in facts} == facts
+    lines = out.splitlines()
+    assert [line for line in lines[1:4]] == [f"{k:<18} {facts[k]}" for k in list(facts)[:3]]
+    from driftsheet.outputs.figures import plt
+    from driftsheet.outputs.window_page import window_figure
+    o = run_window(path, end="2026-12-15T10:00Z", write=False)
+    fig = window_figure(o.window, o.about, path.name)
+    texts = [t.get_text() for t in fig.findobj(lambda a: hasattr(a, "get_text"))]
+    plt.close(fig)
+    footer = next(t for t in texts if t.startswith("Winds: "))
+    assert all(f"{k}: {v}" in " ".join(footer.split()) for k, v in facts.items())
+    assert {"threshold 2.5 %", "range radius 700 m", "safety-code limit 15 mph"} <= set(texts)
+
+
+def test_the_judged_facts_name_a_polygon_or_no_boundary():
+    from driftsheet.window_command import judged_facts
+    d = paper_example()
+    d.update(range_radius_m=None, range_polygon=((-500.0, -500.0), (500.0, -500.0), (0.0, 800.0)),
+             p_main_fails_pct=2.0)
+    facts = dict(judged_facts(Inputs.from_dict(d)))
+    assert facts["Range boundary"] == "polygon of 3 vertices (range_polygon)"
+    assert facts["Failure modes"] == "set: P(outside) is of all descents, weighted by their chances"
+    d.update(range_polygon=())
+    assert dict(judged_facts(Inputs.from_dict(d)))["Range boundary"] == (
+        "none given (range_radius_m and range_polygon are blank: no P(outside), and no advice on the range)")
+
+
 def test_a_two_day_window_page_ticks_its_hours_and_its_days_and_keeps_its_table_apart(tmp_path, open_meteo):
     """48 hours: the ticks fell every 4 hours as '16 Dec 20:00', twelve of them running into each
     other; the table's 36 rows at 6 pt overlapped and its '... and 12 more' ran into the footer;
