@@ -216,6 +216,23 @@ class Result:
         """Range (m) and bearing (deg true) of every randomised landing."""
         return range_bearing(self.east_m, self.north_m)
 
+    def _outside_label(self) -> dict[str, Any]:
+        """What the JSON's ``probability_outside`` is: the nominal descent's share under the
+        book's error model. Where the advice follows another figure (the failure modes
+        combined, or a more cautious model), it is not worded as the advice, so that a script
+        reading it cannot take its verdict for the run's."""
+        d = self.decision
+        decides = d is not None and d.driver.configured and not d.driver.combined and not self.wind_over_limit
+        label: dict[str, Any] = dict(descent="nominal", model=d.book_model.key if d else None, decides=decides)
+        if not decides:
+            follows = ("the surface wind over its limit" if self.wind_over_limit else
+                       "combined_probability_outside (all descents, weighted by their chances)"
+                       if d is not None and d.driver.configured else
+                       f"the {d.driver.model.key} model (advice_rule cautious: advice_by_error_model)")
+            label.update(advice=None, note=f"the nominal descent's own share under the book's error model; the "
+                                           f"run's advice and verdict follow {follows}")
+        return label
+
     def to_dict(self, include_points: bool = False) -> dict[str, Any]:
         """JSON-ready results; ``include_points`` adds every landing's east/north (m)."""
         scatter = self.scatter.to_dict()
@@ -233,6 +250,8 @@ class Result:
             "inputs": self.inputs.to_dict(),
         }
         out.update(self.rso.to_dict(self.inputs))
+        if out["probability_outside"] is not None:
+            out["probability_outside"].update(self._outside_label())
         out["advice"] = self.advice
         out["verdict"] = self.verdict
         out["surface_wind_mph"] = self.surface_wind_mph

@@ -222,6 +222,31 @@ def test_the_failure_mode_table_holds_each_modes_numbers(tmp_path, capsys):
     assert "Nominal landings" in chart
 
 
+def test_the_jsons_probability_outside_is_labelled_and_never_worded_as_an_advice_it_is_not():
+    """``probability_outside`` is the nominal descent's share under the book's model. Alone it
+    is the advice's figure; with failure modes the advice follows the combined figure, so it
+    carries no advice of its own (a script could take its verdict for the run's)."""
+    r = simulate(rso_inputs(points=1000))
+    alone = r.to_dict()
+    po = alone["probability_outside"]
+    assert (po["descent"], po["model"], po["decides"], po["advice"]) == ("nominal", "forecast", True,
+                                                                         r.rso.outside.advice)
+    assert po["verdict"] == alone["verdict"] and "note" not in po
+    r = simulate(rso_inputs(points=1000, **FAILING))
+    d = r.to_dict()
+    po = d["probability_outside"]
+    assert (po["decides"], po["advice"]) == (False, None)
+    assert po["p"] == r.rso.outside.p and po["p"] != d["combined_probability_outside"]["p"]
+    assert po["note"].endswith("follow combined_probability_outside (all descents, weighted by their chances)")
+    # a small forecast error: the paper's one-error-a-column model is the more cautious, and decides
+    cautious = simulate(rso_inputs(points=1000, advice_rule="cautious", sigma_deep_ms=0.3, sigma_local_ms=0.3),
+                        compare_models=True).to_dict()
+    driver = next(m for m in cautious["advice_by_error_model"] if m["drives_advice"])
+    po = cautious["probability_outside"]
+    assert driver["model"] == "profile" and (po["decides"], po["advice"]) == (False, None)
+    assert po["note"].endswith("follow the profile model (advice_rule cautious: advice_by_error_model)")
+
+
 def test_with_no_failure_probabilities_the_table_says_so(tmp_path, capsys):
     path = rso_book(tmp_path)
     assert cli(path, "-q", capsys=capsys)[0] == 0
