@@ -292,8 +292,10 @@ class Inputs:
             t = self.temp0_k - lapse * h_ft * FT
             if not t > 0:
                 raise InputError("lapse_k_per_km", f"with T0 = {fmt(self.temp0_k)} K gives a temperature of "
-                                 f"{t:.1f} K at {fmt(h_ft)} ft AMSL", "T0 - L*h > 0 over the descent "
-                                 "(the paper's lapse rate is 8 K/km)")
+                                 f"{t:.1f} K at {h_ft:,.0f} ft AMSL", "a lapse rate that keeps the temperature "
+                                 "T0 - L*h above 0 K over the descent"
+                                 + (f": under {self.temp0_k / (h_ft * FT) * 1000:.1f} K/km" if h_ft > 0 else "")
+                                 + " (the paper's is 8 K/km)")
 
 
 def upgrade_keys(d: dict[str, Any]) -> tuple[dict[str, Any], list[tuple[str, str]]]:

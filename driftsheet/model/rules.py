@@ -13,6 +13,8 @@ builder turns into XML.
 """
 from __future__ import annotations
 
+import re
+
 from dataclasses import dataclass
 from typing import Any, Sequence
 
@@ -44,6 +46,9 @@ def bound(x: float) -> str:
 
 
 def _unit(unit: str) -> str:
+    """A unit in a message's brackets, without what a unit cell says of a blank in its own
+    ("m (blank = none)" -> " (m)"): the message says ", or blank" itself, and brackets never nest."""
+    unit = re.sub(r"\s+\(blank[^()]*\)$", "", unit)
     return f" ({unit})" if unit else ""
 
 

@@ -174,3 +174,16 @@ def test_a_latitude_longitude_polygon_is_checked_in_its_own_plane():
     swapped = [ok[0], ok[2], ok[1], ok[3]]
     assert _polygon_error(swapped, base=d).problem == ("has edges that cross: the edge from row 1 to row 2 meets "
                                                        "the edge from row 3 to row 4")
+
+
+def test_a_lapse_rate_that_freezes_the_air_below_0_k_names_the_rate_that_would_not():
+    """T0 - L h > 0 up to apogee: the largest lapse rate is T0 / h_top, said to a tenth and
+    checked here both sides of it."""
+    d = paper_example()
+    top_m = (d["launch_alt_ft"] + d["apogee_ft"]) * 0.3048
+    most = d["temp0_k"] / top_m * 1000.0          # K/km
+    with pytest.raises(InputError) as e:
+        Inputs.from_dict({**d, "lapse_k_per_km": most + 0.5})
+    assert e.value.expected.endswith(f": under {most:.1f} K/km (the paper's is 8 K/km)")
+    assert f"at {d['launch_alt_ft'] + d['apogee_ft']:,.0f} ft AMSL" in e.value.problem
+    Inputs.from_dict({**d, "lapse_k_per_km": most - 0.5})

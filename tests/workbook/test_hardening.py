@@ -49,11 +49,13 @@ SINGLE = [
     ("points", 20_000_000, "at most 10,000,000"),
     ("slice_ft", 0, "from 1 to 100,000 (ft)"),
     ("slice_ft", 30_000, "more than the whole descent"),
-    ("lapse_k_per_km", 40, "T0 - L*h > 0"),
+    ("lapse_k_per_km", 40, "T0 - L*h above 0 K over the descent: under "),
     ("density0", "inf", "not a finite number"),
     ("temp0_k", "nan", "not a finite number"),
     ("seed", "abc", "not a number"),
     ("correlation_ft", -100, "0 (the paper)"),
+    ("range_radius_m", -10, "at most 10,000,000 (m), or blank"),      # the unit cell's "(blank = none)" not nested
+    ("surface_wind_kt", 500, "from 0 to 200, or blank"),
 ]
 
 
