@@ -30,6 +30,10 @@ from ..units import KNOT
 __all__ = ["Result", "ModeOutcome", "Touchdown", "deployment", "simulate", "check_warnings"]
 
 TROPOPAUSE_FT = 36_000
+#: A lowest wind row further above the launch site than this (ft) leaves the low descent, where
+#: the main drifts longest, in a wind nobody gave (the lowest row's, held): say so. The F214's
+#: own rows below 2,000 ft are the surface and 1,000 ft (docs/MODEL.md "Wind interpolation").
+LOW_WIND_GAP_FT = 1_000.0
 #: Landings faster than this (m/s, about Mach 0.3) lie outside what an equilibrium descent
 #: describes (docs/MODEL.md "Mid-height sampling"): say so.
 MODEL_SPEED_LIMIT_MS = 100.0
@@ -272,6 +276,13 @@ def check_warnings(inp: Inputs, wind: WindProfile) -> list[str]:
         out.append(f"Apogee is {inp.top_amsl_ft:,.0f} ft AMSL (launch site {inp.launch_alt_ft:,.0f} + apogee "
                    f"{inp.apogee_ft:,.0f} ft), above the top of the wind data at {wind.top_ft:,.0f} ft: the "
                    f"top row's wind is held above it")
+    gap = wind.bottom_ft - inp.launch_alt_ft
+    if gap > LOW_WIND_GAP_FT:
+        held = ("the whole descent" if wind.bottom_ft >= inp.top_amsl_ft else
+                f"the descent's lowest {gap:,.0f} ft, down to the ground")
+        out.append(f"The lowest wind row is {wind.bottom_ft:,.0f} ft AMSL, {gap:,.0f} ft above the launch site: its "
+                   f"wind is held over {held}, where no wind was given. Give the lower rows (the F214's surface "
+                   f"and 1,000 ft winds)")
     mismatch = density_mismatch(inp.density0, inp.pressure_mb, inp.temp0_k, inp.gas_constant)
     if mismatch > 0.02:
         out.append(f"Sea level density {inp.density0:g} kg/m³ differs by {100 * mismatch:.1f} % from P0/(R T0) = "

@@ -39,6 +39,10 @@ class WindProfile:
     def top_ft(self) -> float:
         return float(self.alt_ft[-1])
 
+    @property
+    def bottom_ft(self) -> float:
+        return float(self.alt_ft[0])
+
     def speed_kt_at(self, h_ft) -> np.ndarray:
         """Wind speed (kt) at altitudes ``h_ft`` (ft AMSL), ends held."""
         return np.interp(h_ft, self.alt_ft, self.speed_kt)

@@ -197,6 +197,24 @@ def test_apogee_above_wind_data_warns(paper):
     assert not any("wind data" in w for w in simulate(paper, points=10, seed=1).warnings)
 
 
+@pytest.mark.parametrize("lowest_kft,apogee_ft,held", [
+    (5, 24_000, "the descent's lowest 4,250 ft, down to the ground"),   # 5,000 - 750 ft of site
+    (18, 10_000, "the whole descent"),                                   # no row below the 10,750 ft top
+    (1.7, 24_000, None),                                                  # 950 ft above the site: within 1,000 ft
+])
+def test_a_lowest_wind_row_high_above_the_site_warns_that_its_wind_is_held_to_the_ground(paper, lowest_kft,
+                                                                                         apogee_ft, held):
+    """Below the lowest row its wind is held: where that row is more than 1,000 ft above the
+    site, the low descent drifts in a wind nobody gave, and the run says how much of it."""
+    paper["f214_input"] = [r for r in paper["f214_input"] if r[0] > lowest_kft] + [[lowest_kft, 120, 0, 10]]
+    paper["apogee_ft"] = apogee_ft
+    warned = [w for w in simulate(paper, points=10, seed=1).warnings if w.startswith("The lowest wind row")]
+    gap = lowest_kft * 1000 - paper["launch_alt_ft"]
+    assert warned == ([] if held is None else [
+        f"The lowest wind row is {lowest_kft * 1000:,.0f} ft AMSL, {gap:,.0f} ft above the launch site: its wind is "
+        f"held over {held}, where no wind was given. Give the lower rows (the F214's surface and 1,000 ft winds)"])
+
+
 def test_density_mismatch_warns(paper):
     paper["density0"] = 1.25  # Figure 11's misprint
     r = simulate(paper, points=10, seed=1)
