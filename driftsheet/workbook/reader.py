@@ -57,8 +57,8 @@ class Locator:
             title = area.title.split(" (")[0]
             if row is None:   # the table as a whole: its first cell, and its name
                 return str(Place(sheet, L.ref(r0, c0), f"{title}, the table from here"))
-            heading = area.columns[col] if col is not None else "row"
-            return str(Place(sheet, L.ref(r0 + row, c0 + (col or 0)), f"{title} row {row + 1}, {heading}"))
+            heading = f", {area.columns[col]}" if col is not None else ""   # a whole row: its first cell
+            return str(Place(sheet, L.ref(r0 + row, c0 + (col or 0)), f"{title} row {row + 1}{heading}"))
         if key in self.cells:
             return str(self.cells[key])
         return f"defined name '{key}'"

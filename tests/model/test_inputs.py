@@ -148,6 +148,14 @@ def test_a_polygon_with_two_corners_swapped_is_refused_naming_the_crossing_edges
     e = _polygon_error(bow)
     assert e.problem == "has edges that cross: the edge from row 2 to row 3 meets the edge from row 5 to row 1"
     assert e.row == 4 and "corners in order round the boundary" in e.expected
+    # the message names the row's first cell and the row, not a column called "row"
+    from driftsheet.workbook import layout as L
+    from driftsheet.workbook.reader import Locator
+    loc = Locator()
+    r0, c0 = L.rc(L.RANGE_AREA.data_range().split(":")[0])
+    loc.tables["range_polygon"] = (L.MAIN_SHEET, r0, c0)
+    assert loc.place(e.key, e.row, e.col) == (f"sheet '{L.MAIN_SHEET}' cell {L.ref(r0 + 4, c0)} "
+                                              f"(Range boundary polygon row 5)")
     # the same corners in order, and a concave outline, are kept
     assert len(Inputs.from_dict(dict(paper_example(), range_polygon=SQUARE)).range_polygon) == 4
     arrow = [[0, 3000], [3000, -3000], [0, -1000], [-3000, -3000]]
