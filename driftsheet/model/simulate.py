@@ -20,7 +20,8 @@ from .forecast_error import age_note, forecast_points, vector_source
 from .montecarlo import BLOCK, Members, SliceNoise, block_size, landing_points, new_seed, slice_sigmas
 from .profiles import TYPED, Ensemble, WindSource
 from .rso import (Boundary, LandingEnergy, Outside, RsoResult, advise, apogee_offset_en, boundary_from_inputs,
-                  containment_radii, member_interval, proportion_interval, rso_result, wilson_interval)
+                  containment_radii, member_interval, pad_outside_note, proportion_interval, rso_result,
+                  wilson_interval)
 from .stats import ScatterStats, range_bearing, summarize
 from .touchdown import Touchdown, deployment
 from .wind import WindProfile
@@ -560,6 +561,9 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
         warnings.append(f"Only {east.size:,} point{'' if east.size == 1 else 's'}: the 99.7 % figures rest on a few "
                         f"landings; use {FEW_POINTS * 10:,} or more (or points = auto) for a go/no-go decision")
     n = int(east.size)
+    outside_note = pad_outside_note(rso.boundary)
+    if outside_note:
+        warnings.append(outside_note)
 
     # the failure modes: every mean pass; passes where the mode has a probability
     weighted = [m for m in setup.modes if m.probability > 0]

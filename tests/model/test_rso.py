@@ -150,3 +150,21 @@ def test_bad_range_inputs_name_the_key(paper, changes, key):
     with pytest.raises(InputError) as e:
         Inputs.from_dict(paper)
     assert e.value.key == key
+
+
+def test_a_pad_outside_its_range_polygon_is_warned_of_with_where_the_polygon_lies():
+    """A corner's sign slipped moves the polygon off the field: every landing is 'outside' and
+    the run is NO-GO for a typing slip. The run says so, with the polygon's span, and says
+    nothing of a polygon round the pad."""
+    d = paper_example()
+    away = [[5000.0, 5000.0, None, None], [9000.0, 5000.0, None, None], [9000.0, 9000.0, None, None],
+            [5000.0, 9000.0, None, None]]
+    r = simulate(Inputs.from_dict(dict(d, range_polygon=away)), points=200, seed=1)
+    assert [w for w in r.warnings if w.startswith("The pad lies")] == [
+        "The pad lies outside the range boundary polygon (range_polygon), whose corners span 5,000 to 9,000 m east "
+        "and 5,000 to 9,000 m north of it: check its corners (metres east and north of the pad, or latitude and "
+        "longitude with east positive)"]
+    round_pad = [[-e, -n, None, None] for e, n, *_ in away[:1]] + [[9000.0, -5000.0, None, None],
+                                                                     [0.0, 9000.0, None, None]]
+    r = simulate(Inputs.from_dict(dict(d, range_polygon=round_pad)), points=200, seed=1)
+    assert not any(w.startswith("The pad lies") for w in r.warnings)
