@@ -61,15 +61,23 @@ def lead_hours(valid_time: str | None, fetched: str | None) -> float | None:
         return None
 
 
-def age_note(inp: Inputs, valid_time: str | None, fetched: str | None) -> str | None:
+#: What an age typed too small makes too narrow: the run's scatter where the forecast model
+#: flies it, else only the forecast model's own figures (its line under "Advice by error model").
+TOO_NARROW = {True: "so the scatter is too narrow",
+              False: "so the forecast model's figures (under Advice by error model) are too narrow, though not the "
+                     "run's scatter, which does not use the age"}
+
+
+def age_note(inp: Inputs, valid_time: str | None, fetched: str | None, scatter: bool = True) -> str | None:
     """Why the forecast error is too small, where the winds were fetched more hours ahead of
-    their valid time than ``forecast_age_h`` says (its deep σ grows with the age), else None."""
+    their valid time than ``forecast_age_h`` says (its deep σ grows with the age), else None.
+    ``scatter``: the run's passes fly the forecast model (else only its comparison does)."""
     lead = lead_hours(valid_time, fetched)
     if lead is None or lead <= inp.forecast_age_h + AGE_SLACK_H:
         return None
     return (f"The winds are a forecast for {valid_time}, fetched {fetched}: {lead:,.1f} h ahead, but the forecast age "
             f"(forecast_age_h) is {inp.forecast_age_h:g} h. The forecast error's deep σ grows "
-            f"{inp.sigma_growth_ms_per_h:g} m/s an hour with the age, so the scatter is too narrow: type the age from "
+            f"{inp.sigma_growth_ms_per_h:g} m/s an hour with the age, {TOO_NARROW[scatter]}: type the age from "
             f"the forecast's issue to the launch, at least {math.ceil(lead):,.0f} h")
 
 

@@ -506,8 +506,11 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
     if inp.error_model == "ensemble" and not setup.has_ensemble:
         setup.members(nominal.key)   # says what to do
     configured = configured_model(inp, setup.has_ensemble)
-    if inp.error_model == "forecast" or inp.advice_rule == "cautious":   # the models whose σ grows with the age
-        late = age_note(inp, wind_source.valid_time, wind_source.fetched)
+    # the forecast model's deep σ grows with the age: it flies the passes, or is one of the models compared
+    flies_forecast = configured.key == "forecast"
+    compared = compare_models and (inp.range_radius_m is not None or bool(inp.range_polygon))
+    if flies_forecast or (compared and (inp.error_model == "forecast" or inp.advice_rule == "cautious")):
+        late = age_note(inp, wind_source.valid_time, wind_source.fetched, scatter=flies_forecast)
         if late:
             warnings.append(late)
     error_model = configured.name

@@ -104,4 +104,17 @@ def test_a_forecast_fetched_further_ahead_than_its_typed_age_is_said_to_be_too_n
     assert not [w for w in simulate(paper_example(), points=500, seed=1, wind_source=src, error_model="paper").warnings
                 if "fetched" in w]
     assert age_note(Inputs.from_dict(paper_example()), "2027-06-12T19:00Z", "2027-06-12T12:00Z") is not None   # 7 h
+    # the passes fly the ensemble's members, whose deep error takes no age: only the forecast model's line
+    # under "Advice by error model" is too narrow, and without a boundary there is no such line to warn of
+    from driftsheet.model.profiles import Ensemble
+    from driftsheet.model.rules import F214_TABLE
+    members = tuple(F214_TABLE.convert("ensemble", [[30, 270 + k, 0, 15 + k], [0, 270 + k, 0, 15 + k]])
+                    for k in (-4, -2, 0, 2, 4))
+    ens = Ensemble("ecmwf_ifs025", "2027-06-12T19:00Z", members)
+    warned = [w for w in simulate(paper_example(), points=500, seed=1, wind_source=src, ensemble=ens,
+                                  range_radius_m=3000.0).warnings if "fetched" in w]
+    assert len(warned) == 1 and "so the forecast model's figures (under Advice by error model) are too narrow, " \
+                                "though not the run's scatter" in warned[0]
+    assert not [w for w in simulate(paper_example(), points=500, seed=1, wind_source=src, ensemble=ens).warnings
+                if "fetched" in w]
     assert age_note(Inputs.from_dict(paper_example()), "2027-06-12T19:00Z", "2027-06-12T13:30Z") is None      # 5.5 h
