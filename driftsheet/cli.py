@@ -544,7 +544,7 @@ def _limits(argv: list[str]) -> int:
     for n in o.notes:
         print(f"driftsheet: warning: {n}", file=sys.stderr)
     if a.kml or a.geojson:
-        if o.result is None:
+        if o.area is None:
             raise DriftsheetError("option --kml/--geojson draws the best pad: give a launch area (--area-radius, or "
                                   "launch_area_radius_m or the launch area polygon in the book)")
         from .outputs import maps

@@ -39,7 +39,7 @@ class LimitsOutcome:
     output: Path | None
     seed: int
     notes: list[str] = field(default_factory=list)
-    result: object = None            # the run the best pad was searched in (for the maps)
+    result: object = None            # the first hour's run at the book's apogee (the maps; the best pad's search)
     area: Boundary | None = None     # the launch area, metres from today's pad
     about: list = field(default_factory=list)   # the Limits sheet's facts (model, threshold, passes, ...)
 
@@ -114,9 +114,11 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
         best = best_limit = result = None
         area = (Boundary("radius", radius_m=area_radius_m) if area_radius_m is not None
                 else launch_area_from_inputs(inp, to_east_north))
-        if area.kind != "none":
+        if plans:   # the first hour's landings at the book's apogee: the page's map, and the best pad's search
             hour, hinp, ens, src = plans[0]
-            result = simulate(hinp, ensemble=ens, wind_source=src, compare_models=cautious, keep_passes=True)
+            result = simulate(hinp, ensemble=ens, wind_source=src, compare_models=cautious,
+                              keep_passes=area.kind != "none")
+        if area.kind != "none" and result is not None:
             try:
                 best = best_pad(result, area)
             except InputError as e:
@@ -159,7 +161,7 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
         run.notes += mark_changed_inputs(run.pkg, inp, run.write)   # Results, a window, limits of other inputs
         run.save()
     return LimitsOutcome(rows, best, best_limit, run.target if write else None, run_seed, run.notes,
-                         result if area.kind != "none" else None, area if area.kind != "none" else None, about)
+                         result, area if area.kind != "none" else None, about)
 
 
 #: How each error model of a limits table by hour changes from hour to hour.

@@ -84,8 +84,8 @@ def _hours_axes(ax, rows) -> None:
 
 
 def _map_axes(ax, result, best, area, hour) -> None:
-    """The landings at the book's apogee round today's pad, the range boundary, the launch
-    area, the best pad and the landings as they fall from it."""
+    """The landings at the book's apogee round today's pad, the range boundary, and with a
+    launch area (``area``, else None) the area, the best pad and the landings as they fall from it."""
     rso = result.rso
     n = min(result.points, PLOT_MAX_POINTS)
     e, nn = rso.pad_east_m[:n], rso.pad_north_m[:n]
@@ -100,10 +100,11 @@ def _map_axes(ax, result, best, area, hour) -> None:
     if be.size:
         ax.plot(be, bn, color=_c("boundary"), lw=2.0, label=f"range boundary ({rso.boundary.describe()})")
         extra += list(zip(be, bn))
-    ae, an = area.outline()
-    ax.fill(ae, an, facecolor=_c("pad"), alpha=0.25, edgecolor=_c("pad"), lw=1.5,
-            label=f"launch area ({area.describe()})")
-    extra += list(zip(ae, an))
+    if area is not None:
+        ae, an = area.outline()
+        ax.fill(ae, an, facecolor=_c("pad"), alpha=0.25, edgecolor=_c("pad"), lw=1.5,
+                label=f"launch area ({area.describe()})")
+        extra += list(zip(ae, an))
     ax.plot([0.0], [0.0], "^", color="black", ms=7, label="today's pad")
     if best is not None:
         ax.plot([best.east_m], [best.north_m], "*", color=_c("mean_pass"), ms=13, mec="black", mew=0.5,

@@ -91,6 +91,25 @@ def test_the_limits_page_has_no_overlapping_text_and_draws_the_best_pad_where_it
     check(fig)
 
 
+def test_the_limits_page_without_a_launch_area_still_maps_the_landings_and_the_range():
+    """No launch area: no best pad, but the map of the book's landings and the range boundary
+    fills the page's middle (it was left blank), its landings those of the run itself."""
+    from driftsheet.limits_command import run_limits
+    from driftsheet.outputs.limits_page import BEST_PAD_LABEL, limits_figure
+    o = run_limits(ROOT / "samples" / "launch-window.xlsx", points=1000, seed=1, write=False)
+    assert o.best is None and o.area is None
+    fig = limits_figure(o, o.about, "launch-window.xlsx")
+    ax = next(a for a in fig.axes if a.get_title().startswith("Landings at the book's apogee"))
+    pts = next(c for c in ax.collections if c.get_label().startswith("landings from today's pad")).get_offsets()
+    n = len(pts)
+    assert np.array_equal(pts[:, 0], o.result.rso.pad_east_m[:n]) and np.array_equal(pts[:, 1],
+                                                                                     o.result.rso.pad_north_m[:n])
+    labels = [line.get_label() for line in ax.get_lines()] + [p.get_label() for p in ax.patches]
+    assert "range boundary (circle of 2,000 m radius around the pad)" in labels and BEST_PAD_LABEL not in labels
+    assert not any(str(x).startswith("launch area") for x in labels)
+    check(fig)
+
+
 def test_the_report_map_names_the_ellipses_it_draws():
     """The title says what share the drawn ellipses hold: the scatter's own probabilities
     (the paper's 68.2, 95.4 and 99.7 %), as their legend does."""
