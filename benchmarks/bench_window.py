@@ -3,7 +3,8 @@
 A book with 24 hourly profiles stored (the launch-window sample's flight, its day of winds
 repeated to 24 hours) is timed, best of ``--repeat``:
   baseline  24 x driftsheet.simulate, one for each hour's inputs at ``--points`` passes (the
-            hours' inputs prepared beforehand, so this is the model alone);
+            hours' inputs prepared beforehand, so this is the model alone; the other error
+            models compared only where the window compares them, under advice_rule cautious);
   window    run_window on a copy of the book: check and read the file once, set up and fly
             each hour, write the Launch Window sheet and its charts, save.
 It prints both and the ratio window/baseline; the issue asks for at most 1.2.
@@ -55,9 +56,9 @@ def main() -> None:
         planned = plan_hours(inp, stored, None, hours_asked(stored, None, None))
         assert len(planned) == a.hours and all(p.inputs is not None for p in planned)
 
-        def baseline():
+        def baseline():   # as the window flies each hour: the other models only under advice_rule cautious
             for p in planned:
-                driftsheet.simulate(p.inputs, wind_source=p.source)
+                driftsheet.simulate(p.inputs, wind_source=p.source, compare_models=inp.advice_rule == "cautious")
 
         def window():
             shutil.copy(master, book)

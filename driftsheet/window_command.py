@@ -282,7 +282,9 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
                 hours.append(Hour(p.hour, missing=p.missing))
             else:
                 try:
-                    hours.append(Hour(p.hour, simulate(p.inputs, ensemble=p.ensemble, wind_source=p.source)))
+                    # the other models are flown only where the advice may follow them (advice_rule cautious)
+                    hours.append(Hour(p.hour, simulate(p.inputs, ensemble=p.ensemble, wind_source=p.source,
+                                                       compare_models=inp.advice_rule == "cautious")))
                 except InputError as e:
                     raise run.error(e) from None
             if progress:

@@ -265,6 +265,26 @@ def test_the_window_names_what_its_verdicts_are_judged_against(tmp_path, open_me
     assert {"threshold 2.5 %", "range radius 700 m", "safety-code limit 15 mph"} <= set(texts)
 
 
+@pytest.mark.parametrize("rule", ["advisory", "cautious"])
+def test_an_hour_flies_the_other_error_models_only_where_its_advice_may_follow_them(tmp_path, rule):
+    """Under advice_rule advisory the hour's advice is the book's model's, and the others decide
+    nothing and show nowhere on the window: they are not flown. Under cautious they are, and
+    the most cautious decides, as in a run."""
+    import shutil
+
+    from helpers import ROOT, set_cell
+    book = tmp_path / "lw.xlsx"
+    shutil.copy(ROOT / "samples" / "launch-window.xlsx", book)
+    set_cell(book, "advice_rule", rule)
+    o = run_window(book, end="2027-06-12T09:00Z", points=500, seed=1, write=False)
+    for h in o.window.hours:
+        models = [r.model.key for r in h.result.decision.risks]
+        assert models == (["forecast"] if rule == "advisory" else ["forecast", "paper", "profile"])
+        assert h.risk is h.result.decision.driver
+        if rule == "cautious":
+            assert h.risk.ci_high == max(r.ci_high for r in h.result.decision.risks)
+
+
 def test_the_judged_facts_name_a_polygon_or_no_boundary():
     from driftsheet.window_command import judged_facts
     d = paper_example()
