@@ -613,7 +613,8 @@ def _wind(argv: list[str]) -> int:
                     heights_agl=a.heights_agl)
     for n in o.notes:
         print(f"driftsheet: warning: {n}", file=sys.stderr)
-    print(f"Winds from {o.source} for {o.times[0]}" + (f" ({len(o.times)} hours stored)" if len(o.times) > 1 else "")
+    when = f" for {o.times[0]}" if o.times and o.times[0] else " (no valid time: the table gives none)"
+    print(f"Winds from {o.source}{when}" + (f" ({len(o.times)} hours stored)" if len(o.times) > 1 else "")
           + (f", with {o.members} ensemble members" if o.members else "") + f": {len(o.rows)} F214 rows written "
           f"to {o.output}")
     if o.atmosphere:

@@ -348,8 +348,10 @@ def station_words(meta: dict, lat: float | None, lon: float | None) -> tuple[lis
 
 
 def level_names(levels) -> str:
-    """Levels in words: their pressure, or their height where they have none."""
-    return ", ".join(f"{lv.pressure_hpa:g} hPa" if lv.pressure_hpa else f"{lv.height_m:,.0f} m" for lv in levels)
+    """Levels in words: their pressure, or their height (AMSL, in metres and feet) where they
+    have none, as a table gives them."""
+    return ", ".join(f"{lv.pressure_hpa:g} hPa" if lv.pressure_hpa else
+                     f"{lv.height_m:,.0f} m AMSL ({lv.height_m / FT:,.0f} ft)" for lv in levels)
 
 
 def kept_atmosphere(book: Path, data: bytes, values: dict, loc: Locator) -> tuple[str, str, str | None] | None:

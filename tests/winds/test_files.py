@@ -110,6 +110,20 @@ def test_agl_heights_are_converted_with_the_site_altitude_when_asked(tmp_path, c
         [750 * FT, 3750 * FT, 10750 * FT])
 
 
+def test_a_table_without_times_and_its_level_under_the_site_are_said_in_the_tables_units(tmp_path, capsys):
+    """A table without a time column has no valid time (the console says so, not "for :");
+    a level under the site is named by its height AMSL in metres and in the table's feet."""
+    src = tmp_path / "w.csv"
+    src.write_text("height_ft,direction_deg,speed_kt\n500,200,10\n1000,210,12\n2000,220,15\n5000,230,20\n")
+    book = new_book(tmp_path)   # the paper's site, 750 ft AMSL
+    rc, out, err = cli("wind", book, "--csv", src, capsys=capsys)
+    assert rc == 0, err
+    assert out.splitlines()[0] == "Winds from CSV table (no valid time: the table gives none): 3 F214 rows written " \
+                                  f"to {book}"
+    assert (f"driftsheet: warning: 1 level below the launch site (750 ft AMSL) was left out: {500 * FT:,.0f} m AMSL "
+            "(500 ft)") in err
+
+
 # ---------------------------------------------------------------------- 18.8, 18.9: times and repeats
 def test_csv_times_go_through_the_utc_parser_and_sort(tmp_path, capsys):
     src = tmp_path / "w.csv"
