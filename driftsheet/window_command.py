@@ -73,6 +73,11 @@ def stored_hours(run, flies: str) -> tuple[Stored, Stored | None]:
     if forecast is None or not forecast.times:
         raise DriftsheetError(f"{name}: has no '{L.FORECAST_SHEET}' sheet of driftsheet's with hourly profiles; store "
                               f"the hours first with `driftsheet wind {name} --time START --hours N`")
+    if not all(forecast.times):   # a table read without a time column: one profile, of no hour
+        raise DriftsheetError(f"{name}: its '{L.FORECAST_SHEET}' sheet holds winds without a valid time (a table "
+                              f"without a time column), and {flies} hourly profiles; give the table a time column "
+                              f"(ISO 8601 UTC) and read it again, or store the forecast's hours with `driftsheet wind "
+                              f"{name} --time START --hours N`")
     ensemble = read_stored(run.path, run.data, L.ENSEMBLE_SHEET, run.owned_sheets)
     stale = stale_note(ensemble)
     if stale:

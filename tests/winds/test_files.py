@@ -122,6 +122,13 @@ def test_a_table_without_times_and_its_level_under_the_site_are_said_in_the_tabl
                                   f"to {book}"
     assert (f"driftsheet: warning: 1 level below the launch site (750 ft AMSL) was left out: {500 * FT:,.0f} m AMSL "
             "(500 ft)") in err
+    # a window, or limits by hour, of winds of no hour: one line, the book untouched (it was a ValueError)
+    set_cell(book, "range_radius_m", 2000.0)
+    for command, flies in (("window", "the window flies"), ("limits", "the limits by hour fly")):
+        args = (command, book) + (("--hours",) if command == "limits" else ())
+        err = fails(capsys, *args, book=book)
+        assert (f"its 'Forecast' sheet holds winds without a valid time (a table without a time column), and "
+                f"{flies} hourly profiles; give the table a time column") in err
 
 
 # ---------------------------------------------------------------------- 18.8, 18.9: times and repeats
