@@ -114,10 +114,32 @@ def _nll_one(x: np.ndarray, mu: np.ndarray, cov: np.ndarray) -> tuple[float, flo
     return 0.5 * m2 + 0.5 * math.log(np.linalg.det(cov)) + math.log(2 * math.pi), m2
 
 
+#: The first simplex's step in each log parameter (a factor of e^0.5 = 1.65). SciPy's own
+#: default steps 5 % of a start's value, 0.00025 where it is 0: at log(1) = 0 that froze the
+#: paper's k_r and k_v at their start (1.000, 1.001) while λ moved, short of the maximum.
+SIMPLEX_STEP = 0.5
+
+
+def _simplex_min(f, u0: np.ndarray, maxiter: int, step: float = SIMPLEX_STEP):
+    """Nelder-Mead from a simplex of ``step`` in each (log) parameter, then once more from its
+    end with a fresh, smaller simplex: a simplex that collapsed short of the minimum starts
+    again (the standard restart). The better of the two ends."""
+    from scipy.optimize import minimize
+
+    def run(start: np.ndarray, d: float):
+        simplex = np.vstack([start] + [start + d * e for e in np.eye(len(start))])
+        return minimize(f, start, method="Nelder-Mead",
+                        options=dict(xatol=1e-3, fatol=1e-3, maxiter=maxiter, initial_simplex=simplex))
+
+    first = run(np.asarray(u0, dtype=float), step)
+    again = run(first.x, step / 5)
+    return again if again.fun <= first.fun else first
+
+
 def _profile_interval(nll, u: np.ndarray, f0: float, i: int, se: float) -> tuple[float, float]:
     """The 95 % profile-likelihood interval of parameter ``i`` (in log units): where the
     negative log-likelihood, minimised over the other parameters, rises by chi²(1, 0.95) / 2."""
-    from scipy.optimize import brentq, minimize
+    from scipy.optimize import brentq
 
     rise = 0.5 * Z95 ** 2
     others = [j for j in range(len(u)) if j != i]
@@ -129,7 +151,10 @@ def _profile_interval(nll, u: np.ndarray, f0: float, i: int, se: float) -> tuple
             w[i] = t
             w[others] = v
             return nll(w)
-        r = minimize(at, start["u"], method="Nelder-Mead", options=dict(xatol=1e-3, fatol=1e-3, maxiter=200))
+        # from the better of the last point's minimum and the maximum's own values: a start carried
+        # into a flat corner (a scale at 0 where the last point wanted none) would stay there
+        begin = min((start["u"], u[others]), key=at)
+        r = _simplex_min(at, begin, maxiter=200, step=SIMPLEX_STEP / 2)
         start["u"] = r.x
         return min(r.fun, at(start["u"])) - f0 - rise
 
@@ -221,8 +246,6 @@ def _fit_ml(prepared: list[_Prepared], names: list[str], u0: np.ndarray, moments
             fixed: dict, profile_intervals: bool) -> FitResult:
     """The likelihood machinery both fits share: a simplex in log parameters, standard errors
     from the Hessian, and (``profile_intervals``) profile-likelihood intervals."""
-    from scipy.optimize import minimize
-
     evals = [0]
 
     def nll(u):
@@ -234,8 +257,7 @@ def _fit_ml(prepared: list[_Prepared], names: list[str], u0: np.ndarray, moments
             total += _nll_one(np.array([p.flight.observed_east_m, p.flight.observed_north_m]), mu, cov)[0]
         return total
 
-    opt = minimize(nll, u0, method="Nelder-Mead",
-                   options=dict(xatol=1e-3, fatol=1e-3, maxiter=400, initial_simplex=None))
+    opt = _simplex_min(nll, u0, maxiter=400)
     u = opt.x
     # standard errors from the numerical Hessian of the negative log-likelihood in log parameters
     h = 0.08

@@ -184,12 +184,14 @@ def test_a_parameter_the_flights_leave_undetermined_is_not_pasted(tmp_path, caps
     assert d["intervals_95"]["local_length_ft"] == [0.0, None]      # JSON has no infinity: null
     assert "local_length_ft" not in d["model_tuning"]
     assert any(n.startswith("local_length_ft is not determined by these flights") for n in d["notes"])
-    # σ local's interval runs from 0 past the most the input takes (50 m/s): no value to type either
+    # σ local's interval runs from 0 to about 46 m/s, within what the input takes (50 m/s): its
+    # profile, with σ deep and L free, rises by χ²(1, 0.95)/2 there (checked by a grid search when
+    # the simplex's restarts were added; the old default simplex stopped short and read it as past 50)
     lo, hi = d["intervals_95"]["sigma_local_ms"]
-    assert lo == 0.0 and hi > SPEC_BY_KEY["sigma_local_ms"].rule.hi
-    assert "sigma_local_ms" not in d["model_tuning"] and "sigma_deep_ms" in d["model_tuning"]
-    assert any(n.startswith("sigma_local_ms is not determined by these flights (its 95 % interval runs from 0 to ")
-               and "past the most the input takes, 50): keep the book's value" in n for n in d["notes"])
+    assert lo == 0.0 and 40 < hi < SPEC_BY_KEY["sigma_local_ms"].rule.hi
+    assert "sigma_deep_ms" in d["model_tuning"]
+    assert any(n == "sigma_local_ms is not bounded by these flights on one side (its 95 % interval runs to 0)"
+               for n in d["notes"])
     for key, value in d["model_tuning"].items():
         SPEC_BY_KEY[key].rule.convert(key, value, SPEC_BY_KEY[key].unit)   # raises if the book would refuse it
 
@@ -277,3 +279,16 @@ def test_the_calibration_sheet_keeps_sigma_a_sigma_and_its_labels_whole(tmp_path
     assert any("σ m: the RMS" in t for t in texts) and not any("Σ" in t for t in texts)
     labels = [ws.cell(r, 2).value for r in range(3, ws.max_row + 1) if ws.cell(r, 1).value in L.AREA_OF_KEY]
     assert labels and ws.column_dimensions["B"].width >= max(len(x) for x in labels)
+
+
+def test_the_simplex_starts_wide_enough_to_move_from_a_parameter_at_log_1():
+    """SciPy's default simplex steps 0.00025 from a start of 0, inside its own tolerances: from
+    log k = 0 (k = 1) it stopped where it began, which left the paper's k_r and k_v at 1.000
+    with λ fitted. The calibration's simplex steps 0.5 a log parameter, and restarts once."""
+    from scipy.optimize import minimize
+
+    from driftsheet.model.calibrate import _simplex_min
+    f = lambda u: 0.5 * ((u[0] - 0.4) ** 2 + (u[1] + 0.3) ** 2)   # noqa: E731
+    stuck = minimize(f, [0.0, 0.0], method="Nelder-Mead", options=dict(xatol=1e-3, fatol=1e-3))
+    assert np.allclose(stuck.x, 0.0, atol=1e-3)        # the failure: it never left the start
+    assert np.allclose(_simplex_min(f, np.zeros(2), 400).x, [0.4, -0.3], atol=5e-3)
