@@ -304,8 +304,9 @@ def summary(result, output) -> str:
     note = result.decision.figures_note("the figures below") if result.decision else ""
     if note:
         lines.append(f"            {note} ('By model' gives each)")
+    whose = "the nominal descent (every chute opens): " if result.failures_set else ""
     lines += [
-        f"From pad    touchdown {rso.touchdown_range_m:,.0f} m at {rso.touchdown_bearing_deg:.0f}° true (mean pass); "
+        f"From pad    {whose}touchdown {rso.touchdown_range_m:,.0f} m at {rso.touchdown_bearing_deg:.0f}° true (mean pass); "
         f"landings {ps.range_m.mean:,.0f} m, σ {ps.range_m.sd:,.0f} m; 99.7 % ellipse {el.semi_major_m:,.0f} × "
         f"{el.semi_minor_m:,.0f} m (semi-axes), {el.axis_words()}",
         f"            99.7 % of landings within {rso.radii[0.997]:,.0f} m of the pad; descent {td.descent_time_s:.0f} s; "

@@ -58,7 +58,8 @@ def test_the_console_leads_with_the_deciding_figure_and_reads_every_distance_fro
                         f"forecast (the book's error model), threshold 1 %; advice, not a guarantee")
     # every distance of the RSO's lines is from the pad, and the modes' with the nominal's
     pad = next(x for x in lines if x.startswith("From pad"))
-    assert f"touchdown {r.rso.touchdown_range_m:,.0f} m at {r.rso.touchdown_bearing_deg:.0f}° true (mean pass)" in pad
+    assert pad.startswith(f"From pad    the nominal descent (every chute opens): touchdown "
+                          f"{r.rso.touchdown_range_m:,.0f} m at {r.rso.touchdown_bearing_deg:.0f}° true (mean pass)")
     for o in r.modes[1:]:
         line = next(x for x in lines if x.startswith(f"If {o.mode.describe().lower()}"))
         assert f"touchdown {o.pad_range_m:,.0f} m at {o.pad_bearing_deg:.0f}° true from the pad" in line

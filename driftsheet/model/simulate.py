@@ -217,6 +217,14 @@ class Result:
     def failures_set(self) -> bool:
         return any_failure(self.inputs)
 
+    @property
+    def nominal_note(self) -> str:
+        """Whose the figures round the pad are where failure modes are set (the nominal
+        descent's: a failure can land further out, as where the wind blows back over the pad
+        and a fast fall stays under an offset apogee); else ""."""
+        return ("the nominal descent's, every chute opening; each failure mode's is in the failure-mode table"
+                if self.failures_set else "")
+
     def range_bearing(self):
         """Range (m) and bearing (deg true) of every randomised landing."""
         return range_bearing(self.east_m, self.north_m)

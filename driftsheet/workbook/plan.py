@@ -91,9 +91,11 @@ def _results_cells(lay: L.ResultsLayout, result: Result | None, run: L.RunInfo |
             cells.append(Cell(r, c, getattr(summary, col) if summary else None, "0.0"))
         cells.append(Cell(hr + 1 + i, c0 + 1 + len(L.STATS_COLUMNS), unit or None, style="unit"))
 
-    note = result.decision.figures_note() if result and result.decision else ""
+    # the P(outside) and radii below are the book's model's (not the advice's), and the nominal descent's
+    note = "; ".join(n for n in ((result.decision.figures_note() if result and result.decision else ""),
+                                 (result.nominal_note if result else "")) if n)
     for at, title, lines in lay.SECTIONS:
-        if at == lay.RSO_AT and note:   # the P(outside) and radii below are the book's model's, not the advice's
+        if at == lay.RSO_AT and note:
             title = f"{title} ({note})"
         cells.append(Cell(r0 + at, c0, title, style="header"))
         for i, line in enumerate(lines):

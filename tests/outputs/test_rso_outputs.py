@@ -209,6 +209,11 @@ def test_the_failure_mode_table_holds_each_modes_numbers(tmp_path, capsys):
     assert named_value(wb, "result_nothing_opens_energy_verdict") == "ABOVE 20 J"
     assert named_value(wb, "result_combined_p_outside") == pytest.approx(r.combined.p, rel=1e-12, abs=1e-15)
     assert named_value(wb, "result_combined_p_outside_ci_high") == pytest.approx(r.combined.ci_high, rel=1e-12)
+    # the RSO lines above the table (radii, touchdown, P(outside)) say they are the nominal descent's
+    row, col = L.RESULTS._at(L.ResultsLayout.RSO_AT, 0)
+    assert wb[L.MAIN_SHEET].cell(row, col).value == (
+        "For the RSO: around the pad and the range (the nominal descent's, every chute opening; each failure "
+        "mode's is in the failure-mode table)")
     # each mode's landings are their own series, in their own colour, on the scatter chart
     with zipfile.ZipFile(path) as z:
         chart = next(z.read(n).decode() for n in z.namelist() if n.startswith("xl/charts/")
