@@ -569,8 +569,10 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
         convergence = Convergence(False, "fixed", None, int(flight.east.size), ses)
     east = flight.east
     if east.size < FEW_POINTS:
+        remedy = (f"raise auto_max_points (it is {inp.auto_max_points:,}) to {FEW_POINTS * 10:,} or more"
+                  if inp.points == "auto" else f"use {FEW_POINTS * 10:,} or more (or points = auto)")
         warnings.append(f"Only {east.size:,} point{'' if east.size == 1 else 's'}: the 99.7 % figures rest on a few "
-                        f"landings; use {FEW_POINTS * 10:,} or more (or points = auto) for a go/no-go decision")
+                        f"landings; {remedy} for a go/no-go decision")
     n = int(east.size)
     outside_note = pad_outside_note(rso.boundary)
     if outside_note:

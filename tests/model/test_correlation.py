@@ -137,6 +137,11 @@ def test_auto_points_stops_at_the_cap_and_says_so():
     r = simulate(d)
     assert r.points == 30_000 and r.to_dict()["convergence"]["converged"] is False
     assert any("stopped at the cap" in w for w in r.warnings)
+    # a cap under 1,000: the few-points warning names the cap to raise, not "points = auto" (it is)
+    r = simulate(dict(d, auto_max_points=300))
+    few = [w for w in r.warnings if w.startswith("Only ")]
+    assert r.points == 300 and few == ["Only 300 points: the 99.7 % figures rest on a few landings; raise "
+                                       "auto_max_points (it is 300) to 10,000 or more for a go/no-go decision"]
 
 
 def test_auto_points_extends_the_same_stream():
