@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Callable
 
 from . import __version__
-from .errors import DriftsheetError
+from .errors import DriftsheetError, option_expected
 from .model.wording import pct_band as band, level_pct, counted
 from .progress import Throttle
 from .workbook.safe_io import Signals, Terminated
@@ -235,7 +235,7 @@ def _option(option: str, text: str, key: str):
     try:
         return spec.rule.convert(key, text, spec.unit)
     except InputError as e:
-        raise DriftsheetError(f"option {option} {e.problem}; expected {e.expected}") from None
+        raise DriftsheetError(f"option {option} {e.problem}; expected {option_expected(e.expected)}") from None
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -440,7 +440,7 @@ def _flight(argv: list[str]) -> int:
         try:
             top = between(1_000, 60_000).convert("top_ft", a.top_ft, "ft AMSL")
         except InputError as e:
-            raise DriftsheetError(f"option --top-ft {e.problem}; expected {e.expected}") from None
+            raise DriftsheetError(f"option --top-ft {e.problem}; expected {option_expected(e.expected)}") from None
     check_targets([Target("the tracks", t, written=False) for t in a.tracks] + [Target("-o", a.output, "xlsx")])
     if a.output.exists() and not a.force:
         raise DriftsheetError(f"{a.output}: already exists; it was left as it is (use --force to replace it)")
@@ -539,7 +539,8 @@ def _limits(argv: list[str]) -> int:
         step = between(100, 10_000).convert("step_ft", a.step_ft, "ft")
         radius = None if a.area_radius is None else between(1, 100_000).convert("area_radius", a.area_radius, "m")
     except InputError as e:
-        raise DriftsheetError(f"option --{e.key.replace('_', '-')} {e.problem}; expected {e.expected}") from None
+        raise DriftsheetError(f"option --{e.key.replace('_', '-')} {e.problem}; "
+                              f"expected {option_expected(e.expected)}") from None
     o = run_limits(a.book, a.output, hours=a.hours, start=a.start, end=a.end, points=a.points, seed=a.seed,
                    area_radius_m=radius, step_ft=step, write=not a.no_save)
     for n in o.notes:

@@ -6,6 +6,8 @@ that names the cell, with :meth:`InputError.describe`.
 """
 from __future__ import annotations
 
+import re
+
 
 class DriftsheetError(Exception):
     """Base class: anything the user can fix. Shells print it and exit 1."""
@@ -58,3 +60,9 @@ def _default_place(key: str, row: int | None, col: int | None) -> str:
 class ForecastProblem(DriftsheetError):
     """A forecast, sounding or wind table that cannot be had or read (network, the service's
     own refusal, a file that does not parse)."""
+
+
+def option_expected(expected: str) -> str:
+    """What a command-line option takes, in an input rule's words without their ", or blank"
+    (a cell may be left blank; an option is either given or not)."""
+    return re.sub(r",? or blank\b.*$", "", expected)

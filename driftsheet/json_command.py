@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .errors import DriftsheetError, FileProblem, InputError
+from .errors import DriftsheetError, FileProblem, InputError, option_expected
 from .model.inputs import Inputs, legacy_error_model, upgrade_keys
 from .model.simulate import Result, simulate
 from .workbook.layout import RunInfo, run_info
@@ -41,7 +41,8 @@ class Outcome:
 
 
 def option_problem(e: InputError) -> str:
-    return f"option {OPTIONS.get(e.key, e.key)} {e.problem}" + (f"; expected {e.expected}" if e.expected else "")
+    return f"option {OPTIONS.get(e.key, e.key)} {e.problem}" + (f"; expected {option_expected(e.expected)}"
+                                                                  if e.expected else "")
 
 
 def with_overrides(inp: Inputs, overrides: dict[str, Any], book: str) -> Inputs:

@@ -7,7 +7,7 @@ import pytest
 from driftsheet import Inputs, __version__, simulate
 from driftsheet.model.inputs import paper_example
 
-from helpers import cli, cli_process, digest, named_value, new_book
+from helpers import ROOT, cli, cli_process, digest, named_value, new_book
 
 
 def test_version_and_module_entry_point(tmp_path):
@@ -671,3 +671,17 @@ def test_the_json_is_strict_json_whatever_numpy_scalar_holds_a_value():
     d = _jsonable({"a": np.float32("inf"), "b": [np.int64(3), np.float64("nan"), float("-inf")], "c": np.float32(1.5)})
     assert d == {"a": None, "b": [3, None, None], "c": 1.5}
     json.loads(json.dumps(d), parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
+
+
+@pytest.mark.parametrize("args,message", [
+    (("new", "{tmp}/x.xlsx", "--lat", "95", "--lon", "0"),
+     "driftsheet: error: option --lat is 95; expected a latitude from -90 to 90 degrees (north positive)"),
+    (("{paper}", "--seed", "-4", "--no-save"),
+     "driftsheet: error: paper-example.xlsx: option --seed is -4; expected a whole number from 0 to 2^53"),
+])
+def test_an_option_is_never_told_it_may_be_blank(tmp_path, capsys, args, message):
+    """A cell may be left blank; an option is given or not: its message keeps the rule's words
+    without their ', or blank'."""
+    args = [a.format(tmp=tmp_path, paper=ROOT / "samples" / "paper-example.xlsx") for a in args]
+    rc, out, err = cli(*args, capsys=capsys)
+    assert rc == 1 and err.strip() == message
