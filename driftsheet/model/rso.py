@@ -127,14 +127,14 @@ class Boundary:
         return "none given"
 
 
-def pad_outside_note(boundary: Boundary, what: str = "range boundary", key: str = "range_polygon") -> str | None:
+def pad_outside_note(boundary: Boundary) -> str | None:
     """A warning where the pad stands outside a polygon boundary (a corner's sign, or latitude
     and longitude typed the wrong way round, moves it off the field), with where the polygon
     lies, so the slip shows; else None. A circle is centred on the pad, which it holds."""
     if boundary.kind != "polygon" or bool(boundary.inside(np.array([0.0]), np.array([0.0]))[0]):
         return None
     (e0, n0), (e1, n1) = boundary.polygon_m.min(axis=0), boundary.polygon_m.max(axis=0)
-    return (f"The pad lies outside the {what} polygon ({key}), whose corners span {e0:,.0f} to {e1:,.0f} m east and "
+    return (f"The pad lies outside the range boundary polygon (range_polygon), whose corners span {e0:,.0f} to {e1:,.0f} m east and "
             f"{n0:,.0f} to {n1:,.0f} m north of it: check its corners (metres east and north of the pad, or "
             f"latitude and longitude with east positive)")
 
