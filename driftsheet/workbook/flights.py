@@ -263,12 +263,14 @@ FIT_COLUMNS = ("σ m: the RMS of the fitted Gaussian's two axes; z: the observed
 
 
 def summary(res: FitResult) -> str:
-    lines = [f"Calibration (maximum likelihood over {len(res.flights):,} flights, {res.evaluations:,} evaluations):"]
+    lines = [f"Calibration (maximum likelihood over {len(res.flights):,} flights, {res.evaluations:,} evaluations; "
+             f"each estimate ± its standard error, then its 95 % interval, in the input's unit):"]
     for key, value in res.estimates.items():
         lo, hi = res.intervals[key]
         se = res.standard_errors[key]
         se_text = f"± {se:.3f}" if math.isfinite(se) else "± not determined"
-        lines.append(f"  {key:<22} {value:10.3f}  {se_text}  (95 %: {lo:.3f} to {hi:.3f})")
+        unit = SPEC_BY_KEY[key].unit
+        lines.append(f"  {key:<22} {value:10.3f}  {se_text}  (95 %: {lo:.3f} to {hi:.3f})" + (f"  {unit}" if unit else ""))
     for key, value in res.fixed.items():
         text = f"{value:,g}" if isinstance(value, (int, float)) and not isinstance(value, bool) else str(value)
         lines.append(f"  {key:<22} {text:>10}  (fixed)")
