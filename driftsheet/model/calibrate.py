@@ -120,10 +120,10 @@ def _nll_one(x: np.ndarray, mu: np.ndarray, cov: np.ndarray) -> tuple[float, flo
 SIMPLEX_STEP = 0.5
 
 
-def _simplex_min(f, u0: np.ndarray, maxiter: int, step: float = SIMPLEX_STEP):
-    """Nelder-Mead from a simplex of ``step`` in each (log) parameter, then once more from its
-    end with a fresh, smaller simplex: a simplex that collapsed short of the minimum starts
-    again (the standard restart). The better of the two ends."""
+def _simplex_min(f, u0: np.ndarray, maxiter: int, step: float = SIMPLEX_STEP, restart: bool = True):
+    """Nelder-Mead from a simplex of ``step`` in each (log) parameter, then (``restart``) once
+    more from its end with a fresh, smaller simplex: a simplex that collapsed short of the
+    minimum starts again (the standard restart). The better of the two ends."""
     from scipy.optimize import minimize
 
     def run(start: np.ndarray, d: float):
@@ -132,6 +132,8 @@ def _simplex_min(f, u0: np.ndarray, maxiter: int, step: float = SIMPLEX_STEP):
                         options=dict(xatol=1e-3, fatol=1e-3, maxiter=maxiter, initial_simplex=simplex))
 
     first = run(np.asarray(u0, dtype=float), step)
+    if not restart:
+        return first
     again = run(first.x, step / 5)
     return again if again.fun <= first.fun else first
 
@@ -154,7 +156,7 @@ def _profile_interval(nll, u: np.ndarray, f0: float, i: int, se: float) -> tuple
         # from the better of the last point's minimum and the maximum's own values: a start carried
         # into a flat corner (a scale at 0 where the last point wanted none) would stay there
         begin = min((start["u"], u[others]), key=at)
-        r = _simplex_min(at, begin, maxiter=200, step=SIMPLEX_STEP / 2)
+        r = _simplex_min(at, begin, maxiter=200, step=SIMPLEX_STEP / 2, restart=False)   # a good start already
         start["u"] = r.x
         return min(r.fun, at(start["u"])) - f0 - rise
 
