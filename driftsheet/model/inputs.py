@@ -198,8 +198,10 @@ class Inputs:
         known = {s.key: s for s in SPECS}
         for k in d:
             if k not in known:
-                raise InputError(str(k), "is not a driftsheet input",
-                                 "one of: " + ", ".join(known))
+                from difflib import get_close_matches
+                near = get_close_matches(str(k), [key for key in known if key != "use_ensemble"], n=1)
+                raise InputError(str(k), "is not a driftsheet input" + (f" (did you mean {near[0]}?)" if near else ""),
+                                 "one of: " + ", ".join(key for key in known if key != "use_ensemble"))
         values: dict[str, Any] = {}
         for s in SPECS:
             raw = d.get(s.key, None)

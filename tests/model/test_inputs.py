@@ -195,3 +195,15 @@ def test_a_lapse_rate_that_freezes_the_air_below_0_k_names_the_rate_that_would_n
     assert e.value.expected.endswith(f": under {most:.1f} K/km (the paper's is 8 K/km)")
     assert f"at {d['launch_alt_ft'] + d['apogee_ft']:,.0f} ft AMSL" in e.value.problem
     Inputs.from_dict({**d, "lapse_k_per_km": most - 0.5})
+
+
+def test_a_misspelt_input_name_is_told_the_name_it_is_nearest():
+    """A JSON of inputs with 'mass_kgg' is refused, naming mass_kg; the list of names leaves
+    out the 0.2 key that is only read for old books."""
+    with pytest.raises(InputError) as e:
+        Inputs.from_dict(dict(paper_example(), mass_kgg=3.0))
+    assert e.value.key == "mass_kgg" and e.value.problem == "is not a driftsheet input (did you mean mass_kg?)"
+    assert "use_ensemble" not in e.value.expected and ", mass_kg," in e.value.expected
+    with pytest.raises(InputError) as e:
+        Inputs.from_dict(dict(paper_example(), zzzz=1))
+    assert e.value.problem == "is not a driftsheet input"
