@@ -15,7 +15,7 @@ from .surface import SurfaceWind, surface_wind
 from .descent import DescentProfile, mean_pass
 from ..errors import InputError
 from .failures import Mode, any_failure, failure_modes, mixture_interval
-from .inputs import MAX_POINTS, Inputs
+from .inputs import MAX_POINTS, Inputs, paper_example
 from .forecast_error import age_note, forecast_points, vector_source
 from .montecarlo import BLOCK, Members, SliceNoise, block_size, landing_points, new_seed, slice_sigmas
 from .profiles import TYPED, Ensemble, WindSource
@@ -278,9 +278,25 @@ class Result:
         return out
 
 
+#: The rocket and its descent: where every one still holds the paper's example, as a new
+#: template does, the run says so (advice for the paper's rocket is not advice for yours).
+ROCKET_KEYS = ("apogee_ft", "main_ft", "mass_kg", "body_diameter_in", "body_length_in", "fin_area_sqin",
+               "drogue_diameter_in", "drogue_cd", "main_diameter_in", "main_cd")
+
+
+def example_rocket_note(inp: Inputs) -> str | None:
+    """A warning where the rocket is the template's example (the paper's), else None."""
+    paper = paper_example()
+    if any(getattr(inp, k) != paper[k] for k in ROCKET_KEYS):
+        return None
+    return (f"The rocket is the template's example, the paper's ({inp.apogee_ft:,.0f} ft apogee, main at "
+            f"{inp.main_ft:,.0f} ft, {inp.mass_kg:g} kg, a {inp.main_diameter_in:g} in main): if it is not yours, "
+            f"type your own into Descent Input and Rocket Data, or import its design with driftsheet import")
+
+
 def check_warnings(inp: Inputs, wind: WindProfile) -> list[str]:
     """The conditions the paper (and docs/MODEL.md "Wind interpolation", "Density law") warn about but still run."""
-    out = []
+    out = [n for n in (example_rocket_note(inp),) if n]
     if inp.top_amsl_ft > wind.top_ft:
         out.append(f"Apogee is {inp.top_amsl_ft:,.0f} ft AMSL (launch site {inp.launch_alt_ft:,.0f} + apogee "
                    f"{inp.apogee_ft:,.0f} ft), above the top of the wind data at {wind.top_ft:,.0f} ft: the "

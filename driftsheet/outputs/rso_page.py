@@ -269,9 +269,10 @@ def report_figure(result, run_at: str, book: str = ""):
     warnings = facts.warnings or ["none"]
     warnings = within(warnings, PAGE_WARNINGS, lambda n: f"... and {n} more warnings: every one is in the book's "
                                                          f"Results area and in --json")
-    text = "\n".join("• " + "\n  ".join(textwrap.wrap(w, 125)) for w in warnings)
     fig.text(0.06, 0.125, "Warnings", fontsize=9, fontweight="bold", va="top")
-    fig.text(0.06, 0.107, text, fontsize=6.5, va="top", color="#9C0006" if facts.warnings else "0.3")
+    # wrapped to the page and shrunk (to 5.5 pt at least) until they stop above the footer
+    fit_text(fig, 0.06, 0.107, "\n".join("• " + w for w in warnings), 0.89, 0.107 - 0.053, 6.5,
+             color="#9C0006" if facts.warnings else "0.3")
     foot = textwrap.wrap(facts.footer[0], 145) + textwrap.wrap(facts.footer[1], 150)
     fig.text(0.06, 0.05, "\n".join(foot), fontsize=6.2, color="0.3", va="top", linespacing=1.3)
     return fig

@@ -239,3 +239,16 @@ def test_variable_flag_applies_to_slices_nearest_the_flagged_row(paper):
     assert 3500 in prof.mid_amsl_ft
     np.testing.assert_array_equal(prof.variable, expect)
 
+
+
+def test_a_rocket_left_as_the_templates_example_is_said_to_be_the_papers(paper):
+    """A new template holds the paper's rocket: a run on it is advice for that rocket, so it
+    says so until any of its numbers is typed."""
+    from driftsheet.model.simulate import ROCKET_KEYS
+    note = [w for w in simulate(paper, points=10, seed=1).warnings if w.startswith("The rocket is")]
+    assert note == ["The rocket is the template's example, the paper's (24,000 ft apogee, main at 1,000 ft, 8 kg, "
+                    "a 60 in main): if it is not yours, type your own into Descent Input and Rocket Data, or import "
+                    "its design with driftsheet import"]
+    for key in ROCKET_KEYS:
+        changed = dict(paper, **{key: paper[key] + 1.0})
+        assert not [w for w in simulate(changed, points=10, seed=1).warnings if w.startswith("The rocket is")], key

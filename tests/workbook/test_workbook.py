@@ -115,7 +115,11 @@ def test_result_cells_equal_simulate(tmp_path, capsys):
     for i, el in enumerate(r.scatter.ellipses):
         for col, _, _ in L.ELLIPSE_COLUMNS:
             assert named_value(wb, f"result_ellipse{i + 1}_{col}") == pytest.approx(getattr(el, col), rel=1e-12)
-    assert "above the top of the wind data" in named_value(wb, "result_warnings")
+    # the warnings, one a row from the named first cell, as the run gave them
+    sheet, cell = list(wb.defined_names["result_warnings"].destinations)[0]
+    r0, c0 = L.rc(cell.replace("$", ""))
+    rows = [wb[sheet].cell(r0 + i, c0).value for i in range(len(r.warnings))]
+    assert rows == r.warnings and any("above the top of the wind data" in w for w in rows)
     assert set(names) <= set(wb.defined_names)
 
 
