@@ -100,7 +100,7 @@ def run_json(path: Path | str, out: Path | str | None = None, *, points: int | s
         raise DriftsheetError(f"{path.name}: {e}") from None
     result.warnings[:0] = notes
     if target is None:   # JSON in, JSON out: no sheet is built, no picture drawn
-        return Outcome(result, None, None, [], run_info(result.points))
+        return Outcome(result, None, None, [], run_info(result.points, failures=result.failures_flown))
     from .workbook.plan import build_plan
     from .workbook.safe_io import save_atomic
     from .workbook.template import build_template, fill_inputs

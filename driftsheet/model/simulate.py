@@ -218,6 +218,12 @@ class Result:
         return any_failure(self.inputs)
 
     @property
+    def failures_flown(self) -> bool:
+        """Were any failure mode's passes flown (it has a probability)? Their landings are then
+        drawn and listed beside the nominal descent's."""
+        return any(o.flown for o in self.modes[1:])
+
+    @property
     def nominal_note(self) -> str:
         """Whose the figures round the pad are where failure modes are set (the nominal
         descent's: a failure can land further out, as where the wind blows back over the pad

@@ -286,16 +286,20 @@ class RunInfo:
                     listed_points=self.listed_points)
 
 
-def run_info(points: int, now: _dt.datetime | None = None) -> RunInfo:
+def run_info(points: int, now: _dt.datetime | None = None, failures: bool = False) -> RunInfo:
     """When a run of ``points`` passes was (UTC), and how many of its landings the chart and
-    the Landing Points sheet hold."""
+    the Landing Points sheet hold. With failure modes flown (``failures``) the sheet lists the
+    nominal descent's landings, and each mode's plotted ones beside them: the note says so."""
     from .. import __version__
     from .. import utc
     now = now or utc.now()
     shown = min(points, CHART_MAX_POINTS)
     listed = min(points, EXCEL_MAX_ROWS - POINTS_HEADER_ROWS)
-    note = (f"all {points:,} landings plotted" if shown == points else
-            f"{shown:,} of {points:,} landings plotted (every landing is on '{POINTS_SHEET}')")
+    which = "nominal " if failures else ""
+    note = (f"all {points:,} {which}landings plotted" if shown == points else
+            f"{shown:,} of {points:,} {which}landings plotted (every {which}landing is on '{POINTS_SHEET}')")
+    if failures:
+        note += f"; each failure mode's {'' if shown == points else 'first '}{shown:,} beside them"
     if listed < points:
         note += f"; '{POINTS_SHEET}' lists the first {listed:,} (Excel's row limit)"
     return RunInfo(now.strftime("%Y-%m-%d %H:%M:%S"), __version__, note, shown, listed)

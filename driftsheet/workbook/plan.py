@@ -57,7 +57,7 @@ def build_plan(result: Result, results_anchor: tuple[int, int] | None = None,
     """Describe the results of ``result`` for a workbook whose Results area starts at
     ``results_anchor`` (row, col; default the layout's). ``report`` adds the one-page RSO
     report, as cells and a native chart, on the Report sheet."""
-    run = L.run_info(result.points, now)
+    run = L.run_info(result.points, now, result.failures_flown)
     layout = L.ResultsLayout(L.ref(*results_anchor)) if results_anchor else L.RESULTS
     cells, names = _results_cells(layout, result, run)
     points_sheet, scatter = _points_sheet(result, run, layout)

@@ -52,3 +52,14 @@ def test_every_result_name_is_unique_and_a_cell_of_the_area():
     r0, c0 = L.RESULTS.title()
     for r, c in cells:
         assert r0 <= r <= r0 + L.ResultsLayout.HEIGHT and c0 <= c <= c0 + L.ResultsLayout.WIDTH
+
+
+def test_the_chart_note_says_whose_landings_the_sheet_lists():
+    """Landing Points lists the nominal descent's landings, and beside them only each failure
+    mode's plotted ones: with modes flown, 'every landing is on Landing Points' was untrue."""
+    assert _run_info(5000).chart_note == "2,000 of 5,000 landings plotted (every landing is on 'Landing Points')"
+    assert _run_info(5000, failures=True).chart_note == (
+        "2,000 of 5,000 nominal landings plotted (every nominal landing is on 'Landing Points'); each failure "
+        "mode's first 2,000 beside them")
+    assert _run_info(1000, failures=True).chart_note == (
+        "all 1,000 nominal landings plotted; each failure mode's 1,000 beside them")
