@@ -344,17 +344,20 @@ AUTO_START = 20 * BLOCK  # first batch of points = auto
 MAX_WORK = 10_000_000_000  # slice-passes (points x slices) a run may take without allow_many_points
 
 
-def ensemble_floor_note(members: int, threshold: float) -> list[str]:
+def ensemble_floor_note(members: int, threshold: float, compared: bool = True) -> list[str]:
     """Why an advice that follows the ensemble stays undecided whatever the passes, when its
     members are too few to show a P(outside) under the threshold; or nothing. The same words
-    every hour of a window. See docs/MODEL.md "The ensemble's interval"."""
+    every hour of a window. ``compared``: the other models were flown, and 'Advice by error
+    model' holds their figures (a window or the limits under advice_rule advisory fly none).
+    See docs/MODEL.md "The ensemble's interval"."""
     floor = proportion_interval(0.0, members)[1]
     if floor <= threshold:
         return []
+    others = "; 'Advice by error model' gives the other models' figures" if compared else ""
     return [f"The advice follows the ensemble: {members} members cannot show a P(outside) under {pct(floor)} (the 95 % "
             f"interval of {members} draws, which no number of passes narrows), so it cannot be GO at the "
-            f"{level_pct(threshold)} threshold; 'Advice by error model' gives the other models' figures. To decide by "
-            f"the forecast model instead, store the winds without --ensemble"]
+            f"{level_pct(threshold)} threshold{others}. To decide by the forecast model instead, store the winds "
+            f"without --ensemble"]
 
 
 def ensemble_members(ensemble: Ensemble | None, prof: DescentProfile) -> Members:
@@ -652,6 +655,6 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
     surface = surface_wind(inp, wind)
     decision = decide(risks, threshold, surface, inp.surface_wind_limit_mph, inp.advice_rule) if risks else None
     if decision and decision.verdict == "undecided" and decision.driver.model.ensemble and setup.has_ensemble:
-        warnings += ensemble_floor_note(len(ensemble.members), threshold)
+        warnings += ensemble_floor_note(len(ensemble.members), threshold, compared=bool(others))
     return Result(inp, wind, run_seed, error_model, convergence, outcomes, warnings, wind_source, combined, decision,
                   surface, kept=tuple(kept))

@@ -176,6 +176,11 @@ def test_an_ensemble_too_small_for_the_threshold_says_why_the_advice_stays_undec
     assert "7.00 %" in note and "cannot be GO at the 1 % threshold" in note
     assert ensemble_floor_note(500, 0.01) == [] and 100 * Z95 ** 2 / (500 + Z95 ** 2) < 1.0
     assert ensemble_floor_note(51, 0.08) == []
+    # it sends its reader to 'Advice by error model' only where the other models were flown there
+    assert "'Advice by error model' gives the other models' figures" in note
+    (alone,) = ensemble_floor_note(51, 0.01, compared=False)
+    assert "Advice by error model" not in alone and alone.endswith("To decide by the forecast model instead, store "
+                                                                 "the winds without --ensemble")
 
 
 def test_the_window_and_the_limits_by_hour_both_say_a_stale_ensemble_is_not_flown(tmp_path, capsys, open_meteo):
