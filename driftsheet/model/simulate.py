@@ -1,6 +1,8 @@
 """``simulate``: the paper's mean pass, then the randomised passes, then their statistics."""
 from __future__ import annotations
 
+import functools
+
 import math
 from dataclasses import dataclass, field, replace
 from typing import Any, Callable
@@ -300,9 +302,23 @@ def example_rocket_note(inp: Inputs) -> str | None:
             f"type your own into Descent Input and Rocket Data, or import its design with driftsheet import")
 
 
+def example_winds_note(inp: Inputs) -> str | None:
+    """A warning where the F214 rows are the template's example (the paper's Figure 7), else
+    None: a run on them flies the paper's day, not today's."""
+    if inp.f214_input != _paper_f214():
+        return None
+    return ("The F214 rows are the template's example, the paper's Figure 7, not a forecast of your launch: fetch "
+            "today's winds with driftsheet wind, or type the Met Office F214's")
+
+
+@functools.lru_cache(maxsize=1)
+def _paper_f214() -> tuple:
+    return Inputs.from_dict(paper_example()).f214_input
+
+
 def check_warnings(inp: Inputs, wind: WindProfile) -> list[str]:
     """The conditions the paper (and docs/MODEL.md "Wind interpolation", "Density law") warn about but still run."""
-    out = [n for n in (example_rocket_note(inp),) if n]
+    out = [n for n in (example_rocket_note(inp), example_winds_note(inp)) if n]
     if inp.top_amsl_ft > wind.top_ft:
         out.append(f"Apogee is {inp.top_amsl_ft:,.0f} ft AMSL (launch site {inp.launch_alt_ft:,.0f} + apogee "
                    f"{inp.apogee_ft:,.0f} ft), above the top of the wind data at {wind.top_ft:,.0f} ft: the "

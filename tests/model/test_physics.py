@@ -252,3 +252,13 @@ def test_a_rocket_left_as_the_templates_example_is_said_to_be_the_papers(paper):
     for key in ROCKET_KEYS:
         changed = dict(paper, **{key: paper[key] + 1.0})
         assert not [w for w in simulate(changed, points=10, seed=1).warnings if w.startswith("The rocket is")], key
+
+
+def test_f214_rows_left_as_the_templates_example_are_said_to_be_the_papers_day(paper):
+    """The template's F214 is the paper's Figure 7: a run on it flies the paper's day. Any row
+    changed (as a fetch or a typed chart changes them) and nothing is said."""
+    said = "The F214 rows are the template's example, the paper's Figure 7, not a forecast of your launch"
+    assert sum(w.startswith(said) for w in simulate(paper, points=10, seed=1).warnings) == 1
+    rows = [list(r) for r in paper["f214_input"]]
+    rows[0][3] += 1.0   # the surface wind a knot stronger
+    assert not any(w.startswith(said) for w in simulate(dict(paper, f214_input=rows), points=10, seed=1).warnings)
