@@ -78,6 +78,9 @@ class WindSource:
 
 
 TYPED = WindSource("F214, typed")
+#: The F214 rows as a new template holds them, untouched: the paper's Figure 7, not typed by
+#: anyone for this launch (the run warns of it too).
+EXAMPLE_WINDS = WindSource("F214, the template's example (the paper's Figure 7)")
 
 
 #: The standard pressure levels (hPa) of radiosonde reports: thinning never drops them.

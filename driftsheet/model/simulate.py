@@ -20,7 +20,7 @@ from .failures import Mode, any_failure, failure_modes, mixture_interval
 from .inputs import MAX_POINTS, Inputs, paper_example
 from .forecast_error import age_note, forecast_points, vector_source
 from .montecarlo import BLOCK, Members, SliceNoise, block_size, landing_points, new_seed, slice_sigmas
-from .profiles import TYPED, Ensemble, WindSource
+from .profiles import EXAMPLE_WINDS, TYPED, Ensemble, WindSource
 from .rso import (Boundary, LandingEnergy, Outside, RsoResult, advise, apogee_offset_en, boundary_from_inputs,
                   containment_radii, member_interval, pad_outside_note, proportion_interval, rso_result,
                   wilson_interval)
@@ -535,6 +535,8 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
                          "or --allow-many-points, to run more)")
     wind = WindProfile.from_rows(inp.f214_input)
     warnings = check_warnings(inp, wind)
+    if wind_source.kind == TYPED.kind and example_winds_note(inp):   # nobody typed these for this launch
+        wind_source = EXAMPLE_WINDS
     run_seed = inp.seed if inp.seed is not None else new_seed()
     setup = Setup(inp, wind, ensemble, run_seed, workers)
     nominal = setup.modes[0]

@@ -149,7 +149,7 @@ def test_the_overview_picture_keeps_its_legends_off_the_data_and_its_markers_ins
         assert top.startswith(f"5,000 passes, seed 1: mean-pass touchdown "
                               f"{np.hypot(r.mean_pass.landing_east_m, r.mean_pass.landing_north_m):,.0f} m from the "
                               f"sub-apogee point")
-        assert second == "error model: forecast error; winds: F214, typed"
+        assert second == "error model: forecast error; winds: F214, the template's example (the paper's Figure 7)"
         fig.canvas.draw()
         assert fig._suptitle.get_window_extent(renderer).width < fig.bbox.width     # not cut at the edges
     finally:

@@ -149,6 +149,14 @@ def test_the_forecast_sheet_keeps_where_the_winds_came_from(tmp_path, capsys, op
 def test_a_book_typed_by_hand_says_so_and_an_edited_forecast_too(tmp_path, capsys, open_meteo):
     path = book(tmp_path)
     rc, out, err = cli(path, "--points", 200, "--seed", 1, "-q", capsys=capsys)
+    # the template's rows, untouched: the paper's Figure 7, which nobody typed for this launch
+    assert named_value(openpyxl.load_workbook(path), "result_wind_source") == (
+        "F214, the template's example (the paper's Figure 7)")
+    wb = openpyxl.load_workbook(path)
+    r0 = L.span(L.F214_AREA.data_range())[0]
+    wb[L.MAIN_SHEET].cell(r0, 5, 7)       # a surface speed typed from today's chart
+    wb.save(path)
+    rc, out, err = cli(path, "--points", 200, "--seed", 1, "-q", capsys=capsys)
     assert named_value(openpyxl.load_workbook(path), "result_wind_source") == "F214, typed"
     assert cli("wind", path, "--time", TIME, capsys=capsys)[0] == 0
     wb = openpyxl.load_workbook(path)
