@@ -169,7 +169,7 @@ def limits_figure(outcome, about: list[tuple[str, object]], book: str = ""):
             ax.text(x, 1.0 - i * step, text, fontsize=6, va="top", transform=ax.transAxes,
                     fontweight="bold" if i == 0 else "normal")
     facts_footer(fig, 0.068, 0.063, 6, about, ("Winds", "Error model", "Threshold", "Range boundary",
-                                              "Failure modes", "Passes, seed", "Held as typed",
+                                              "Surface wind limit", "Failure modes", "Passes, seed", "Held as typed",
                                               "Forecast age"), f"driftsheet {__version__}. {TAIL}")
     return fig
 

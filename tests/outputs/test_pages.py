@@ -107,6 +107,11 @@ def test_the_limits_page_without_a_launch_area_still_maps_the_landings_and_the_r
     labels = [line.get_label() for line in ax.get_lines()] + [p.get_label() for p in ax.patches]
     assert "range boundary (circle of 2,000 m radius around the pad)" in labels and BEST_PAD_LABEL not in labels
     assert not any(str(x).startswith("launch area") for x in labels)
+    # the footer names what the limits are judged against, the surface wind's limit among them
+    footer = " ".join(next(t.get_text() for t in fig.texts if t.get_text().startswith("Winds: ")).split())
+    assert all(f"{k}: {v}" in footer for k, v in o.about if k in ("Threshold", "Range boundary",
+                                                                   "Surface wind limit", "Failure modes"))
+    assert "Surface wind limit: 20 mph at the pad" in footer
     check(fig)
 
 
