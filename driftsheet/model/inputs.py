@@ -71,6 +71,11 @@ def _spec(key, label, unit, default, rule, note=""):
 
 #: The inputs that are polygons (rows of east/north metres or latitude/longitude).
 POLYGON_KEYS = ("range_polygon", "launch_area_polygon")
+#: The descent's heights and the rocket itself (the template's Descent Input and Rocket Data
+#: areas, in their order): what a design file gives, and what a flight record holds first.
+DESCENT_KEYS = ("apogee_ft", "main_ft")
+ROCKET_DATA_KEYS = ("mass_kg", "body_diameter_in", "body_length_in", "fin_area_sqin", "drogue_diameter_in", "drogue_cd",
+                    "main_diameter_in", "main_cd")
 
 
 @dataclass(frozen=True)
@@ -199,9 +204,10 @@ class Inputs:
         for k in d:
             if k not in known:
                 from difflib import get_close_matches
-                near = get_close_matches(str(k), [key for key in known if key != "use_ensemble"], n=1)
+                current = [key for key in known if key not in LEGACY_INPUTS]   # an old book's keys go unsaid
+                near = get_close_matches(str(k), current, n=1)
                 raise InputError(str(k), "is not a driftsheet input" + (f" (did you mean {near[0]}?)" if near else ""),
-                                 "one of: " + ", ".join(key for key in known if key != "use_ensemble"))
+                                 "one of: " + ", ".join(current))
         values: dict[str, Any] = {}
         for s in SPECS:
             raw = d.get(s.key, None)

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import functools
-
 import math
 from dataclasses import dataclass, field, replace
 from typing import Any, Callable
@@ -17,7 +16,7 @@ from .surface import SurfaceWind, surface_wind
 from .descent import DescentProfile, mean_pass
 from ..errors import InputError
 from .failures import Mode, any_failure, failure_modes, mixture_interval
-from .inputs import MAX_POINTS, Inputs, paper_example
+from .inputs import DESCENT_KEYS, MAX_POINTS, ROCKET_DATA_KEYS, Inputs, paper_example
 from .forecast_error import age_note, forecast_points, vector_source
 from .montecarlo import BLOCK, Members, SliceNoise, block_size, landing_points, new_seed, slice_sigmas
 from .profiles import EXAMPLE_WINDS, TYPED, Ensemble, WindSource
@@ -288,8 +287,7 @@ class Result:
 
 #: The rocket and its descent: where every one still holds the paper's example, as a new
 #: template does, the run says so (advice for the paper's rocket is not advice for yours).
-ROCKET_KEYS = ("apogee_ft", "main_ft", "mass_kg", "body_diameter_in", "body_length_in", "fin_area_sqin",
-               "drogue_diameter_in", "drogue_cd", "main_diameter_in", "main_cd")
+ROCKET_KEYS = DESCENT_KEYS + ROCKET_DATA_KEYS
 
 
 def example_rocket_note(inp: Inputs) -> str | None:
@@ -302,10 +300,15 @@ def example_rocket_note(inp: Inputs) -> str | None:
             f"type your own into Descent Input and Rocket Data, or import its design with driftsheet import")
 
 
+def example_winds(inp: Inputs) -> bool:
+    """Are the F214 rows the template's example (the paper's Figure 7), untouched?"""
+    return inp.f214_input == _paper_f214()
+
+
 def example_winds_note(inp: Inputs) -> str | None:
-    """A warning where the F214 rows are the template's example (the paper's Figure 7), else
-    None: a run on them flies the paper's day, not today's."""
-    if inp.f214_input != _paper_f214():
+    """A warning where the F214 rows are the template's example, else None: a run on them
+    flies the paper's day, not today's."""
+    if not example_winds(inp):
         return None
     return ("The F214 rows are the template's example, the paper's Figure 7, not a forecast of your launch: fetch "
             "today's winds with driftsheet wind, or type the Met Office F214's")
@@ -535,7 +538,7 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
                          "or --allow-many-points, to run more)")
     wind = WindProfile.from_rows(inp.f214_input)
     warnings = check_warnings(inp, wind)
-    if wind_source.kind == TYPED.kind and example_winds_note(inp):   # nobody typed these for this launch
+    if wind_source.kind == TYPED.kind and example_winds(inp):   # nobody typed these for this launch
         wind_source = EXAMPLE_WINDS
     run_seed = inp.seed if inp.seed is not None else new_seed()
     setup = Setup(inp, wind, ensemble, run_seed, workers)

@@ -21,7 +21,7 @@ from functools import lru_cache
 from ..model.failures import MODE_SPECS
 from ..model.wording import percent_format
 from .names import column_letters, column_number
-from ..model.inputs import SPEC_BY_KEY, Spec
+from ..model.inputs import DESCENT_KEYS, ROCKET_DATA_KEYS, SPEC_BY_KEY, Spec
 
 if TYPE_CHECKING:
     from ..model.simulate import Result
@@ -187,9 +187,8 @@ F214_UNITS = ("kft AMSL", "° true FROM or VRB", "1 = VRB", "kt")
 F214_AREA, *INPUT_AREAS, RANGE_AREA, LAUNCH_AREA = _stack(
     "B", 3,
     lambda a: TableArea("F214 Input", a, "f214_input", F214_ROWS, F214_COLUMNS, F214_UNITS),
-    lambda a: InputArea("Descent Input", a, ("apogee_ft", "main_ft")),
-    lambda a: InputArea("Rocket Data", a, ("mass_kg", "body_diameter_in", "body_length_in", "fin_area_sqin",
-                                           "drogue_diameter_in", "drogue_cd", "main_diameter_in", "main_cd")),
+    lambda a: InputArea("Descent Input", a, DESCENT_KEYS),
+    lambda a: InputArea("Rocket Data", a, ROCKET_DATA_KEYS),
     lambda a: InputArea("Prog Data", a, ("points", "launch_alt_ft", "seed")),
     lambda a: InputArea("Atmospheric Density Model", a, ("pressure_mb", "density0", "temp0_k", "lapse_k_per_km",
                                                          "gas_constant", "gravity")),
@@ -559,10 +558,8 @@ FLIGHTS_SHEET = "Flights"
 FLIGHT_F214_SHEET = "Flight F214"
 #: Columns of the Flights sheet: input keys (labels and units from the input declaration)
 #: and the observed landing. Row 1 holds labels, row 2 the keys, flights from row 3.
-FLIGHT_INPUT_KEYS = ("apogee_ft", "main_ft", "mass_kg", "body_diameter_in", "body_length_in", "fin_area_sqin",
-                     "drogue_diameter_in", "drogue_cd", "main_diameter_in", "main_cd", "launch_alt_ft",
-                     "apogee_offset_m", "apogee_offset_bearing_deg", "launch_lat_deg", "launch_lon_deg",
-                     "forecast_age_h")
+FLIGHT_INPUT_KEYS = DESCENT_KEYS + ROCKET_DATA_KEYS + ("launch_alt_ft", "apogee_offset_m", "apogee_offset_bearing_deg",
+                                                     "launch_lat_deg", "launch_lon_deg", "forecast_age_h")
 FLIGHT_OBSERVED = (("landed_east_m", "Landed east of the pad", "m"), ("landed_north_m", "Landed north of the pad", "m"),
                    ("landed_lat_deg", "or landed latitude", "°"), ("landed_lon_deg", "and longitude", "° E"))
 FLIGHT_F214_COLUMNS = (("flight", "Flight", ""), ("alt_kft", "Alt", "k ft AMSL"),
