@@ -292,3 +292,39 @@ def test_the_simplex_starts_wide_enough_to_move_from_a_parameter_at_log_1():
     stuck = minimize(f, [0.0, 0.0], method="Nelder-Mead", options=dict(xatol=1e-3, fatol=1e-3))
     assert np.allclose(stuck.x, 0.0, atol=1e-3)        # the failure: it never left the start
     assert np.allclose(_simplex_min(f, np.zeros(2), 400).x, [0.4, -0.3], atol=5e-3)
+
+
+def test_a_profile_intervals_end_is_where_the_profile_likelihood_has_risen_by_its_chi_square_half():
+    """The law of a profile interval, checked by an independent profile: at the reported upper
+    end of σ_deep on the synthetic flights, the negative log-likelihood minimised over σ_local
+    alone (a bounded scalar search, not the fit's simplex) stands χ²₁(0.95)/2 = 1.92 above the
+    maximum. The fit's old inner start stayed in a flat corner and put that end at 1.06 m/s,
+    where the rise is 22."""
+    import math
+
+    from scipy.optimize import minimize_scalar
+
+    from driftsheet.model.calibrate import Z95, _nll_one, _prepare, fit_forecast
+    from driftsheet.model.forecast_error import VectorError, component_variance, local_sum
+    from driftsheet.workbook.flights import read_flights
+    from helpers import ROOT
+    flights = read_flights(ROOT / "samples" / "flights-synthetic.xlsx")
+    res = fit_forecast(flights)
+    prepared = [_prepare(f) for f in flights]
+    length = flights[0].inputs.local_length_ft
+
+    def nll(deep: float, local: float) -> float:
+        total = 0.0
+        for p in prepared:
+            inp = p.flight.inputs
+            d = deep + inp.sigma_growth_ms_per_h * inp.forecast_age_h
+            var = component_variance(p.prof, VectorError(d, local, length), local_sum(p.prof, length))
+            mu = np.array([p.prof.landing_east_m, p.prof.landing_north_m]) + np.asarray(p.offset)
+            total += _nll_one(np.array([p.flight.observed_east_m, p.flight.observed_north_m]), mu,
+                              np.eye(2) * (var + 1e-6))[0]
+        return total
+
+    f0 = -res.log_likelihood
+    hi = res.intervals["sigma_deep_ms"][1]
+    rise = minimize_scalar(lambda u: nll(hi, math.exp(u)), bounds=(-25.0, 3.0), method="bounded").fun - f0
+    assert rise == pytest.approx(0.5 * Z95 ** 2, abs=0.05)
