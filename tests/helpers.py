@@ -77,6 +77,34 @@ def soffice(*args, cwd: Path, timeout=300):
                           env=env, capture_output=True, text=True, timeout=timeout)
 
 
+def pdf_font_sizes(pdf: bytes) -> list[list[float]]:
+    """The size (pt) of every run of text on each page of a PDF as LibreOffice writes one: the
+    pages in the order of the page tree's /Kids, each page's /Contents a Flate stream whose
+    text is set with ``/F n size Tf`` and no scaling matrix."""
+    import re
+    import zlib
+    objs = {int(m.group(1)): m.group(2) for m in re.finditer(rb"(\d+) 0 obj(.*?)endobj", pdf, re.S)}
+    kids = re.search(rb"/Type\s*/Pages[^>]*?/Kids\s*\[([^\]]*)\]", pdf).group(1)
+    out = []
+    for num in map(int, re.findall(rb"(\d+) 0 R", kids)):
+        sizes = []
+        for c in map(int, re.findall(rb"(\d+) 0 R", re.search(rb"/Contents\s*(\[[^\]]*\]|\d+ 0 R)",
+                                                            objs[num]).group(1))):
+            body = objs[c]
+            stream = re.search(rb"stream\r?\n(.*)endstream", body, re.S).group(1)
+            text = zlib.decompress(stream) if b"FlateDecode" in body else stream
+            sizes += [float(v) for v in re.findall(rb"([\d.]+) Tf", text)]
+        out.append(sizes)
+    return out
+
+
+def calibri_metrics() -> bool:
+    """Does this machine draw Calibri with Calibri's metrics (Calibri, or Carlito in its place)?"""
+    fc = shutil.which("fc-match")
+    name = subprocess.run([fc, "Calibri"], capture_output=True, text=True).stdout if fc else ""
+    return '"Calibri"' in name or '"Carlito"' in name
+
+
 def overlapping_texts(fig, pad_px: float = 0.5) -> list[tuple[str, str]]:
     """Every pair of drawn text boxes on ``fig`` that overlap (by more than ``pad_px`` pixels
     each way), and every text that runs off the page, as ("text", "other text" or "page")."""

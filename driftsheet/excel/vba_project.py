@@ -160,7 +160,13 @@ def vba_project_bin(modules: list[Module], references: list[ProjectReference] = 
                       "PROJECTwm": projectwm_stream(modules)})
 
 
+#: The template's sheets' code names (excel.xlsm.CODE_NAMES gives each its sheet): the three
+#: input sheets and xlwings.conf.
+TEMPLATE_SHEETS = 4
+
+
 def driftsheet_modules(extra: list[Module] = ()) -> list[Module]:
     """ThisWorkbook, one document module a template sheet, and the driftsheet module."""
-    return [document_module("ThisWorkbook", DOC_WORKBOOK), document_module("Sheet1", DOC_SHEET),
-            document_module("Sheet2", DOC_SHEET), Module("driftsheet", bas_source()), *extra]
+    return [document_module("ThisWorkbook", DOC_WORKBOOK),
+            *(document_module(f"Sheet{i}", DOC_SHEET) for i in range(1, TEMPLATE_SHEETS + 1)),
+            Module("driftsheet", bas_source()), *extra]

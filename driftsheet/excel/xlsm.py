@@ -19,7 +19,7 @@ from ..workbook.package import CT, Package
 from ..workbook.cells import Cell, Sheet
 from ..workbook.plan import WritePlan, blank_results
 from ..workbook.sheetxml import ensure_ref
-from ..workbook.template import book_with_sheets, main_sheet, package_bytes, template_values
+from ..workbook.template import book_with_sheets, input_sheets, package_bytes, template_values
 from ..workbook.writer import write_plan
 from ..model.inputs import paper_example
 from .ovba import decompress
@@ -58,7 +58,9 @@ VML_REL = "http://schemas.openxmlformats.org/officeDocument/2006/relationships/v
 VBA_REL = "http://schemas.microsoft.com/office/2006/relationships/vbaProject"
 VBA_PART = "xl/vbaProject.bin"
 THEME_REL = "http://schemas.openxmlformats.org/officeDocument/2006/relationships/theme"
-CODE_NAMES = {L.MAIN_SHEET: "Sheet1", CONF_SHEET: "Sheet2"}
+#: The code names of the template's sheets: the input sheets in order, then xlwings.conf.
+CODE_NAMES = {**{name: f"Sheet{i}" for i, name in enumerate(L.INPUT_SHEETS, start=1)},
+              CONF_SHEET: f"Sheet{len(L.INPUT_SHEETS) + 1}"}
 
 
 def conf_sheet() -> Sheet:
@@ -116,9 +118,10 @@ def add_macros(pkg: Package, vba_bin: bytes, vml: bytes) -> None:
 
 def build_xlsm(values: dict | None = None) -> Package:
     """The macro-enabled template package (holding ``values``; default the paper's example)."""
-    sheet, names = main_sheet(values if values is not None else paper_example())
-    sheet.code_name = CODE_NAMES[L.MAIN_SHEET]
-    pkg = book_with_sheets([sheet, conf_sheet()], {k: (L.MAIN_SHEET, v) for k, v in names.items()})
+    sheets, names = input_sheets(values if values is not None else paper_example())
+    for sheet in sheets:
+        sheet.code_name = CODE_NAMES[sheet.name]
+    pkg = book_with_sheets([*sheets, conf_sheet()], names)
     cells, result_names = blank_results()
     write_plan(pkg, WritePlan(L.RESULTS.title(), cells, result_names, [], [], None), "the template")
     return pkg
@@ -351,7 +354,7 @@ def repair_macros(pkg: Package) -> None:
     sheets = [s for s in pkg.sheets() if s.part]
     code = {}
     used = set(CODE_NAMES.values())
-    n = 3
+    n = len(CODE_NAMES) + 1
     for s in sheets:
         if s.name in CODE_NAMES:
             code[s.name] = CODE_NAMES[s.name]

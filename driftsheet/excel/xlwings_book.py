@@ -252,6 +252,7 @@ def write_plan(book, rep: WritePlan, native_charts: bool = False) -> list[str]:
         record.sheets.add(sheet.name)
         record.marked.add(sheet.name)
     _charts(book, rep, main, rep.main_charts, native_charts)
+    _drop_named(main, _chart_name(L.SCATTER_TITLE), native_charts)   # driftsheet 0.3's, now on Landing Points
     for name, (sheet, r, c) in rep.names.items():
         book.names.add(name, f"={L.qualified(sheet, L.ref(r, c))}")
     _write_record(book, record)
@@ -273,9 +274,21 @@ def _write_record(book, record: Record) -> None:
             _say(f"could not hide the record sheet ({type(e).__name__}: {e})")
 
 
+def _chart_name(title: str) -> str:
+    """The name of driftsheet's chart (or its picture) of ``title`` on a sheet."""
+    return f"driftsheet {title}"[:60]
+
+
+def _drop_named(ws, name: str, native: bool) -> None:
+    """Delete the picture (and, under desktop Excel, the chart) called ``name`` from ``ws``."""
+    for shape in list(ws.pictures) + (list(ws.charts) if native else []):
+        if shape.name == name:
+            shape.delete()
+
+
 def _charts(book, rep: WritePlan, ws, charts: list[Chart], native: bool) -> None:
     for spec in charts:
-        name = f"driftsheet {spec.title}"[:60]
+        name = _chart_name(spec.title)
         if native:
             _native_chart(book, ws, spec, name)
         else:

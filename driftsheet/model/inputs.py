@@ -160,13 +160,13 @@ class Inputs:
     launch_lat_deg: float | None = _spec("launch_lat_deg", "Launch site latitude", "° (blank = none)", None, R.LATITUDE)
     launch_lon_deg: float | None = _spec("launch_lon_deg", "Launch site longitude", "° (east +)", None, R.LONGITUDE)
     range_radius_m: float | None = _spec("range_radius_m", "Range radius around the pad", "m (blank = none)", None,
-                                         R.OPTIONAL_POSITIVE, "or give a polygon below")
+                                         R.OPTIONAL_POSITIVE, "or give a polygon on the Range sheet")
     range_polygon: tuple = _spec("range_polygon", "Range boundary polygon", "m from the pad, or lat/lon", (),
                                  R.POLYGON_TABLE)
     launch_area_radius_m: float | None = _spec("launch_area_radius_m", "Launch area: pads within", "m of the pad "
                                                "(blank = none)", None, R.OPTIONAL_POSITIVE,
-                                               "or give a polygon below; driftsheet limits finds "
-                                               "the best pad in it")
+                                               "or give a polygon on the Range sheet; driftsheet "
+                                               "limits finds the best pad in it")
     launch_area_polygon: tuple = _spec("launch_area_polygon", "Launch area polygon", "m from the pad, or lat/lon", (),
                                        R.POLYGON_TABLE)
     outside_threshold_pct: float = _spec("outside_threshold_pct", "Go/no-go threshold on P(outside)", "%", 1.0,

@@ -10,7 +10,7 @@ about in their own book; results are written relative to the defined name ``resu
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any, Callable
 
 import datetime as _dt
@@ -28,6 +28,11 @@ if TYPE_CHECKING:
     from ..model.stats import Summary
 
 MAIN_SHEET = "Input & Output"
+RANGE_SHEET = "Range"               # the range boundary and launch area polygons
+TUNING_SHEET = "Model tuning"       # the model's tuning and the error model
+#: The sheets of the template's inputs, in the book's order: the main sheet holds what a
+#: flight needs and the Results; the other two what a range and an expert set once.
+INPUT_SHEETS = (MAIN_SHEET, RANGE_SHEET, TUNING_SHEET)
 WIND_SHEET = "Plot 1 - Wind Profile"
 DESCENT_SHEET = "Plot 2 - Descent"
 POINTS_SHEET = "Landing Points"
@@ -67,10 +72,17 @@ DESCENT_TABLE_COL = 1                                  # Plot 2: the mean pass p
 DESCENT_CHARTS = ("Q2", "Q24")                         # descent time, velocity against altitude
 POINTS_TABLE_COL = 1           # Landing Points: every pass from A, then the chart's data, the markers, the note
 POINTS_TABLE_COLUMNS = ("Pass", "East", "North", "Range", "Bearing", "East of pad", "North of pad")
+#: Where Landing Points lists the passes, in words ("columns A to G").
+POINTS_TABLE_WORDS = (f"columns {column_letters(POINTS_TABLE_COL)} to "
+                      f"{column_letters(POINTS_TABLE_COL + len(POINTS_TABLE_COLUMNS) - 1)}")
 POINTS_MARKS_COLUMNS = ("Marker", "East", "North")
 POINTS_MARKS = ("Sub-apogee point", "Mean-pass touchdown", "Scatter mean", "Pad")
 F214_ROWS = 40               # room for the F214 table: a forecast's levels (blank rows are ignored)
 CHART_MAX_POINTS = 2000      # the scatter chart plots at most this many landings
+CHART_SIZE_CM = (16.0, 16.0)  # the scatter chart, square so both axes share a scale
+SCATTER_TITLE = "Landing scatter around the sub-apogee point"   # its title, and (after "driftsheet ") its name
+#: Rows the scatter chart covers at Excel's default row height (15 pt, 0.529 cm).
+CHART_ROWS = math.ceil(CHART_SIZE_CM[1] / (15 / 72 * 2.54))
 EXCEL_MAX_ROWS = 1_048_576
 EXCEL_MAX_COLUMNS = 16_384   # XFD
 POINTS_HEADER_ROWS = 2       # Landing Points: header and units rows
@@ -111,16 +123,24 @@ def qualified(sheet: str, cell_or_range: str) -> str:
     return "'" + sheet.replace("'", "''") + "'!" + ":".join(parts)
 
 
+#: Page margins (inches): left, right, top, bottom, header, footer.
+MARGINS = (0.3, 0.3, 0.6, 0.6, 0.3, 0.3)
+#: The main sheet's: narrow enough that its 92 rows print on two pages at 8 pt or more.
+NARROW_MARGINS = (0.25, 0.25, 0.45, 0.45, 0.2, 0.2)
+
+
 @dataclass(frozen=True)
 class PrintSetup:
     """How a sheet prints: orientation, pages wide and tall to fit (0: as many as it takes),
-    the print area (None: the whole sheet) and the rows repeated on every page."""
+    the print area (None: the whole sheet), the rows repeated on every page and the page's
+    margins (:data:`MARGINS`)."""
 
     landscape: bool = True
     fit_width: int = 1
     fit_height: int = 0
     area: str | None = None
     title_rows: str | None = None
+    margins: tuple[float, ...] = MARGINS
 
 
 # ---------------------------------------------------------------------- input areas
@@ -132,6 +152,7 @@ class InputArea:
     title: str
     anchor: str
     keys: tuple[str, ...]
+    sheet: str = MAIN_SHEET
 
     def cell(self, key: str) -> str:
         row, col = rc(self.anchor)
@@ -156,6 +177,7 @@ class TableArea:
     rows: int
     columns: tuple[str, ...]
     units: tuple[str, ...]
+    sheet: str = MAIN_SHEET
 
     def data_range(self) -> str:
         row, col = rc(self.anchor)
@@ -169,12 +191,12 @@ class TableArea:
         return 3 + self.rows
 
 
-def _stack(column: str, first_row: int, *areas):
-    """Areas one below the other from ``first_row`` with a blank row between: each is made
-    from its anchor, so an area that grows moves every area below it."""
+def _stack(sheet: str, column: str, first_row: int, *areas):
+    """Areas of ``sheet`` one below the other from ``first_row`` with a blank row between:
+    each is made from its anchor, so an area that grows moves every area below it."""
     out, row = [], first_row
     for make in areas:
-        area = make(f"{column}{row}")
+        area = replace(make(f"{column}{row}"), sheet=sheet)
         out.append(area)
         row += area.height + 1
     return out
@@ -184,14 +206,34 @@ POLYGON_COLUMNS = ("East", "North", "Latitude", "Longitude")
 POLYGON_UNITS = ("m from pad", "m from pad", "° N", "° E")
 F214_COLUMNS = ("Alt (k ft)", "Heading", "Variable", "Speed")
 F214_UNITS = ("kft AMSL", "° true FROM or VRB", "1 = VRB", "kt")
-F214_AREA, *INPUT_AREAS, RANGE_AREA, LAUNCH_AREA = _stack(
-    "B", 3,
+#: The main sheet: the F214 rows, then what a flight needs, in the paper's order. Its input
+#: column ends above the foot of the Results area, so that both print on two pages.
+F214_AREA, *_MAIN_AREAS = _stack(
+    MAIN_SHEET, "B", 3,
     lambda a: TableArea("F214 Input", a, "f214_input", F214_ROWS, F214_COLUMNS, F214_UNITS),
     lambda a: InputArea("Descent Input", a, DESCENT_KEYS),
     lambda a: InputArea("Rocket Data", a, ROCKET_DATA_KEYS),
     lambda a: InputArea("Prog Data", a, ("points", "launch_alt_ft", "seed")),
     lambda a: InputArea("Atmospheric Density Model", a, ("pressure_mb", "density0", "temp0_k", "lapse_k_per_km",
                                                          "gas_constant", "gravity")),
+    lambda a: InputArea("Launch site and range", a, ("apogee_offset_m", "apogee_offset_bearing_deg", "launch_lat_deg",
+                                                     "launch_lon_deg", "range_radius_m", "launch_area_radius_m",
+                                                     "outside_threshold_pct",
+                                                     "energy_threshold_j", "surface_wind_limit_mph", "surface_wind_kt",
+                                                     "surface_wind_from_deg")),
+    lambda a: InputArea("Failure modes", a, ("p_main_fails_pct", "p_drogue_fails_pct", "p_nothing_opens_pct")),
+)
+#: The Range sheet: the polygons a range is given by, where a radius will not do.
+RANGE_AREA, LAUNCH_AREA = _stack(
+    RANGE_SHEET, "B", 3,
+    lambda a: TableArea(f"Range boundary polygon (or a radius on '{MAIN_SHEET}')", a, "range_polygon", 30,
+                        POLYGON_COLUMNS, POLYGON_UNITS),
+    lambda a: TableArea(f"Launch area polygon (or a radius on '{MAIN_SHEET}')", a, "launch_area_polygon", 12,
+                        POLYGON_COLUMNS, POLYGON_UNITS),
+)
+#: The Model tuning sheet: the paper's tunable numbers and the error model.
+_TUNING_AREAS = _stack(
+    TUNING_SHEET, "B", 3,
     lambda a: InputArea("Model tuning", a, ("slice_ft", "sigma_speed_low_ms", "sigma_speed_high_ms",
                                             "sigma_boundary_ft", "sigma_dir_deg", "var_speed_factor", "var_dir_deg",
                                             "k_random", "k_variability", "correlation_ft",
@@ -200,21 +242,21 @@ F214_AREA, *INPUT_AREAS, RANGE_AREA, LAUNCH_AREA = _stack(
                                             "plot_halfwidth_m")),
     lambda a: InputArea("Error model", a, ("error_model", "advice_rule", "sigma_deep_ms", "sigma_local_ms",
                                            "local_length_ft", "sigma_growth_ms_per_h", "forecast_age_h")),
-    lambda a: InputArea("Launch site and range", a, ("apogee_offset_m", "apogee_offset_bearing_deg", "launch_lat_deg",
-                                                     "launch_lon_deg", "range_radius_m", "launch_area_radius_m",
-                                                     "outside_threshold_pct",
-                                                     "energy_threshold_j", "surface_wind_limit_mph", "surface_wind_kt",
-                                                     "surface_wind_from_deg")),
-    lambda a: InputArea("Failure modes", a, ("p_main_fails_pct", "p_drogue_fails_pct", "p_nothing_opens_pct")),
-    lambda a: TableArea("Range boundary polygon (or a radius above)", a, "range_polygon", 30,
-                        POLYGON_COLUMNS, POLYGON_UNITS),
-    lambda a: TableArea("Launch area polygon (or a radius above)", a, "launch_area_polygon", 12,
-                        POLYGON_COLUMNS, POLYGON_UNITS),
 )
-INPUT_AREAS = tuple(INPUT_AREAS)
+INPUT_AREAS = tuple(_MAIN_AREAS) + tuple(_TUNING_AREAS)
 TABLE_AREAS = {a.key: a for a in (F214_AREA, RANGE_AREA, LAUNCH_AREA)}
-#: The last row of the input areas (the launch area polygon's last row).
-INPUTS_LAST_ROW = span(LAUNCH_AREA.data_range())[2]
+#: Every area of each input sheet, in the sheet's order down the page.
+AREAS_OF_SHEET = {name: tuple(a for a in (F214_AREA, *INPUT_AREAS, RANGE_AREA, LAUNCH_AREA) if a.sheet == name)
+                  for name in INPUT_SHEETS}
+
+
+def last_row(area: "InputArea | TableArea") -> int:
+    """The last row an input area takes."""
+    return rc(area.anchor)[0] + area.height - 1
+
+
+#: The last row of the main sheet's input areas.
+INPUTS_LAST_ROW = max(last_row(a) for a in AREAS_OF_SHEET[MAIN_SHEET])
 AREA_OF_KEY = {k: a for a in INPUT_AREAS for k in a.keys}
 
 
@@ -222,6 +264,8 @@ AREA_OF_KEY = {k: a for a in INPUT_AREAS for k in a.keys}
 #: plot sheet prints its charts on one page; Landing Points prints only its summary (the
 #: markers and the note, never the million rows); the Report is one A4 page.
 PRINT = {
+    RANGE_SHEET: PrintSetup(False, 1, 1),
+    TUNING_SHEET: PrintSetup(True, 1, 1),
     WIND_SHEET: PrintSetup(True, 1, 1, "P1:Z44"),
     DESCENT_SHEET: PrintSetup(True, 1, 1, "Q1:AA44"),
     # Landing Points: its print area follows its tables (points_layout)
@@ -257,15 +301,25 @@ class PointsLayout:
         return 1, beside(self.marks_col, len(POINTS_MARKS_COLUMNS))
 
     @property
+    def chart_anchor(self) -> str:
+        """The scatter chart's top-left cell: below the markers, one row clear."""
+        return ref(2 + len(POINTS_MARKS) + 2, self.marks_col)
+
+    @property
     def print_setup(self) -> PrintSetup:
-        """Only the markers and the note: never the million rows, nor the chart's data."""
-        rows = 2 + len(POINTS_MARKS)
+        """The markers, the note and the chart: never the million rows, nor the chart's data."""
+        rows = rc(self.chart_anchor)[0] + CHART_ROWS
         return PrintSetup(True, 1, 1, f"{ref(1, self.marks_col)}:{ref(rows, self.note[1] + 8)}")
 
 
 def input_cell(key: str) -> str:
     """The template's cell of a single-value input (the defined name may point elsewhere)."""
     return AREA_OF_KEY[key].cell(key)
+
+
+def input_sheet(key: str) -> str:
+    """The template's sheet of an input (a single value or a table)."""
+    return (TABLE_AREAS.get(key) or AREA_OF_KEY[key]).sheet
 
 
 # ---------------------------------------------------------------------- results area
@@ -296,11 +350,11 @@ def run_info(points: int, now: _dt.datetime | None = None, failures: bool = Fals
     listed = min(points, EXCEL_MAX_ROWS - POINTS_HEADER_ROWS)
     which = "nominal " if failures else ""
     note = (f"all {points:,} {which}landings plotted" if shown == points else
-            f"{shown:,} of {points:,} {which}landings plotted (every {which}landing is on '{POINTS_SHEET}')")
+            f"{shown:,} of {points:,} {which}landings plotted ({POINTS_TABLE_WORDS} list every {which}landing)")
     if failures:
         note += f"; each failure mode's {'' if shown == points else 'first '}{shown:,} beside them"
     if listed < points:
-        note += f"; '{POINTS_SHEET}' lists the first {listed:,} (Excel's row limit)"
+        note += f"; {POINTS_TABLE_WORDS} list the first {listed:,} (Excel's row limit)"
     return RunInfo(now.strftime("%Y-%m-%d %H:%M:%S"), __version__, note, shown, listed)
 
 
@@ -383,7 +437,7 @@ SCATTER_LINES = (
     ResultLine("result_mean_north_m", "Scatter mean north", "m", lambda r, run: r.scatter.mean_north_m),
     ResultLine("result_sd_east_m", "σ east", "m", lambda r, run: r.scatter.sd_east_m),
     ResultLine("result_sd_north_m", "σ north", "m", lambda r, run: r.scatter.sd_north_m),
-    ResultLine("result_corr_en", "Correlation east-north", "", lambda r, run: r.scatter.corr_en, "0.000"),
+    ResultLine("result_corr_en", "Correlation E–N", "", lambda r, run: r.scatter.corr_en, "0.000"),
 )
 RSO_LINES = (
     ResultLine("result_advice", "Go/no-go advice", "", lambda r, run: r.advice, "@"),
@@ -422,7 +476,7 @@ RUN_LINES = (
     ResultLine("result_rocket_source", "Rocket from", "", lambda r, run: r.rocket_source, "@"),
     ResultLine("result_run_at", "Run at (UTC)", "", lambda r, run: run.at, "@"),   # no unit cell: it shows whole
     ResultLine("result_version", "driftsheet version", "", lambda r, run: run.version, "@"),
-    ResultLine("result_chart_note", "Scatter chart", "", lambda r, run: run.chart_note, "@"),
+    ResultLine("result_chart_note", "Scatter chart", "", lambda r, run: f"on '{POINTS_SHEET}': {run.chart_note}", "@"),
 )
 WARNING_ROWS = 8
 
@@ -466,11 +520,14 @@ class ResultsLayout:
         r, c = rc(self.anchor)
         return r + dr, c + dc
 
-    # row offsets of each section (each starts with its title or header row)
+    # row offsets of each section (each starts with its title or header row); the scatter's
+    # lines stand beside the mean pass's, SIDE_COL columns right (its labels short, its values
+    # numbers), so that the area prints on two pages with the inputs
+    SIDE_COL = 3
     STATS_AT = 1
     MEAN_PASS_AT = STATS_AT + 1 + len(STATS_ROWS) + 1
-    SCATTER_AT = MEAN_PASS_AT + 1 + len(MEAN_PASS_LINES) + 1
-    ELLIPSE_AT = SCATTER_AT + 1 + len(SCATTER_LINES) + 1   # section title, header, 3 rows
+    SCATTER_AT = MEAN_PASS_AT
+    ELLIPSE_AT = MEAN_PASS_AT + 1 + max(len(MEAN_PASS_LINES), len(SCATTER_LINES)) + 1   # title, header, 3 rows
     RSO_AT = ELLIPSE_AT + 2 + 3 + 1
     MODES_AT = RSO_AT + 1 + len(RSO_LINES) + 1               # title, header, rows
     MODELS_AT = MODES_AT + 2 + len(MODE_ROWS) + 1             # title, header, rows
@@ -478,10 +535,11 @@ class ResultsLayout:
     WARN_AT = RUN_AT + 1 + len(RUN_LINES) + 1
     WIDTH = 1 + len(STATS_COLUMNS) + 1
     HEIGHT = WARN_AT + 1 + WARNING_ROWS
-    SECTIONS = ((MEAN_PASS_AT, "Mean pass (no randomness)", MEAN_PASS_LINES),
-                (SCATTER_AT, "Scatter of the randomised passes", SCATTER_LINES),
-                (RSO_AT, "For the RSO: around the pad and the range", RSO_LINES),
-                (RUN_AT, "Run", RUN_LINES))
+    #: (row offset, column offset, title, lines) of each section of label, value, unit lines.
+    SECTIONS = ((MEAN_PASS_AT, 0, "Mean pass (no randomness)", MEAN_PASS_LINES),
+                (SCATTER_AT, SIDE_COL, "Scatter of the randomised passes", SCATTER_LINES),
+                (RSO_AT, 0, "For the RSO: around the pad and the range", RSO_LINES),
+                (RUN_AT, 0, "Run", RUN_LINES))
 
     def title(self) -> tuple[int, int]:
         return self._at(0, 0)
@@ -489,9 +547,10 @@ class ResultsLayout:
     def stats_cell(self, row_i: int, col_i: int) -> tuple[int, int]:
         return self._at(self.STATS_AT + 1 + row_i, 1 + col_i)
 
-    def line_cell(self, section_at: int, i: int) -> tuple[int, int]:
-        """Label cell of line i in a section; the value is one column right, unit two."""
-        return self._at(section_at + 1 + i, 0)
+    def line_cell(self, section_at: int, i: int, col: int = 0) -> tuple[int, int]:
+        """Label cell of line i in a section (``col`` columns right of the area's first);
+        the value is one column right, unit two."""
+        return self._at(section_at + 1 + i, col)
 
     def ellipse_cell(self, row_i: int, col_i: int) -> tuple[int, int]:
         return self._at(self.ELLIPSE_AT + 2 + row_i, 1 + col_i)
@@ -507,21 +566,15 @@ class ResultsLayout:
     def warning_cell(self, i: int) -> tuple[int, int]:
         return self._at(self.WARN_AT + 1 + i, 0)
 
-    def chart_anchor(self) -> str:
-        """The scatter chart's top-left cell: below the Warnings, one row clear, so the chart
-        prints with the Results (the sheet's print area is the inputs and the Results columns)."""
-        r, c = self._at(self.HEIGHT + 1, 0)
-        return ref(r, c)
-
     def names(self) -> dict[str, tuple[int, int]]:
         """Every result defined name and its cell."""
         out = {}
         for i, (stem, *_rest) in enumerate(STATS_ROWS):
             for j, (col, _) in enumerate(STATS_COLUMNS):
                 out[f"result_{stem}_{col}"] = self.stats_cell(i, j)
-        for at, _title, lines in self.SECTIONS:
+        for at, col, _title, lines in self.SECTIONS:
             for i, line in enumerate(lines):
-                r, c = self.line_cell(at, i)
+                r, c = self.line_cell(at, i, col)
                 out[line.name] = (r, c + 1)
         for i in range(3):
             for j, (col, _, _) in enumerate(ELLIPSE_COLUMNS):
@@ -540,17 +593,16 @@ class ResultsLayout:
 
 
 RESULTS = ResultsLayout()
-#: The input sheet prints its inputs and the Results area with the scatter chart below it
-#: (columns A to the Results' last), landscape and one page wide: about 8.2 pt at Calibri 11,
-#: as many pages tall as the inputs take, the title rows on each. A text the Results columns
-#: cut is whole on the Report sheet, which prints on one page.
-PRINT[MAIN_SHEET] = PrintSetup(True, 1, 0, f"A1:{ref(1, rc(RESULTS.anchor)[1] + ResultsLayout.WIDTH - 1)[:-1]}"
-                                           f"{INPUTS_LAST_ROW + 2}", "1:2")
-CHART_SIZE_CM = (16.0, 16.0)  # the scatter chart, square so both axes share a scale
-#: Rows the scatter chart covers at Excel's default row height (15 pt, 0.529 cm).
-CHART_ROWS = math.ceil(CHART_SIZE_CM[1] / (15 / 72 * 2.54))
-#: Rows and columns the Results area takes from its top-left cell, its chart (below it) included.
-RESULTS_EXTENT = (ResultsLayout.HEIGHT + 1 + CHART_ROWS, ResultsLayout.WIDTH)
+#: The last row of the Results area at the layout's place.
+RESULTS_LAST_ROW = rc(RESULTS.anchor)[0] + ResultsLayout.HEIGHT - 1
+#: The main sheet prints its inputs and the Results area (columns A to the Results' last)
+#: landscape on one page wide and two tall, the title row on each: Calibri 11 at 8 pt or more
+#: (tests/workbook/test_workbook.py works the scale out as Excel and LibreOffice do). A text
+#: the Results columns cut is whole on the Report sheet, which prints on one page.
+PRINT[MAIN_SHEET] = PrintSetup(True, 1, 2, f"A1:{ref(1, rc(RESULTS.anchor)[1] + ResultsLayout.WIDTH - 1)[:-1]}"
+                                           f"{max(INPUTS_LAST_ROW, RESULTS_LAST_ROW)}", "1:1", NARROW_MARGINS)
+#: Rows and columns the Results area takes from its top-left cell.
+RESULTS_EXTENT = (ResultsLayout.HEIGHT, ResultsLayout.WIDTH)
 
 
 # ---------------------------------------------------------------------- flights workbook (calibration)

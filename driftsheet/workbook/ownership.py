@@ -28,7 +28,7 @@ from . import layout as L
 from .cells import Cell, Sheet
 from .names import BadReference, reference
 from .package import Package
-from .record import TITLE, Record, fingerprint, first_row, read_record, results_cells, signature_matches
+from .record import TITLE, Record, declared_results_cells, fingerprint, first_row, read_record, signature_matches
 from .sheetxml import extent
 from ..model.wording import counted
 
@@ -158,7 +158,7 @@ def results_claim(record: Record, writes: Iterable[Pos], current: dict[Pos, obje
     :func:`rows_to_read`), ``inputs`` every cell an input's defined name points at."""
     out = ResultsClaim()
     writes = set(writes)
-    declared = results_cells(record.results_anchor())
+    declared = declared_results_cells(record.results_anchor())
     ours: set[Pos] = set()
     outside, on_inputs = [], []
     for p, fp in sorted(record.claimed(L.MAIN_SHEET).items()):

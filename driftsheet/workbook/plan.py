@@ -8,7 +8,7 @@ writer (:mod:`driftsheet.excel.xlwings_book`) only apply it.
 from __future__ import annotations
 
 import datetime as _dt
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -60,12 +60,12 @@ def build_plan(result: Result, results_anchor: tuple[int, int] | None = None,
     run = L.run_info(result.points, now, result.failures_flown)
     layout = L.ResultsLayout(L.ref(*results_anchor)) if results_anchor else L.RESULTS
     cells, names = _results_cells(layout, result, run)
-    points_sheet, scatter = _points_sheet(result, run, layout)
+    points_sheet = _points_sheet(result, run)
     sheets = [_wind_sheet(result), _descent_sheet(result), points_sheet]
     if report:
         sheets.append(report_sheet(result, run.at))
     return WritePlan(results_anchor=layout.title(), results_cells=cells, names=names, sheets=sheets,
-                     main_charts=[scatter], run=run, flown=flown_inputs(result.inputs))
+                     main_charts=[], run=run, flown=flown_inputs(result.inputs))
 
 
 # ---------------------------------------------------------------------- results area
@@ -94,12 +94,12 @@ def _results_cells(lay: L.ResultsLayout, result: Result | None, run: L.RunInfo |
     # the P(outside) and radii below are the book's model's (not the advice's), and the nominal descent's
     note = "; ".join(n for n in ((result.decision.figures_note() if result and result.decision else ""),
                                  (result.nominal_note if result else "")) if n)
-    for at, title, lines in lay.SECTIONS:
+    for at, col, title, lines in lay.SECTIONS:
         if at == lay.RSO_AT and note:
             title = f"{title} ({note})"
-        cells.append(Cell(r0 + at, c0, title, style="header"))
+        cells.append(Cell(r0 + at, c0 + col, title, style="header"))
         for i, line in enumerate(lines):
-            r, c = lay.line_cell(at, i)
+            r, c = lay.line_cell(at, i, col)
             value = line.value(result, run) if result else None
             cells += [Cell(r, c, line.label, style="label"), Cell(r, c + 1, value, line.number_format(result)),
                       Cell(r, c + 2, line.unit or None, style="unit")]
@@ -280,7 +280,7 @@ def _descent_sheet(result: Result) -> Sheet:
                  print_setup=L.PRINT[L.DESCENT_SHEET])
 
 
-def _points_sheet(result: Result, run: L.RunInfo, lay: L.ResultsLayout):
+def _points_sheet(result: Result, run: L.RunInfo) -> Sheet:
     rso = result.rso
     listed = run.listed_points
     rng_m, brg = range_bearing(result.east_m[:listed], result.north_m[:listed])
@@ -289,11 +289,12 @@ def _points_sheet(result: Result, run: L.RunInfo, lay: L.ResultsLayout):
                  rso.pad_east_m[:listed], rso.pad_north_m[:listed]],
                 ["0", "0.0", "0.0", "0.0", "0.0", "0.0", "0.0"])
     first = L.PointsLayout(0).chart_col
-    chart_tab, marks, chart = scatter_chart(result, run.chart_points, L.POINTS_SHEET, first, L.MAIN_SHEET,
-                                            lay.chart_anchor(), "Landing scatter around the sub-apogee point", False)
-    place = L.PointsLayout(len(chart_tab.columns))
+    chart_tab, marks, chart = scatter_chart(result, run.chart_points, L.POINTS_SHEET, first, L.POINTS_SHEET,
+                                            "A1", L.SCATTER_TITLE, False)
+    place = L.PointsLayout(len(chart_tab.columns))   # the chart goes below the markers, whose column its data sets
+    chart = replace(chart, anchor=place.chart_anchor)
     cells = [Cell(*place.note, run.chart_note, style="note")]
-    return Sheet(L.POINTS_SHEET, cells, [pts, chart_tab, marks], [], {c: 12.0 for c in range(1, place.note[1])},
-                 print_setup=place.print_setup), chart
+    return Sheet(L.POINTS_SHEET, cells, [pts, chart_tab, marks], [chart], {c: 12.0 for c in range(1, place.note[1])},
+                 print_setup=place.print_setup)
 
 

@@ -184,6 +184,11 @@ def sheet_values(pkg: Package, part: str, rows: set[int] | None = None) -> dict[
 # ---------------------------------------------------------------------- the record in a book
 #: How many rows and columns driftsheet 0.1's Results area took from its anchor.
 LEGACY_RESULTS_SIZE = (66, 8)
+#: How many rows and columns the Results area took from its anchor in the books of driftsheet
+#: 0.3.0 and before (the scatter's lines below the mean pass's, the chart below the area):
+#: a cell the record claims there is still driftsheet's to clear, where it holds what the
+#: record says driftsheet wrote.
+EARLIER_RESULTS_SIZE = (98, 8)
 
 
 def results_cells(anchor: tuple[int, int]) -> set[tuple[int, int]]:
@@ -191,6 +196,14 @@ def results_cells(anchor: tuple[int, int]) -> set[tuple[int, int]]:
     lay = L.ResultsLayout(L.ref(*anchor))
     cells, _ = blank_results(lay)
     return {(c.row, c.col) for c in cells} | {lay.warning_cell(i) for i in range(L.WARNING_ROWS)}
+
+
+def declared_results_cells(anchor: tuple[int, int]) -> set[tuple[int, int]]:
+    """Every cell a Results area written from ``anchor`` may hold, by this layout or by an
+    earlier driftsheet's (:data:`EARLIER_RESULTS_SIZE`)."""
+    r0, c0 = anchor
+    rows, cols = EARLIER_RESULTS_SIZE
+    return results_cells(anchor) | {(r, c) for r in range(r0, r0 + rows) for c in range(c0, c0 + cols)}
 
 
 def legacy_results_cells(anchor: tuple[int, int]) -> set[tuple[int, int]]:

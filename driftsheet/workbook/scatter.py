@@ -1,4 +1,4 @@
-"""The landing scatter as a native chart and the tables it reads, for the main sheet's chart
+"""The landing scatter as a native chart and the tables it reads, for the Landing Points chart
 (around the sub-apogee point, the paper's frame) and the Report sheet's (around the pad)."""
 from __future__ import annotations
 

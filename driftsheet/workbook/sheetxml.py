@@ -219,7 +219,9 @@ def page_setup_xml(setup) -> tuple[str, str]:
     fit = '<pageSetUpPr fitToPage="1"/>' if setup.fit_width or setup.fit_height else ""
     orient = "landscape" if setup.landscape else "portrait"
     fit_attrs = f' fitToWidth="{setup.fit_width}" fitToHeight="{setup.fit_height}"' if fit else ""
-    tail = ('<pageMargins left="0.3" right="0.3" top="0.6" bottom="0.6" header="0.3" footer="0.3"/>'
+    margins = " ".join(f'{k}="{v:g}"' for k, v in zip(("left", "right", "top", "bottom", "header", "footer"),
+                                                     setup.margins))
+    tail = (f'<pageMargins {margins}/>'
             f'<pageSetup paperSize="9" orientation="{orient}"{fit_attrs}/>'
             '<headerFooter><oddFooter>&amp;L&amp;A&amp;RPage &amp;P of &amp;N</oddFooter></headerFooter>')
     return fit, tail

@@ -26,19 +26,23 @@ from .plan import WritePlan, blank_results
 from .sheetxml import cell_xml
 from .writer import StylesPart, patch_sheet, print_names, write_plan, write_sheet
 
-INSTRUCTIONS = ("Type your values into the yellow cells (F214 rows from the Met Office forecast; blank rows "
-                "are ignored), then run:  driftsheet book.xlsx   — or press 'Press to Run' in the .xlsm. "
-                "Results, plots and every landing are written back into this workbook.")
+INSTRUCTIONS = (f"Type into the yellow cells (blank F214 rows are ignored; the range's polygons are on "
+                f"'{L.RANGE_SHEET}', the model's tuning on '{L.TUNING_SHEET}'), then run:  driftsheet book.xlsx   — or "
+                f"press 'Press to Run' in the .xlsm. The results come back into this workbook.")
 #: Excel's limits on a data validation's title and error text, and on its input message's
 #: title and text (characters).
 ERROR_TITLE_MAX, ERROR_TEXT_MAX = 32, 225
 PROMPT_TITLE_MAX, PROMPT_TEXT_MAX = 32, 255
-#: Column widths (characters) of the input sheet: the Results columns I to M hold every header
+#: Column widths (characters) of the main sheet: the Results columns I to M hold every header
 #: of the Results area whole (the failure modes' short names among them, J and K) and a run's
 #: date, and columns A to O (the inputs and the Results) print one landscape page wide at 8 pt
-#: or more (layout.PRINT).
-MAIN_WIDTHS = {1: 2, 2: 29, 3: 11, 4: 17, 5: 10, 6: 2, 7: 2, 8: 32, 9: 15, 10: 17, 11: 19, 12: 15, 13: 15, 14: 10,
+#: or more (layout.PRINT), as Excel and LibreOffice both count a column's width.
+MAIN_WIDTHS = {1: 1, 2: 29, 3: 10, 4: 17, 5: 10, 6: 1, 7: 1, 8: 32, 9: 13, 10: 17, 11: 19, 12: 13, 13: 15, 14: 10,
                15: 8}
+#: The other input sheets': the main sheet's input columns, and on Model tuning a notes column
+#: wide enough that each note prints whole.
+INPUT_WIDTHS = {L.RANGE_SHEET: {1: 1, 2: 29, 3: 11, 4: 17, 5: 12},
+                L.TUNING_SHEET: {1: 1, 2: 34, 3: 11, 4: 26, 5: 70}}
 
 
 def cell_validation(v: Validation, sqref: str, title: str, error: str, allow_blank: bool = True) -> CellValidation:
@@ -59,48 +63,81 @@ def _input_validation(spec: Spec, cell: str) -> CellValidation | None:
                    **prompt)
 
 
-def main_sheet(defaults: dict[str, Any]) -> tuple[Sheet, dict[str, str]]:
-    """The Input & Output sheet with ``defaults`` in its input cells, and the defined names
-    of the inputs (name -> cell or range)."""
-    cells: list[Cell] = []
+#: The first line of each input sheet besides the main one, after driftsheet's name.
+SHEET_TITLES = {L.RANGE_SHEET: f"the range's polygons, where a radius on '{L.MAIN_SHEET}' will not do",
+                L.TUNING_SHEET: 'the tuning and the error model (sources: docs/MODEL.md "Randomness and variability")'}
+
+
+def _table_cells(area: L.TableArea, defaults: dict[str, Any]) -> tuple[list[Cell], list[CellValidation]]:
+    """A table input's title, header and units rows, its rows of ``defaults`` and a data
+    validation for each column."""
+    ar, ac = L.rc(area.anchor)
+    cells = [Cell(ar, ac, area.title, style="title")]
+    validations = []
+    for j, (head, unit) in enumerate(zip(area.columns, area.units)):
+        cells += [Cell(ar + 1, ac + j, head, style="header"), Cell(ar + 2, ac + j, unit, style="unit")]
+    r0, c0, r1, c1 = L.span(area.data_range())
+    rows = table_rows(area, defaults.get(area.key) or ())
+    for i in range(area.rows):
+        for j in range(c1 - c0 + 1):
+            cells.append(Cell(r0 + i, c0 + j, rows[i][j], style="input"))
+    rule = area.spec().rule
+    for j, v in enumerate(rule.column_validations([L.ref(r0, c0 + j) for j in range(c1 - c0 + 1)])):
+        if v is not None:
+            validations.append(cell_validation(v, f"{L.ref(r0, c0 + j)}:{L.ref(r1, c0 + j)}", area.columns[j],
+                                               f"{area.columns[j]}: {rule.columns[j].expected()}"))
+    return cells, validations
+
+
+def _area_cells(area: L.InputArea, defaults: dict[str, Any]) -> tuple[list[Cell], list[CellValidation]]:
+    """A block of single inputs: its title, then label, value, unit and note of each."""
+    ar, ac = L.rc(area.anchor)
+    cells = [Cell(ar, ac, area.title, style="title")]
+    validations = []
+    for spec in area.specs():
+        cell = area.cell(spec.key)
+        r, c = L.rc(cell)
+        cells += [Cell(r, c - 1, spec.label, style="label"),
+                  Cell(r, c, spec.rule.cell_value(defaults.get(spec.key)), style="input"),
+                  Cell(r, c + 1, spec.unit, style="unit")]
+        if spec.note:
+            cells.append(Cell(r, c + 2, spec.note, style="note"))
+        dv = _input_validation(spec, cell)
+        if dv is not None:
+            validations.append(dv)
+    return cells, validations
+
+
+def input_sheet(name: str, defaults: dict[str, Any]) -> tuple[Sheet, dict[str, str]]:
+    """The input sheet ``name`` (one of :data:`~driftsheet.workbook.layout.INPUT_SHEETS`)
+    with ``defaults`` in its input cells, and the defined names of its inputs (name -> cell
+    or range). The main sheet has the book's title and how to run it above its areas."""
+    r, c = L.rc(L.TITLE_CELL)
+    title = f"driftsheet {__version__} — "
+    cells = ([Cell(r, c, title + "where a high-power rocket lands after apogee", style="title"),
+              Cell(r + 1, c, INSTRUCTIONS, style="note")] if name == L.MAIN_SHEET else
+             [Cell(r, c, title + SHEET_TITLES[name], style="title")])
     validations: list[CellValidation] = []
     names: dict[str, str] = {}
-    r, c = L.rc(L.TITLE_CELL)
-    cells += [Cell(r, c, f"driftsheet {__version__} — where a high-power rocket lands after apogee", style="title"),
-              Cell(r + 1, c, INSTRUCTIONS, style="note")]
-    for area in L.TABLE_AREAS.values():
-        ar, ac = L.rc(area.anchor)
-        cells.append(Cell(ar, ac, area.title, style="title"))
-        for j, (head, unit) in enumerate(zip(area.columns, area.units)):
-            cells += [Cell(ar + 1, ac + j, head, style="header"), Cell(ar + 2, ac + j, unit, style="unit")]
-        r0, c0, r1, c1 = L.span(area.data_range())
-        rows = table_rows(area, defaults.get(area.key) or ())
-        for i in range(area.rows):
-            for j in range(c1 - c0 + 1):
-                cells.append(Cell(r0 + i, c0 + j, rows[i][j], style="input"))
-        rule = area.spec().rule
-        for j, v in enumerate(rule.column_validations([L.ref(r0, c0 + j) for j in range(c1 - c0 + 1)])):
-            if v is not None:
-                validations.append(cell_validation(v, f"{L.ref(r0, c0 + j)}:{L.ref(r1, c0 + j)}", area.columns[j],
-                                                   f"{area.columns[j]}: {rule.columns[j].expected()}"))
-        names[area.key] = area.data_range()
-    for area in L.INPUT_AREAS:
-        ar, ac = L.rc(area.anchor)
-        cells.append(Cell(ar, ac, area.title, style="title"))
-        for spec in area.specs():
-            cell = area.cell(spec.key)
-            r, c = L.rc(cell)
-            cells += [Cell(r, c - 1, spec.label, style="label"),
-                      Cell(r, c, spec.rule.cell_value(defaults.get(spec.key)), style="input"),
-                      Cell(r, c + 1, spec.unit, style="unit")]
-            if spec.note:
-                cells.append(Cell(r, c + 2, spec.note, style="note"))
-            dv = _input_validation(spec, cell)
-            if dv is not None:
-                validations.append(dv)
-            names[spec.key] = cell
-    return Sheet(L.MAIN_SHEET, cells, widths=MAIN_WIDTHS, print_setup=L.PRINT[L.MAIN_SHEET],
-                 validations=validations), names
+    for area in L.AREAS_OF_SHEET[name]:
+        table = isinstance(area, L.TableArea)
+        more, checks = _table_cells(area, defaults) if table else _area_cells(area, defaults)
+        cells += more
+        validations += checks
+        names.update({area.key: area.data_range()} if table else {k: area.cell(k) for k in area.keys})
+    return Sheet(name, cells, widths=MAIN_WIDTHS if name == L.MAIN_SHEET else INPUT_WIDTHS[name],
+                 print_setup=L.PRINT[name], validations=validations), names
+
+
+def input_sheets(defaults: dict[str, Any]) -> tuple[list[Sheet], dict[str, tuple[str, str]]]:
+    """Every input sheet of the template, and the defined names of all inputs (name ->
+    (sheet, cell or range))."""
+    sheets, names = [], {}
+    for name in L.INPUT_SHEETS:
+        sheet, own = input_sheet(name, defaults)
+        sheets.append(sheet)
+        names.update({k: (name, v) for k, v in own.items()})
+    return sheets, names
 
 
 def table_rows(area: L.TableArea, rows, room: int | None = None) -> list[list]:
@@ -131,8 +168,8 @@ def book_with_sheets(sheets: list[Sheet], names: dict[str, tuple[str, str]], cod
 
 def build_template(values: dict[str, Any] | None = None) -> Package:
     """A new driftsheet workbook package holding ``values`` (default: the paper's example)."""
-    sheet, names = main_sheet(values if values is not None else paper_example())
-    pkg = book_with_sheets([sheet], {k: (L.MAIN_SHEET, v) for k, v in names.items()})
+    sheets, names = input_sheets(values if values is not None else paper_example())
+    pkg = book_with_sheets(sheets, names)
     cells, result_names = blank_results()
     write_plan(pkg, WritePlan(L.RESULTS.title(), cells, result_names, [], [], None), "the template")
     check_defined_names([d.name for d in pkg.defined_names()])

@@ -111,8 +111,8 @@ def test_sheets_and_landing_points_are_written(tmp_path):
     added = [a["args"][1] for a in actions if a["func"] == "addSheet"]
     assert added == list(L.OUTPUT_SHEETS)
     r = simulate(paper_example(), points=800, seed=2)
-    # after the template's sheets: Input & Output, xlwings.conf and the record
-    pos = 3 + list(L.OUTPUT_SHEETS).index(L.POINTS_SHEET)
+    # after the template's sheets: the input sheets, xlwings.conf and the record
+    pos = len(L.INPUT_SHEETS) + 2 + list(L.OUTPUT_SHEETS).index(L.POINTS_SHEET)
     east = np.array([grid_value(actions, pos, 3 + i, 2) for i in range(800)])
     np.testing.assert_allclose(east, r.east_m, rtol=1e-12)
     # the columns of each table fitted to its headings and its first rows (not all 800)

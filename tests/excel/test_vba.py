@@ -17,6 +17,7 @@ from driftsheet.excel.cfb import write as write_cfb
 from driftsheet.excel.vba_project import (DOC_SHEET, MACRO, XLWINGS_REFERENCE, Module, bas_source, dir_stream,
                                           driftsheet_modules, vba_project_bin)
 from driftsheet.excel.xlsm import xlsm_template_bytes
+from driftsheet.workbook import layout as L
 
 from helpers import cli, committed_template_path
 
@@ -79,7 +80,7 @@ def test_olevba_decodes_exactly_our_bas_source():
     assert bas_source().startswith('Attribute VB_Name = "driftsheet"\r\n')
     assert f"Public Sub {MACRO}()" in bas_source()
     assert 'RunPython DRIFTSHEET_COMMAND' in bas_source()
-    assert set(macros) == {"ThisWorkbook.cls", "Sheet1.cls", "Sheet2.cls", "driftsheet.bas"}
+    assert set(macros) == {"ThisWorkbook.cls", "Sheet1.cls", "Sheet2.cls", "Sheet3.cls", "Sheet4.cls", "driftsheet.bas"}
 
 
 def test_project_is_source_only():
@@ -107,7 +108,11 @@ def test_new_xlsm_has_button_vba_and_conf_sheet(tmp_path, capsys):
         assert "macroEnabled.main+xml" in z.read("[Content_Types].xml").decode()
     import openpyxl
     wb = openpyxl.load_workbook(book, keep_vba=True)
-    assert [s for s in wb.sheetnames if wb[s].sheet_state == "visible"] == ["Input & Output", "xlwings.conf"]
+    assert [s for s in wb.sheetnames if wb[s].sheet_state == "visible"] == [*L.INPUT_SHEETS, "xlwings.conf"]
+    from driftsheet.excel.xlsm import CODE_NAMES
+    assert [wb[s].sheet_properties.codeName for s in CODE_NAMES] == ["Sheet1", "Sheet2", "Sheet3", "Sheet4"]
+    from driftsheet.excel.vba_project import TEMPLATE_SHEETS
+    assert len(CODE_NAMES) == TEMPLATE_SHEETS     # a document module in the VBA project for each sheet
     assert wb["_driftsheet"].sheet_state == "veryHidden"  # the record of what driftsheet owns
     assert wb["xlwings.conf"]["A1"].value == "Interpreter_Win" and wb["xlwings.conf"]["A3"].value is None
 

@@ -358,6 +358,6 @@ def test_limits_without_a_range_boundary_name_the_cells_to_type(tmp_path, capsys
     radius = L.input_cell("range_radius_m")
     table = L.span(L.RANGE_AREA.data_range())
     assert rc == 1 and len(err.strip().splitlines()) == 1, err
-    assert (f"cell {radius} (Range radius around the pad) is blank and so is the sheet 'Input & Output' cell "
+    assert (f"cell {radius} (Range radius around the pad) is blank and so is the sheet '{L.RANGE_SHEET}' cell "
             f"{L.ref(table[0], table[1])} (Range boundary polygon, the table from here)") in err
     assert err.rstrip().endswith("Nothing was written") and digest(path) == before

@@ -221,6 +221,34 @@ def test_a_0_1_results_book_has_its_old_sheets_and_chart_replaced_not_refused(tm
     assert [s for s in wb.sheetnames if s in L.OUTPUT_SHEETS] == list(L.OUTPUT_SHEETS)
 
 
+def test_a_0_3_results_book_has_its_old_results_and_chart_cleared(tmp_path, capsys):
+    """tests/data/v0_3-results.xlsx: the paper sample run by driftsheet 0.3.0 (500 points, seed
+    1), its scatter's lines below the mean pass's and its chart on the main sheet. Run again,
+    every cell of its old Results area that the new layout leaves out is cleared (a stale
+    number left there would read as this run's), its chart goes, and nothing is refused."""
+    from driftsheet.workbook.record import results_cells
+    path = tmp_path / "old.xlsx"
+    shutil.copy(DATA / "v0_3-results.xlsx", path)
+    before = openpyxl.load_workbook(path)[L.MAIN_SHEET]
+    r0, c0 = L.RESULTS.title()
+    old = {(r, c) for r in range(r0, r0 + 98) for c in range(c0, c0 + 8) if before.cell(r, c).value is not None}
+    assert len(old) > 250
+    rc, out, err = cli(path, "--points", 300, "--seed", 5, capsys=capsys)
+    assert rc == 0 and "claim" not in err, err
+    after = openpyxl.load_workbook(path)[L.MAIN_SHEET]
+    now = results_cells((r0, c0))
+    left = [L.ref(r, c) for r, c in sorted(old - now) if after.cell(r, c).value is not None]
+    assert left == [] and old - now
+    assert after[L.input_cell("mass_kg")].value == 8 and after.cell(*L.RESULTS.line_cell(L.ResultsLayout.RUN_AT, 0)
+                                                                    ).value == "Points (randomised passes)"
+    pkg = Package.from_bytes(path.read_bytes())
+
+    def charts_on(sheet):
+        drawings = [r.target for r in pkg.rels(pkg.sheet_part(sheet)) if r.type.endswith("/drawing")]
+        return sum(r.type.endswith("/chart") for d in drawings for r in pkg.rels(d))
+    assert (charts_on(L.MAIN_SHEET), charts_on(L.POINTS_SHEET)) == (0, 1)
+
+
 def test_a_0_1_json_file_with_f214_runs_with_a_note(tmp_path, capsys):
     from driftsheet.model.inputs import paper_example
     d = paper_example()
@@ -242,11 +270,19 @@ def test_the_results_book_prints_on_a_handful_of_pages_with_nothing_cut_off(tmp_
     pdf = tmp_path / "res.pdf"
     info = subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True).stdout
     pages = int(next(line.split()[-1] for line in info.splitlines() if line.startswith("Pages:")))
-    # as the README says: the input sheet three tall (four where LibreOffice has Carlito, as in Excel),
-    # the two plots, the points' summary and the Report one page each
-    assert pages in (7, 8)
+    # as the README says: the input sheet two pages tall, Range, Model tuning, the two plots,
+    # the points' summary with the scatter and the Report one page each
+    assert pages == 8
     text = [subprocess.run(["pdftotext", "-f", str(i), "-l", str(i), "-layout", str(pdf), "-"], capture_output=True,
                            text=True).stdout for i in range(1, pages + 1)]
+    main = [i for i, t in enumerate(text) if t.rstrip().splitlines()[-1].lstrip().startswith(L.MAIN_SHEET)]
+    assert main == [0, 1]           # issue 21, item 11: two pages tall
+    from helpers import calibri_metrics, pdf_font_sizes
+    assert calibri_metrics(), "Calibri's metrics are needed: apt-get install fonts-crosextra-carlito (.ci/run does)"
+    sizes = pdf_font_sizes(pdf.read_bytes())
+    body = [min(s) for s in (sizes[i] for i in main)]
+    assert min(body) >= 8.0, body   # ... at 8 pt or more (the title row's 14 pt and the footer aside)
+    assert "Warnings" in text[1] and "Failure modes" in text[1]   # the last rows of both columns on the page
     f214 = next(t for t in text if "F214 Input" in t)
     assert all(h in f214 for h in ("Alt (k ft)", "Heading", "Variable", "Speed", "kt"))
     results = next(t for t in text if "Results ±3σ" in t)

@@ -66,7 +66,7 @@ def test_bad_single_inputs_name_sheet_cell_and_label(tmp_path, capsys, key, valu
     rc, err, same = run_bad(tmp_path, capsys, book=book)
     label = SPEC_BY_KEY[key].label
     assert rc == 1 and same
-    assert f"sheet '{L.MAIN_SHEET}' cell {cell_of(key)} ({label})" in err and words in err
+    assert f"sheet '{L.input_sheet(key)}' cell {cell_of(key)} ({label})" in err and words in err
     assert err.count("\n") == 1  # one line
 
 

@@ -23,7 +23,7 @@ def results():
 def test_every_result_line_resolves_against_a_real_result(results):
     for r in results:
         run = run_info(r)
-        for _at, _title, lines in L.RESULTS.SECTIONS:
+        for _at, _col, _title, lines in L.RESULTS.SECTIONS:
             for line in lines:
                 v = line.value(r, run)  # a renamed field raises here, not at a user's run
                 assert v is None or isinstance(v, (int, float, str)), line.name
@@ -57,9 +57,9 @@ def test_every_result_name_is_unique_and_a_cell_of_the_area():
 def test_the_chart_note_says_whose_landings_the_sheet_lists():
     """Landing Points lists the nominal descent's landings, and beside them only each failure
     mode's plotted ones: with modes flown, 'every landing is on Landing Points' was untrue."""
-    assert _run_info(5000).chart_note == "2,000 of 5,000 landings plotted (every landing is on 'Landing Points')"
+    assert _run_info(5000).chart_note == "2,000 of 5,000 landings plotted (columns A to G list every landing)"
     assert _run_info(5000, failures=True).chart_note == (
-        "2,000 of 5,000 nominal landings plotted (every nominal landing is on 'Landing Points'); each failure "
+        "2,000 of 5,000 nominal landings plotted (columns A to G list every nominal landing); each failure "
         "mode's first 2,000 beside them")
     assert _run_info(1000, failures=True).chart_note == (
         "all 1,000 nominal landings plotted; each failure mode's 1,000 beside them")

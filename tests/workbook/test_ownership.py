@@ -69,12 +69,13 @@ def test_user_content_of_every_kind_comes_back_byte_identical(tmp_path, capsys):
     owned = owned_parts(path)
     assert [n for n in first if n not in owned and first[n] != second.get(n)] == []
     assert set(first) - set(second) == set() or set(first) - set(second) <= owned
-    # the text box still shares the main sheet's drawing with driftsheet's chart
+    # the text box is still in the main sheet's drawing, and no chart of driftsheet's beside it
+    # (the landing scatter is on Landing Points)
     pkg = Package.from_bytes(path.read_bytes())
     main = pkg.sheet_part(L.MAIN_SHEET)
     drawing = next(r.target for r in pkg.rels(main) if r.type.endswith("/drawing"))
     xml = pkg.get(drawing)
-    assert b"Range boundary agreed with the landowner" in xml and xml.count(b'name="driftsheet: ') == 1
+    assert b"Range boundary agreed with the landowner" in xml and xml.count(b'name="driftsheet: ') == 0
     assert b"x14:sparklineGroups" in pkg.get(main) and b"x14:sparklineGroups" in pkg.get(pkg.sheet_part("My notes"))
     assert pkg.get("customXml/item1.xml").endswith(b"L3 42</flightcard>")
 

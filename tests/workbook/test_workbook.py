@@ -34,39 +34,42 @@ def test_template_round_trip_gives_the_paper_defaults(tmp_path):
 
 
 def test_every_input_has_a_defined_name_units_and_an_input_style(tmp_path):
+    """Every input on its sheet of the layout: its name there, its label, unit and style."""
     wb = openpyxl.load_workbook(new_book(tmp_path))
-    ws = wb[L.MAIN_SHEET]
     for spec in SPECS:
         assert spec.key in wb.defined_names, spec.key
+        sheet = L.input_sheet(spec.key)
         if spec.key in L.TABLE_AREAS:
             rng = L.TABLE_AREAS[spec.key].data_range()
-            assert list(wb.defined_names[spec.key].destinations)[0][1] == L.qualified("x", rng).split("!")[1]
+            assert list(wb.defined_names[spec.key].destinations)[0] == (sheet, L.qualified("x", rng).split("!")[1])
             continue
+        assert list(wb.defined_names[spec.key].destinations)[0][0] == sheet
+        ws = wb[sheet]
         r, c = L.rc(L.input_cell(spec.key))
         assert ws.cell(r, c - 1).value == spec.label
         assert ws.cell(r, c + 1).value == spec.unit
         assert ws.cell(r, c).fill.fgColor.rgb.endswith("FFF2CC")
-    covered = {str(rng): dv for dv in ws.data_validations.dataValidation for rng in dv.sqref.ranges}
+    covered = {(ws.title, str(rng)): dv for ws in wb for dv in ws.data_validations.dataValidation
+               for rng in dv.sqref.ranges}
     r0, c0, r1, _ = L.span(L.F214_AREA.data_range())
     vrb = f"{L.ref(r0, c0 + 2)}:{L.ref(r1, c0 + 2)}"
-    assert L.input_cell("mass_kg") in covered and vrb in covered  # mass in its bounds; the VRB flag's 0/1 list
+    assert (L.MAIN_SHEET, L.input_cell("mass_kg")) in covered and (L.MAIN_SHEET, vrb) in covered  # VRB: 0/1
     for spec in SPECS:  # every input cell carries the validation its rule gives
         if spec.key in L.TABLE_AREAS:
             continue
-        dv = covered[L.input_cell(spec.key)]
+        dv = covered[L.input_sheet(spec.key), L.input_cell(spec.key)]
         want = spec.rule.validation(L.input_cell(spec.key))
         assert (dv.type, dv.formula1) == (want.kind, want.formula1), spec.key
         assert dv.error.startswith(spec.label) and dv.allow_blank == (not spec.required)
-    assert "auto" in covered[L.input_cell("points")].formula1  # the README advertises points = auto
+    assert "auto" in covered[L.MAIN_SHEET, L.input_cell("points")].formula1  # the README advertises points = auto
 
 
 def test_inputs_are_read_from_moved_areas(tmp_path):
     """A user moves every area (Excel updates the defined names); the reader follows."""
     path = new_book(tmp_path)
     wb = openpyxl.load_workbook(path)
-    ws = wb[L.MAIN_SHEET]
-    last = L.rc(L.LAUNCH_AREA.data_range().split(":")[1])[0]
-    ws.move_range(f"B3:E{last}", rows=60, cols=20)
+    for sheet, areas in L.AREAS_OF_SHEET.items():   # on each of the input sheets
+        wb[sheet].move_range(f"B3:E{max(L.last_row(a) for a in areas)}", rows=60, cols=20)
     for name, dn in list(wb.defined_names.items()):
         sheet, rng = list(dn.destinations)[0]
         if name.startswith("result") or name == L.RESULTS_NAME:
@@ -175,8 +178,9 @@ def chart_xml(path: Path) -> dict[str, list[str]]:
 def test_native_charts_have_the_right_series(tmp_path, capsys):
     path, _ = run_and_load(tmp_path, capsys)
     charts = chart_xml(path)
-    assert len(charts[L.MAIN_SHEET]) == 1 and len(charts[L.WIND_SHEET]) == 2 and len(charts[L.DESCENT_SHEET]) == 2
-    sc = charts[L.MAIN_SHEET][0]
+    assert L.MAIN_SHEET not in charts     # the landing scatter is on Landing Points, beside its data
+    assert len(charts[L.POINTS_SHEET]) == 1 and len(charts[L.WIND_SHEET]) == 2 and len(charts[L.DESCENT_SHEET]) == 2
+    sc = charts[L.POINTS_SHEET][0]
     refs = re.findall(r"<(?:c:)?f>([^<]*)</(?:c:)?f>", sc)
     assert "'Landing Points'!$I$3:$I$2002" in refs and "'Landing Points'!$J$3:$J$2002" in refs
     assert len(re.findall(r"<(?:c:)?ser>", sc)) == 8  # landings, 3 ellipses, 4 markers (with the pad)
@@ -280,7 +284,7 @@ def test_a_typo_in_any_numeric_input_names_its_cell(tmp_path, capsys, key):
     rc, out, err = cli(path, capsys=capsys)
     spec = {s.key: s for s in SPECS}[key]
     assert rc == 1
-    assert f"sheet 'Input & Output' cell {cell} ({spec.label})" in err and "'12x'" in err and "expected" in err
+    assert f"sheet '{L.input_sheet(key)}' cell {cell} ({spec.label})" in err and "'12x'" in err and "expected" in err
     assert digest(path) == before
 
 
@@ -345,11 +349,19 @@ def test_a_tables_numbers_keep_their_digits_whatever_the_format_shows():
     assert values[:6] == ["630.6290772", "46371.5", "3", "1.5", "46371.5416666667", "4"]
 
 
-def test_the_input_sheet_prints_one_landscape_page_wide_at_8_pt_or_more_with_its_chart():
-    """Issue 21, item 11: the print area is the inputs and the Results columns (the chart below
-    the Results, inside it), and Excel's fit-to-width scale puts Calibri 11 at 8 pt or more.
-    Excel draws a column of width w (characters of Calibri 11's 7-pixel digit) as 7·w pixels
-    at 96 dpi; A4 landscape is 842 pt wide, less the page setup's left and right margins."""
+def _print_scale(widths: dict[int, float], c0: int, c1: int, margins, pad_px: float) -> float:
+    """The fit-to-width scale of columns c0 to c1 on landscape A4 (842 pt wide): Excel draws a
+    column of width w (in Calibri 11's 7-pixel digits) as 7·w pixels at 96 dpi (ECMA-376
+    18.3.1.13, the padding counted in w); LibreOffice adds ``pad_px`` more to each column."""
+    width_pt = sum(7 * widths.get(c, 8.43) + pad_px for c in range(c0, c1 + 1)) * 72 / 96
+    return min(1.0, (842 - 72 * (margins[0] + margins[1])) / width_pt)
+
+
+def test_the_main_sheet_prints_one_page_wide_and_two_tall_at_8_pt_or_more():
+    """Issue 21, item 11: the print area is the inputs and the Results columns, landscape, one
+    page wide and two tall, and Calibri 11 prints at 8 pt or more. At 8 pt (a scale of 8/11)
+    the columns fit the page's width, as Excel and as LibreOffice count them, and the rows
+    fit two pages' height: 15 pt rows, the title row (14 pt bold, 18.75 pt) on both pages."""
     import re
 
     from driftsheet.workbook.sheetxml import page_setup_xml
@@ -357,16 +369,35 @@ def test_the_input_sheet_prints_one_landscape_page_wide_at_8_pt_or_more_with_its
     setup = L.PRINT[L.MAIN_SHEET]
     r0, c0, r1, c1 = L.span(setup.area)
     res_row, res_col = L.rc(L.RESULTS.anchor)
-    assert (r0, c0) == (1, 1) and c1 == res_col + L.ResultsLayout.WIDTH - 1 and r1 >= L.INPUTS_LAST_ROW
-    chart_row, chart_col = L.rc(L.RESULTS.chart_anchor())
-    assert chart_col == res_col and chart_row + L.CHART_ROWS - 1 <= r1     # the chart prints with the Results
-    assert chart_row > res_row + L.ResultsLayout.HEIGHT - 1                # below the Warnings, not over them
-    width_pt = sum(7 * MAIN_WIDTHS.get(c, 8.43) for c in range(c0, c1 + 1)) * 72 / 96
+    assert (r0, c0) == (1, 1) and c1 == res_col + L.ResultsLayout.WIDTH - 1
+    assert r1 == max(L.INPUTS_LAST_ROW, res_row + L.ResultsLayout.HEIGHT - 1)   # every input and result
     tail = page_setup_xml(setup)[1]
-    margins = {k: float(v) for k, v in re.findall(r'(left|right)="([\d.]+)"', tail)}
-    assert 'orientation="landscape"' in tail and 'fitToWidth="1"' in tail
-    scale = min(1.0, (842 - 72 * (margins["left"] + margins["right"])) / width_pt)
-    assert 11 * scale >= 8.0, f"prints at {11 * scale:.1f} pt"
+    assert 'orientation="landscape"' in tail and 'fitToWidth="1" fitToHeight="2"' in tail
+    margins = [float(v) for v in re.search(r'<pageMargins left="([\d.]+)" right="([\d.]+)" top="([\d.]+)" '
+                                           r'bottom="([\d.]+)"', tail).groups()]
+    scale = 8 / 11
+    for pad in (0, 5):   # Excel, LibreOffice
+        assert _print_scale(MAIN_WIDTHS, c0, c1, margins, pad) >= scale, pad
+    body = 595.3 - 72 * (margins[2] + margins[3])
+    assert setup.title_rows == "1:1"
+    title, row = 18.75 * scale, 15 * scale
+    pages, used = 1, title
+    for r in range(2, r1 + 1):
+        if used + row > body:
+            pages, used = pages + 1, title
+        used += row
+    assert pages == 2, f"{r1} rows take {pages} pages at 8 pt"
+
+
+def test_the_other_input_sheets_print_on_one_page_at_11_pt_or_8():
+    """The Range and Model tuning sheets print on one page each, their notes whole."""
+    from driftsheet.workbook.template import INPUT_WIDTHS
+    for name in (L.RANGE_SHEET, L.TUNING_SHEET):
+        setup, widths = L.PRINT[name], INPUT_WIDTHS[name]
+        assert (setup.fit_width, setup.fit_height) == (1, 1)
+        page_w = (842 if setup.landscape else 595.3) - 72 * (setup.margins[0] + setup.margins[1])
+        width_pt = sum(7 * widths[c] + 5 for c in widths) * 72 / 96
+        assert page_w / width_pt >= 8 / 11, name
 
 
 def test_the_bundled_theme_is_the_one_openpyxl_writes():
@@ -384,7 +415,7 @@ def test_a_whole_table_in_error_is_named_by_its_first_cell(tmp_path, capsys):
     from helpers import cli, new_book
     book = new_book(tmp_path)
     wb = openpyxl.load_workbook(book)
-    ws = wb[L.MAIN_SHEET]
+    ws = wb[L.LAUNCH_AREA.sheet]
     r0, c0, _, _ = L.span(L.LAUNCH_AREA.data_range())
     for i, (la, lo) in enumerate([(53.0, -1.0), (53.001, -1.0), (53.001, -1.001)]):
         ws.cell(r0 + i, c0 + 2, la)
@@ -392,7 +423,7 @@ def test_a_whole_table_in_error_is_named_by_its_first_cell(tmp_path, capsys):
     wb.save(book)
     rc, out, err = cli(book, "--points", 500, capsys=capsys)
     assert rc == 1 and err.count("\n") == 1
-    assert (f"sheet '{L.MAIN_SHEET}' cell {L.ref(r0, c0)} (Launch area polygon, the table from here): has vertices "
+    assert (f"sheet '{L.RANGE_SHEET}' cell {L.ref(r0, c0)} (Launch area polygon, the table from here): has vertices "
             f"in latitude/longitude but the launch site has none") in err
 
 
@@ -403,12 +434,12 @@ def test_every_inputs_note_is_its_cells_input_message(tmp_path):
     from driftsheet.model.inputs import SPECS
     path = tmp_path / "t.xlsx"
     path.write_bytes(template_bytes())
-    ws = openpyxl.load_workbook(path)[L.MAIN_SHEET]
-    by_cell = {str(d.sqref): d for d in ws.data_validations.dataValidation}
+    wb = openpyxl.load_workbook(path)
+    by_cell = {(ws.title, str(d.sqref)): d for ws in wb for d in ws.data_validations.dataValidation}
     on_sheet = [s for s in SPECS if s.note and s.key in L.AREA_OF_KEY]
     assert len(on_sheet) >= 20
     for s in on_sheet:
-        d = by_cell[L.input_cell(s.key)]
+        d = by_cell[L.input_sheet(s.key), L.input_cell(s.key)]
         assert (d.showInputMessage, d.promptTitle, d.prompt) == (True, s.label[:32], s.note), s.key
         assert d.type == "none" or (d.showErrorMessage and d.error.startswith(f"{s.label}: ")), s.key
 
