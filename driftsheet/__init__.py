@@ -3,7 +3,7 @@
 
 ``Inputs``, ``simulate`` and ``Result`` are imported on first use, so that ``import
 driftsheet`` (and the command line's start) stays quick and light."""
-__version__ = "0.3.0"
+__version__ = "0.4.0"
 
 __all__ = ["Inputs", "simulate", "Result", "InputError", "DriftsheetError", "FileProblem", "__version__"]
 

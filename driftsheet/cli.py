@@ -92,10 +92,11 @@ def _new(argv: list[str]) -> int:
                               "layout has its own")
     if a.lat is not None and a.alt_ft is None:   # a real site with the paper's altitude would cut the winds wrongly
         from .model.inputs import paper_example
-        from .workbook.layout import MAIN_SHEET, input_cell
+        from .workbook.layout import input_cell, input_sheet
         print(f"driftsheet: warning: the launch site's altitude is the paper example's "
               f"{paper_example()['launch_alt_ft']:g} ft AMSL: give --alt-ft, or type yours into sheet "
-              f"'{MAIN_SHEET}' cell {input_cell('launch_alt_ft')} before `driftsheet wind`", file=sys.stderr)
+              f"'{input_sheet('launch_alt_ft')}' cell {input_cell('launch_alt_ft')} before `driftsheet wind`",
+              file=sys.stderr)
     if a.example:
         from .examples import write_example
         write_example(a.example, a.path)

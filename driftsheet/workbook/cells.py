@@ -121,10 +121,10 @@ class Sheet:
     def column_widths(self) -> dict[int, float]:
         """The declared widths, each column widened (up to :data:`MAX_HEADING_WIDTH`) so that
         its headings show whole: a table's headings, and a heading cell with something on
-        its right (bold: two characters of room). The input sheet keeps its declared widths,
-        which its print on one page rests on."""
+        its right (bold: two characters of room). The input sheets keep their declared widths,
+        which their print rests on."""
         out = dict(self.widths)
-        if self.name == L.MAIN_SHEET:
+        if self.name in L.INPUT_SHEETS:
             return out
         filled = {(c.row, c.col) for c in self.cells}
         heads = [(t.col + j, h) for t in self.tables for j, h in enumerate(t.header)]

@@ -109,8 +109,10 @@ def results_anchor(src: CellSource, book: str = "the workbook") -> tuple[int, in
 
 def missing_name(book: str, key: str, label: str, problem: str | None = None) -> DriftsheetError:
     if problem:
-        what = "a block of cells such as 'Input & Output'!$B$6:$E$45" if key in L.TABLE_AREAS else \
-            "a single cell such as 'Input & Output'!$C$52"
+        what = (f"a block of cells such as {L.qualified(L.input_sheet(key), L.TABLE_AREAS[key].data_range())}"
+                if key in L.TABLE_AREAS else
+                f"a single cell such as {L.qualified(L.input_sheet(key), L.input_cell(key))}" if key in L.AREA_OF_KEY
+                else f"a single cell such as {L.qualified(L.MAIN_SHEET, L.input_cell('mass_kg'))}")
         return DriftsheetError(f"{book}: the defined name '{key}' ({label}) {problem}; expected {what}. Point it at "
                                f"the input's cell in Formulas > Name Manager")
     return DriftsheetError(
