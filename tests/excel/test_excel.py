@@ -126,6 +126,20 @@ def test_sheets_and_landing_points_are_written(tmp_path):
     assert sum(a["func"] in ("addPicture", "updatePicture") for a in actions) == 5 + 1
 
 
+def test_a_0_3_books_scatter_picture_on_the_main_sheet_is_deleted(tmp_path):
+    """driftsheet 0.3 put the scatter (a picture under this engine) on Input & Output; it is on
+    Landing Points now, so the button's run deletes the main sheet's old one, and only it."""
+    path = tmp_path / "book.xlsm"
+    path.write_bytes(xlsm_template_bytes())
+    p = payload(path)
+    pic = dict(height=100, width=100, left=0, top=0, lock_aspect_ratio=True)
+    p["sheets"][0]["pictures"] = [dict(pic, name="My logo", id=1),
+                                  dict(pic, name=f"driftsheet {L.SCATTER_TITLE}", id=2)]
+    actions = remote(tmp_path, p)["actions"]
+    deleted = [a for a in actions if a["func"] == "deletePicture"]
+    assert [(a["sheet_position"], a["args"]) for a in deleted] == [(0, [1])]     # the second picture of sheet 0
+
+
 def test_a_typo_is_shown_in_excel_not_as_a_traceback(tmp_path):
     actions = press(tmp_path, {"mass_kg": "eight"})
     alerts = [a for a in actions if a["func"] == "alert"]
