@@ -37,7 +37,7 @@ PROMPT_TITLE_MAX, PROMPT_TEXT_MAX = 32, 255
 #: of the Results area whole (the failure modes' short names among them, J and K) and a run's
 #: date, and columns A to O (the inputs and the Results) print one landscape page wide at 8 pt
 #: or more (layout.PRINT), as Excel and LibreOffice both count a column's width.
-MAIN_WIDTHS = {1: 1, 2: 29, 3: 10, 4: 17, 5: 10, 6: 1, 7: 1, 8: 32, 9: 13, 10: 17, 11: 19, 12: 13, 13: 15, 14: 10,
+MAIN_WIDTHS = {1: 1, 2: 29, 3: 11, 4: 16, 5: 10, 6: 1, 7: 1, 8: 32, 9: 13, 10: 17, 11: 19, 12: 13, 13: 15, 14: 10,
                15: 8}
 #: The other input sheets': the main sheet's input columns, and on Model tuning a notes column
 #: wide enough that each note prints whole.

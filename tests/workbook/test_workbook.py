@@ -389,6 +389,17 @@ def test_the_main_sheet_prints_one_page_wide_and_two_tall_at_8_pt_or_more():
     assert pages == 2, f"{r1} rows take {pages} pages at 8 pt"
 
 
+def test_a_drawn_seed_shows_whole_in_the_seed_cell():
+    """A seed driftsheet drew (under 2**31: ten digits) typed back into the seed cell, as the
+    Run section asks, shows whole: a General cell too narrow for it shows 2.15E+09. Excel fits
+    d digits in a column of width w (7-pixel digits, 5 pixels of padding) where 7·w - 5 >= 7·d."""
+    from driftsheet.workbook.template import MAIN_WIDTHS
+    digits = len(str(2 ** 31 - 1))
+    col = L.rc(L.input_cell("seed"))[1]
+    assert 7 * MAIN_WIDTHS[col] - 5 >= 7 * digits
+    assert col == L.rc(L.input_cell("points"))[1]      # and so does a count of passes up to 10 million
+
+
 def test_the_other_input_sheets_print_on_one_page_at_11_pt_or_8():
     """The Range and Model tuning sheets print on one page each, their notes whole."""
     from driftsheet.workbook.template import INPUT_WIDTHS
