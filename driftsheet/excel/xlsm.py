@@ -58,9 +58,9 @@ VML_REL = "http://schemas.openxmlformats.org/officeDocument/2006/relationships/v
 VBA_REL = "http://schemas.microsoft.com/office/2006/relationships/vbaProject"
 VBA_PART = "xl/vbaProject.bin"
 THEME_REL = "http://schemas.openxmlformats.org/officeDocument/2006/relationships/theme"
-#: The code names of the template's sheets: the input sheets in order, then xlwings.conf.
-CODE_NAMES = {**{name: f"Sheet{i}" for i, name in enumerate(L.INPUT_SHEETS, start=1)},
-              CONF_SHEET: f"Sheet{len(L.INPUT_SHEETS) + 1}"}
+#: The code names of the template's sheets: Input & Output and xlwings.conf as driftsheet 0.3's
+#: books have them (a user's VBA may name them), then the input sheets added since.
+CODE_NAMES = {name: f"Sheet{i}" for i, name in enumerate((L.MAIN_SHEET, CONF_SHEET, *L.INPUT_SHEETS[1:]), start=1)}
 
 
 def conf_sheet() -> Sheet:
@@ -346,23 +346,30 @@ def _drop_button_controls(pkg: Package, part: str) -> None:
     pkg.set(part, xml[:block.start()] + new + xml[block.end():])
 
 
+def code_names(sheets: list[str]) -> dict[str, str]:
+    """The code name of each sheet of a book, in the order of its sheet list: a template
+    sheet's own (:data:`CODE_NAMES`), every other the lowest "SheetN" free. A driftsheet 0.3
+    book, which has two template sheets, gets the numbers 0.3 gave: its VBA may name them."""
+    used = {CODE_NAMES[s] for s in sheets if s in CODE_NAMES}
+    code, n = {}, 1
+    for s in sheets:
+        if s in CODE_NAMES:
+            code[s] = CODE_NAMES[s]
+            continue
+        while f"Sheet{n}" in used:
+            n += 1
+        code[s] = f"Sheet{n}"
+        used.add(code[s])
+    return code
+
+
 def repair_macros(pkg: Package) -> None:
     """Put back our VBA project, the code names and the button, keeping every input, the
     user's own sheets and every module of the user's with its code unchanged: a document
     module for each sheet, in the order of the sheet list (the code the user wrote in a
     document module goes back into the module of the same name)."""
     sheets = [s for s in pkg.sheets() if s.part]
-    code = {}
-    used = set(CODE_NAMES.values())
-    n = len(CODE_NAMES) + 1
-    for s in sheets:
-        if s.name in CODE_NAMES:
-            code[s.name] = CODE_NAMES[s.name]
-        else:
-            while f"Sheet{n}" in used:
-                n += 1
-            code[s.name] = f"Sheet{n}"
-            used.add(code[s.name])
+    code = code_names([s.name for s in sheets])
     own, bodies = users_modules(pkg, {"ThisWorkbook"} | set(code.values()))
     for s in sheets:
         _set_sheet_code_name(pkg, s.name, code[s.name])

@@ -117,6 +117,16 @@ def test_new_xlsm_has_button_vba_and_conf_sheet(tmp_path, capsys):
     assert wb["xlwings.conf"]["A1"].value == "Interpreter_Win" and wb["xlwings.conf"]["A3"].value is None
 
 
+def test_code_names_keep_a_0_3_books_numbers():
+    """0.3's template had two sheets (Sheet1, Sheet2) and numbered the rest from Sheet3; a 0.3
+    book repaired now keeps those numbers (its VBA may say Sheet3), a new one numbers on."""
+    from driftsheet.excel.xlsm import CONF_SHEET, code_names
+    old = [L.MAIN_SHEET, CONF_SHEET, L.WIND_SHEET, "Club data"]
+    assert list(code_names(old).values()) == ["Sheet1", "Sheet2", "Sheet3", "Sheet4"]
+    new = [*L.INPUT_SHEETS, CONF_SHEET, L.WIND_SHEET, "Club data"]
+    assert list(code_names(new).values()) == ["Sheet1", "Sheet3", "Sheet4", "Sheet2", "Sheet5", "Sheet6"]
+
+
 def macro_parts(path: Path):
     with zipfile.ZipFile(path) as z:
         vml = [z.read(n).decode() for n in z.namelist() if n.endswith(".vml")]
