@@ -65,7 +65,8 @@ def _input_validation(spec: Spec, cell: str) -> CellValidation | None:
 
 #: The first line of each input sheet besides the main one, after driftsheet's name.
 SHEET_TITLES = {L.RANGE_SHEET: f"the range's polygons, where a radius on '{L.MAIN_SHEET}' will not do",
-                L.TUNING_SHEET: 'the tuning and the error model (sources: docs/MODEL.md "Randomness and variability")'}
+                L.TUNING_SHEET: 'tuning and error model (sources: docs/MODEL.md "Randomness and variability" and '
+                                '"The forecast error model")'}
 
 
 def _table_cells(area: L.TableArea, defaults: dict[str, Any]) -> tuple[list[Cell], list[CellValidation]]:
