@@ -281,6 +281,9 @@ class BestPad:
     model: str = ""               # the error model whose figure decides at the best pad (short name)
     here_model: str = ""          # and at today's pad (under advice_rule cautious they may differ)
     threshold: float | None = None   # the go/no-go threshold the figures are read against
+    here_ci_high: float | None = None  # the upper end of today's pad's interval
+    clearance_m: float | None = None       # how far inside the range boundary the landings' mean lies (m)
+    here_clearance_m: float | None = None  # and from today's pad
 
     def where(self) -> str:
         """The move in words: "270 m west and 420 m south of today's pad", or that it stays."""
@@ -296,15 +299,32 @@ class BestPad:
         figure = (f"P(outside) {pct_band(self.p, self.ci_low, self.ci_high, places)}"
                   + (f" under the {self.model} model" if self.model else ""))
         if self.stays:
-            return figure
+            return figure + self._depth(self.clearance_m, "")
+        if self.tied:   # as low a P(outside) as today's pad: the pad moved for the margin
+            return (figure + ", as at today's pad" + self._depth(self.clearance_m, "")
+                    + f", against {self.here_clearance_m:,.0f} m from today's pad")
         return (figure + f", against {pct(self.here_p, places)} at today's pad"
                 + (f" (under the {self.here_model} model)" if self.here_model != self.model else ""))
+
+    @staticmethod
+    def _depth(clearance: float | None, tail: str) -> str:
+        if clearance is None or not math.isfinite(clearance):
+            return tail
+        side = "inside" if clearance >= 0 else "outside"
+        return f"; the landings' mean lies {abs(clearance):,.0f} m {side} the range boundary{tail}"
+
+    @property
+    def tied(self) -> bool:
+        """Is P(outside) here the same as at today's pad (its interval too)?"""
+        return (not self.stays and self.here_in_area and self.here_ci_high is not None
+                and (self.ci_high, self.p) == (self.here_ci_high, self.here_p))
 
     def describe(self) -> str:
         """The best pad, its P(outside) with its 95 % interval, and today's, in one line."""
         at = self.where() + (f" ({latlon_words(self.lat_deg, self.lon_deg)})" if self.lat_deg is not None else "")
         if self.stays:
-            return f"{at}: no pad in the launch area ({self.area}) does better in {self.winds}; {self.figures()}"
+            return (f"{at}: no pad in the launch area ({self.area}) has a lower P(outside), nor as low a one "
+                    f"with its landings deeper inside the range, in {self.winds}; {self.figures()}")
         return (f"{at}, in the launch area ({self.area}), in {self.winds}: {self.figures()}"
                 + ("" if self.here_in_area else " (which is outside the launch area)"))
 
@@ -322,8 +342,10 @@ def best_pad(result: Result, area: Boundary, grid: int = 21) -> BestPad:
     from it): a ``grid`` x ``grid`` search over the area's bounding box, pads inside it only,
     then a finer one around its best point (the landings shifted, no new passes: ``result``
     keeps them, ``simulate(..., keep_passes=True)``). Every pad is judged as the run judged
-    today's (:func:`pad_risk`). Today's pad is kept when it is in the area and no position
-    does better."""
+    today's (:func:`pad_risk`): the lowest upper bound of P(outside), then the lowest P, then
+    the landings' mean deepest inside the range boundary (where P(outside) is 0 % over much
+    of the area, the pad with the most margin). Today's pad is kept when it is in the area
+    and no position does better."""
     if area.kind == "radius":
         e_lo, n_lo, e_hi, n_hi = -area.radius_m, -area.radius_m, area.radius_m, area.radius_m
     elif area.kind == "polygon":
@@ -333,6 +355,12 @@ def best_pad(result: Result, area: Boundary, grid: int = 21) -> BestPad:
     spacing = max(e_hi - e_lo, n_hi - n_lo) / (grid - 1)
     fine = spacing / 5
     tried: dict[tuple[float, float], tuple] = {}
+    rso = result.rso
+    mean_e, mean_n = result.scatter.mean_east_m + rso.offset_e, result.scatter.mean_north_m + rso.offset_n
+
+    def depth(e: float, n: float) -> float:
+        """How far inside the range boundary the landings' mean lies with the pad at (e, n)."""
+        return float(rso.boundary.clearance(np.array([mean_e + e]), np.array([mean_n + n]))[0])
 
     def search(es: np.ndarray, ns: np.ndarray):
         ee, nn = np.meshgrid(es, ns)
@@ -340,7 +368,8 @@ def best_pad(result: Result, area: Boundary, grid: int = 21) -> BestPad:
         for e, n in zip(ee.ravel()[keep], nn.ravel()[keep]):
             if (e, n) not in tried:
                 rk = risk_of(result, e, n)
-                tried[(e, n)] = ((rk.ci_high, rk.p), rk)   # the lowest upper bound, then the lowest P
+                tried[(e, n)] = ((rk.ci_high, rk.p, -depth(e, n)), rk)   # the lowest upper bound, the lowest P,
+                # then the most margin
 
     search(np.linspace(e_lo, e_hi, grid), np.linspace(n_lo, n_hi, grid))
     if area.kind == "polygon":   # a sliver the grid misses still has its vertices' mean to try
@@ -351,11 +380,13 @@ def best_pad(result: Result, area: Boundary, grid: int = 21) -> BestPad:
     e0, n0 = min(tried.items(), key=lambda kv: kv[1][0])[0]
     offsets = np.arange(-spacing, spacing + 1e-9, fine)
     search(e0 + offsets, n0 + offsets)
-    (e, n), (_, best) = min(tried.items(), key=lambda kv: kv[1][0])
+    (e, n), (key, best) = min(tried.items(), key=lambda kv: kv[1][0])
     here = risk_of(result)
+    here_key = (here.ci_high, here.p, -depth(0.0, 0.0))
     here_in_area = bool(area.inside(np.array([0.0]), np.array([0.0]))[0])
-    if here_in_area and here.ci_high <= best.ci_high:   # no position does better than today's pad: stay
+    if here_in_area and here_key <= key:   # no position does better than today's pad: stay
         e, n, best = 0.0, 0.0, here
     return BestPad(float(e), float(n), best.p, best.ci_low, best.ci_high, here.p, len(tried), fine,
                    area=area.describe(), here_in_area=here_in_area, model=best.model, here_model=here.model,
-                   threshold=result.decision.threshold if result.decision else None)
+                   threshold=result.decision.threshold if result.decision else None, here_ci_high=here.ci_high,
+                   clearance_m=depth(e, n), here_clearance_m=depth(0.0, 0.0))

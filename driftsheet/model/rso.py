@@ -109,6 +109,23 @@ class Boundary:
             return inside_polygon(east, north, self.polygon_m)
         return np.ones(np.shape(east), dtype=bool)
 
+    def clearance(self, east: np.ndarray, north: np.ndarray) -> np.ndarray:
+        """The signed distance (m) from each point to the boundary: positive inside, negative
+        outside (a circle: its radius less the distance from the pad; a polygon: the distance
+        to its nearest edge). Without a boundary, +inf."""
+        east, north = np.asarray(east, dtype=float), np.asarray(north, dtype=float)
+        if self.kind == "radius":
+            return self.radius_m - np.hypot(east, north)
+        if self.kind != "polygon":
+            return np.full(np.shape(east), np.inf)
+        a = self.polygon_m
+        b = np.roll(a, -1, axis=0)
+        d = b - a                                                    # each edge, from a to b
+        px, py = east[..., None] - a[:, 0], north[..., None] - a[:, 1]
+        t = np.clip((px * d[:, 0] + py * d[:, 1]) / np.maximum((d ** 2).sum(axis=1), 1e-300), 0.0, 1.0)
+        dist = np.hypot(px - t * d[:, 0], py - t * d[:, 1]).min(axis=-1)
+        return np.where(self.inside(east, north), dist, -dist)
+
     def outline(self, n: int = 181) -> tuple[np.ndarray, np.ndarray]:
         """East and north (m from the pad) round the boundary, closed."""
         if self.kind == "radius":

@@ -295,12 +295,40 @@ def test_every_pad_is_judged_as_the_run_judges_its_own(case):
 
 
 def test_a_pad_no_move_betters_is_said_to_stay():
+    """P(outside) is 0 % wherever the pad stands in a 50 km range: the tie goes to the pad that
+    puts the landings' mean deepest inside the range. With the launch area all downwind of
+    today's pad (and across), every move brings the landings nearer the edge: today's pad stays."""
+    import numpy as np
+    r = fly(flight(range_radius_m=50_000.0, points=2000))
+    me, mn = r.scatter.mean_east_m + r.rso.offset_e, r.scatter.mean_north_m + r.rso.offset_n
+    d = np.array([me, mn]) / np.hypot(me, mn)
+    across = np.array([-d[1], d[0]])
+    area = Boundary("polygon", polygon_m=np.array([[0.0, 0.0], 300 * d, 300 * (d + across), 300 * across]))
+    best = best_pad(r, area)
+    assert best.stays and (best.east_m, best.north_m) == (0.0, 0.0)
+    assert best.clearance_m == pytest.approx(50_000.0 - np.hypot(me, mn), abs=1e-6)
+    assert best.describe() == (f"today's pad itself: no pad in the launch area (polygon of 4 vertices) has a lower "
+                               f"P(outside), nor as low a one with its landings deeper inside the range, in the book's "
+                               f"winds; P(outside) 0.00 % (0.00 % to {100 * best.ci_high:.2f} %) under the forecast "
+                               f"model; the landings' mean lies {best.clearance_m:,.0f} m inside the range boundary")
+
+
+def test_with_p_outside_tied_the_best_pad_is_the_one_with_the_most_margin():
+    """In a circle of 300 m round the pad the most margin is 300 m straight upwind: the
+    landings' mean lies 300 m deeper inside a circular range centred on the pad (its
+    clearance is the radius less the mean's distance from the pad), to within the search's
+    fine grid."""
+    import numpy as np
     r = fly(flight(range_radius_m=50_000.0, points=2000))
     best = best_pad(r, Boundary("radius", radius_m=300.0))
-    assert best.stays and (best.east_m, best.north_m) == (0.0, 0.0)
-    assert best.describe() == (f"today's pad itself: no pad in the launch area (circle of 300 m radius around the pad) "
-                               f"does better in the book's winds; P(outside) 0.00 % (0.00 % to "
-                               f"{100 * best.ci_high:.2f} %) under the forecast model")
+    assert not best.stays and best.tied and best.p == best.here_p == 0.0
+    gain = best.clearance_m - best.here_clearance_m
+    assert 300.0 - 2 * best.spacing_m <= gain <= 300.0 + 1e-6
+    me, mn = r.scatter.mean_east_m + r.rso.offset_e, r.scatter.mean_north_m + r.rso.offset_n
+    cos = -(best.east_m * me + best.north_m * mn) / (np.hypot(best.east_m, best.north_m) * np.hypot(me, mn))
+    assert cos > 0.99                                      # against the drift
+    assert ", as at today's pad; the landings' mean lies " in best.describe()
+    assert f"against {best.here_clearance_m:,.0f} m from today's pad" in best.describe()
 
 
 def test_a_surface_wind_over_the_limit_rules_out_the_best_pad_too(tmp_path, capsys):

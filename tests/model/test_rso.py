@@ -168,3 +168,16 @@ def test_a_pad_outside_its_range_polygon_is_warned_of_with_where_the_polygon_lie
                                                                      [0.0, 9000.0, None, None]]
     r = simulate(Inputs.from_dict(dict(d, range_polygon=round_pad)), points=200, seed=1)
     assert not any(w.startswith("The pad lies") for w in r.warnings)
+
+
+def test_clearance_is_the_signed_distance_to_the_boundary():
+    """Inside positive, outside negative: a circle's is its radius less the distance from the
+    pad; a polygon's the distance to the nearest edge, or to a corner beyond the edges' ends
+    (a 400 by 300 m rectangle: a point 30 m east and 40 m north of its north-east corner is
+    50 m outside)."""
+    circle = Boundary("radius", radius_m=1000.0)
+    assert circle.clearance(np.array([300.0, 900.0]), np.array([400.0, 1200.0])).tolist() == [500.0, -500.0]
+    box = Boundary("polygon", polygon_m=np.array([[-100.0, -100.0], [300.0, -100.0], [300.0, 200.0], [-100.0, 200.0]]))
+    got = box.clearance(np.array([0.0, 250.0, 330.0, 100.0]), np.array([0.0, 50.0, 240.0, -160.0]))
+    np.testing.assert_allclose(got, [100.0, 50.0, -50.0, -60.0], atol=1e-9)
+    assert np.isinf(Boundary("none").clearance(np.array([1.0]), np.array([2.0]))).all()
