@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from typing import Any, Callable, Protocol
 
 from ..errors import DriftsheetError, InputError, cell_place
-from ..model.inputs import SPECS, Inputs
+from ..model.inputs import SPEC_BY_KEY, SPECS, Inputs
 from . import layout as L
 
 
@@ -101,7 +101,7 @@ def results_anchor(src: CellSource, book: str = "the workbook") -> tuple[int, in
     rows, cols = L.RESULTS_EXTENT
     if anchor[0] + rows - 1 > L.EXCEL_MAX_ROWS or anchor[1] + cols - 1 > L.EXCEL_MAX_COLUMNS:
         raise DriftsheetError(f"{book}: the defined name '{L.RESULTS_NAME}' points at {L.ref(*anchor)}, where the "
-                              f"Results area ({rows} rows by {cols} columns with its chart) does not fit on the sheet; "
+                              f"Results area ({rows} rows by {cols} columns) does not fit on the sheet; "
                               f"expected a cell with room for it, up to {L.ref(L.EXCEL_MAX_ROWS - rows + 1, 1)[1:]} "
                               f"rows down and column {L.ref(1, L.EXCEL_MAX_COLUMNS - cols + 1)[:-1]}")
     return anchor
@@ -113,8 +113,13 @@ def missing_name(book: str, key: str, label: str, problem: str | None = None) ->
                 if key in L.TABLE_AREAS else
                 f"a single cell such as {L.qualified(L.input_sheet(key), L.input_cell(key))}" if key in L.AREA_OF_KEY
                 else f"a single cell such as {L.qualified(L.MAIN_SHEET, L.input_cell('mass_kg'))}")
+        spec = SPEC_BY_KEY.get(key)
+        default = spec.default if spec is not None else None
+        optional = spec is not None and not spec.required and key != L.F214_AREA.key
+        shown = "none" if default in (None, (), "") else f"{default:g}" if isinstance(default, float) else f"{default}"
         return DriftsheetError(f"{book}: the defined name '{key}' ({label}) {problem}; expected {what}. Point it at "
-                               f"the input's cell in Formulas > Name Manager")
+                               f"the input's cell in Formulas > Name Manager"
+                               + (f", or delete the name to take the default ({shown})" if optional else ""))
     return DriftsheetError(
         f"{book}: the defined name '{key}' ({label}) is missing or does not point to a cell; this does not look "
         f"like a driftsheet workbook. Run `driftsheet new book.xlsx` for a template and copy your values into it")

@@ -171,6 +171,27 @@ def test_names_in_the_forms_excel_writes_get_one_line(tmp_path, capsys, name, te
     assert "unexpected" not in err and digest(path) == before
 
 
+def test_a_deleted_optional_input_may_lose_its_name(tmp_path, capsys):
+    """The Range sheet deleted (a range given by its radius has no use for it): Excel leaves
+    the polygons' names at #REF!. The line names the cells it expects, and says the name of an
+    optional input may go instead; without it the run takes the default (no polygon). A
+    required input's line does not offer that."""
+    path = new_book(tmp_path)
+    with_name(path, "range_polygon", "#REF!")
+    rc, err = run(path, capsys)
+    assert rc == 1 and err.count("\n") == 1
+    assert (f"expected a block of cells such as {L.qualified(L.RANGE_SHEET, L.RANGE_AREA.data_range())}. Point it "
+            f"at the input's cell in Formulas > Name Manager, or delete the name to take the default (none)") in err
+    wb = openpyxl.load_workbook(path)
+    del wb.defined_names["range_polygon"]
+    wb.save(path)
+    rc, out, err = cli(path, "--points", 200, "--no-save", "--json", capsys=capsys)
+    assert rc == 0 and json.loads(out)["inputs"]["range_polygon"] == []
+    with_name(path, "mass_kg", "'Input & Output'!#REF!")
+    rc, err = run(path, capsys)
+    assert rc == 1 and "delete the name" not in err
+
+
 # ---------------------------------------------------------------------- 6, 7: moved areas, inserted rows
 def libreoffice_edit(tmp_path, jobs):
     """Apply edits through LibreOffice (one office process for every book)."""
