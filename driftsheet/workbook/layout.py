@@ -86,6 +86,7 @@ CHART_ROWS = math.ceil(CHART_SIZE_CM[1] / (15 / 72 * 2.54))
 EXCEL_MAX_ROWS = 1_048_576
 EXCEL_MAX_COLUMNS = 16_384   # XFD
 POINTS_HEADER_ROWS = 2       # Landing Points: header and units rows
+POINTS_COLUMN_WIDTH = 12     # Landing Points: every column's width (characters)
 RESULTS_NAME = "results"     # defined name of the Results area's top-left cell
 BUTTON_CELLS = "Q1:S2"       # the .xlsm's "Press to Run" button covers these cells
 
@@ -305,11 +306,12 @@ class PointsLayout:
         """The scatter chart's top-left cell: below the markers, one row clear."""
         return ref(2 + len(POINTS_MARKS) + 2, self.marks_col)
 
-    @property
-    def print_setup(self) -> PrintSetup:
-        """The markers, the note and the chart: never the million rows, nor the chart's data."""
+    def print_setup(self, note_chars: int = 0) -> PrintSetup:
+        """The markers, the note (whole: columns of 12 characters enough for ``note_chars``)
+        and the chart: never the million rows, nor the chart's data."""
         rows = rc(self.chart_anchor)[0] + CHART_ROWS
-        return PrintSetup(True, 1, 1, f"{ref(1, self.marks_col)}:{ref(rows, self.note[1] + 8)}")
+        right = self.note[1] + max(8, math.ceil(note_chars / POINTS_COLUMN_WIDTH))
+        return PrintSetup(True, 1, 1, f"{ref(1, self.marks_col)}:{ref(rows, right)}")
 
 
 def input_cell(key: str) -> str:

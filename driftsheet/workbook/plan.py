@@ -294,7 +294,9 @@ def _points_sheet(result: Result, run: L.RunInfo) -> Sheet:
     place = L.PointsLayout(len(chart_tab.columns))   # the chart goes below the markers, whose column its data sets
     chart = replace(chart, anchor=place.chart_anchor)
     cells = [Cell(*place.note, run.chart_note, style="note")]
-    return Sheet(L.POINTS_SHEET, cells, [pts, chart_tab, marks], [chart], {c: 12.0 for c in range(1, place.note[1])},
-                 print_setup=place.print_setup)
+    widths = {c: float(L.POINTS_COLUMN_WIDTH) for c in range(1, place.note[1])}
+    widths[place.marks_col] = float(max(map(len, L.POINTS_MARKS)) + 2)   # "Mean-pass touchdown" whole
+    return Sheet(L.POINTS_SHEET, cells, [pts, chart_tab, marks], [chart], widths,
+                 print_setup=place.print_setup(len(run.chart_note)))
 
 

@@ -299,13 +299,19 @@ def test_the_sheets_carry_a_page_setup(written):
         assert b"<pageSetup" in xml and b'fitToPage="1"' in xml, s.name
     names = {(d.name, d.local_sheet_id): d.text for d in pkg.defined_names()}
     idx = [s.name for s in pkg.sheets()].index(L.POINTS_SHEET)
-    # the print area is the markers and the note, wherever the grown chart data puts them:
-    # the paper sample has a boundary, so 2 + 6 + 2 columns of chart data
-    area = L.PointsLayout(10).print_setup.area
-    assert names[("_xlnm.Print_Area", idx)] == L.qualified(L.POINTS_SHEET, area)
+    # the print area is the markers, the note (whole) and the chart, wherever the grown chart
+    # data puts them: the paper sample has a boundary, so 2 + 6 + 2 columns of chart data
+    place = L.PointsLayout(10)
     ws = openpyxl.load_workbook(written["results paper-example.xlsx"])[L.POINTS_SHEET]
-    r0, c0 = L.rc(area.split(":")[0])
+    note = ws.cell(*place.note).value
+    area = place.print_setup(len(note)).area
+    assert names[("_xlnm.Print_Area", idx)] == L.qualified(L.POINTS_SHEET, area)
+    r0, c0, r1, c1 = L.span(area)
     assert ws.cell(r0, c0).value == "Marker" and ws.cell(r0 + 2, c0).value == "Sub-apogee point"
+    assert (c1 - place.note[1] + 1) * L.POINTS_COLUMN_WIDTH >= len(note)          # the note prints whole
+    assert ws.column_dimensions[L.ref(1, c0)[:-1]].width >= len("Mean-pass touchdown")   # and the markers' names
+    chart_row, chart_col = L.rc(place.chart_anchor)
+    assert c0 <= chart_col and chart_row + L.CHART_ROWS <= r1                      # and so does the chart
 
 
 # ---------------------------------------------------------------------- macros that lost their way
