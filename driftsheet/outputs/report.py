@@ -56,6 +56,7 @@ class Report:
     advice: str
     inputs: list[Fact]
     results: list[Fact]
+    results_title: str               # "Results (around the pad)", and whose landings with failure modes set
     modes: FactTable
     models: FactTable
     same_note: str | None
@@ -121,16 +122,15 @@ def report(result, run_at: str, book: str = "") -> Report:
     sw = result.surface
     d = result.decision
     named = bool(d and d.figures_note())   # the advice follows another model than these figures: say whose
-    nominal = ", nominal" if result.failures_set else ""   # the landings' figures: the failure modes have their table
     results = [
         Fact("P(outside), nominal" + (f" ({d.book_model.short})" if named else ""),
              pct_band(po.p, po.ci_low, po.ci_high, result.p_places) if po else "—"),
         Fact("Surface wind", f"{sw.mph:.1f} mph (limit {inp.surface_wind_limit_mph:g} mph)" if sw.known
              else "not known: limit not checked"),
         Fact("Mean pass, from pad", f"{rso.touchdown_range_m:,.0f} m at {rso.touchdown_bearing_deg:.0f}°"),
-        Fact("Range from pad ± 3σ" + nominal, f"{pad_range.mean:,.0f} ± {3 * pad_range.sd:,.0f} m"),
-        Fact("Radii 50 / 95 / 99.7 %" + nominal, f"{radii[0.5]:,.0f} / {radii[0.95]:,.0f} / {radii[0.997]:,.0f} m"),
-        Fact("99.7 % ellipse" + nominal, f"{el.semi_major_m:,.0f} × {el.semi_minor_m:,.0f} m, "
+        Fact("Range from pad ± 3σ", f"{pad_range.mean:,.0f} ± {3 * pad_range.sd:,.0f} m"),
+        Fact("Radii 50 / 95 / 99.7 %", f"{radii[0.5]:,.0f} / {radii[0.95]:,.0f} / {radii[0.997]:,.0f} m"),
+        Fact("99.7 % ellipse", f"{el.semi_major_m:,.0f} × {el.semi_minor_m:,.0f} m, "
                                + (f"axis {el.orientation_deg:.0f}°" if el.axis_determined else "nearly round")),
         Fact("Descent time", f"{td.descent_time_s:,.0f} s"),
         Fact("Landing speed", f"{td.landing_speed_ms:.1f} m/s"),
@@ -148,6 +148,7 @@ def report(result, run_at: str, book: str = "") -> Report:
                f"Winds: {result.wind_source.describe()}"],
         verdict=result.verdict, headline=HEADLINES[result.verdict], advice=result.advice,
         inputs=inputs, results=results, modes=mode_table(result), models=model_table(result), same_note=same,
+        results_title="Results (around the pad" + ("; the nominal descent's" if result.failures_set else "") + ")",
         warnings=list(result.warnings),
         footer=[f"Model: {result.model}.  Seed {result.seed}.  Run {run_at} UTC.  driftsheet {__version__}.",
                 DISCLAIMER])

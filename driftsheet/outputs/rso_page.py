@@ -259,7 +259,7 @@ def report_figure(result, run_at: str, book: str = ""):
     fig.text(0.815, 0.825, "F214 wind profile", fontsize=9, ha="center")
 
     _rows(fig.add_axes((0.06, 0.275, 0.41, 0.175)), "Key inputs", [(f.label, f.text) for f in facts.inputs], 7)
-    _rows(fig.add_axes((0.53, 0.275, 0.42, 0.175)), "Results (around the pad)",
+    _rows(fig.add_axes((0.53, 0.275, 0.42, 0.175)), facts.results_title,
           [(f.label, f.text) for f in facts.results], 7)
     for t, box in ((facts.modes, (0.06, 0.15, 0.585, 0.1)), (facts.models, (0.675, 0.15, 0.285, 0.1))):
         _table(fig.add_axes(box), t.title if t is facts.models else "Failure modes (the same winds and error model)",

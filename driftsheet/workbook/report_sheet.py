@@ -38,7 +38,7 @@ class ReportLayout:
     MIN_ADVICE_LINES = 4
     FACTS_ROWS = 11                     # "Key inputs" | "Results" headers and the facts below them
     INPUT_COLS = (1, 3)                 # label, value
-    RESULT_COLS = (7, 9)                # (labels of at most two columns, values of four)
+    RESULT_COLS = (7, 10)               # labels of three columns, values of three
     CHART_ROWS = 25
     CHART_SIZE_CM = (19.0, 12.5)
     DATA_COL = LAST_COL + 3             # the chart's data, beyond the print area
@@ -105,7 +105,7 @@ def report_sheet(result: Result, run_at: str, book: str = "") -> Sheet:
             text = lines[i] if c == 1 and i < len(lines) else None
             cells.append(Cell(lay.BANNER_ROW + i, c, text, "@", banner + ("_head" if i == 0 else "")))
     cells += _facts_cells(lay.facts_row, lay.INPUT_COLS, "Key inputs", facts.inputs)
-    cells += _facts_cells(lay.facts_row, lay.RESULT_COLS, "Results (around the pad)", facts.results)
+    cells += _facts_cells(lay.facts_row, lay.RESULT_COLS, facts.results_title, facts.results)
     row = lay.tables_row
     for table in (facts.modes, facts.models):
         cells += _table_cells(row, table)

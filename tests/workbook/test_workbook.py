@@ -492,3 +492,28 @@ def test_the_facts_above_a_table_are_never_dropped():
     assert fit_facts(rows, 10) == rows
     got = fit_facts(rows, 9)
     assert got[:8] == rows[:8] and got[8] == ("More", "fact 8: value 8; fact 9: value 9")
+
+
+@pytest.mark.parametrize("sample", ["paper-example.xlsx", "launch-window.xlsx"])
+def test_every_fact_of_the_report_sheet_shows_whole_in_its_columns(sample):
+    """A fact's label ran under its value ("Range from pad ± 3σ, nor"): each label fits the
+    columns before its value, and each value the columns up to the next block (or the page's
+    edge). Calibri's letters, spaces and punctuation average under nine-tenths of a digit's
+    width (a: 0.48 em, i: 0.23, space: 0.23, a digit: 0.51)."""
+    from driftsheet import simulate
+    from driftsheet.outputs.report import report
+    from driftsheet.workbook.report_sheet import LAYOUT, WIDTHS
+    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    from helpers import ROOT
+    path = ROOT / "samples" / sample
+    facts = report(simulate(read_book_inputs(path, path.read_bytes()).values, points=2000, seed=1), "now")
+
+    def room(first, last):
+        return sum(WIDTHS[c] for c in range(first, last + 1))
+    blocks = ((LAYOUT.INPUT_COLS, LAYOUT.RESULT_COLS[0] - 1, facts.inputs),
+              (LAYOUT.RESULT_COLS, LAYOUT.LAST_COL, facts.results))
+    for (label_col, value_col), last, rows in blocks:
+        for f in rows:
+            assert 0.9 * len(f.label) <= room(label_col, value_col - 1), f.label
+            assert 0.9 * len(f.text) <= room(value_col, last), (f.label, f.text)
+    assert facts.results_title.endswith("; the nominal descent's)") == (sample == "launch-window.xlsx")
