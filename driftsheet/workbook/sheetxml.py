@@ -212,6 +212,32 @@ def extent(sheet) -> tuple[int, int]:
     return max(rows + [1]), max(cols + [1])
 
 
+#: Excel's default row height (pixels at 96 dpi: 15 pt).
+ROW_PX = 20
+
+
+def print_extent(sheet) -> tuple[int, int]:
+    """The last row and column a plan Sheet prints: its cells and tables, and the rows and
+    columns each chart and picture covers from its anchor (Excel's 7-pixel digit, 20-pixel
+    rows). Not a long text's run into the empty columns beyond: LibreOffice widens the page
+    for that, and shrinks every other line to fit."""
+    from .cells import DEFAULT_WIDTH
+    from .drawing import png_size
+    last_row, last_col = extent(sheet)
+    widths = sheet.column_widths()
+    shapes = [(ch.anchor, ch.size_cm[0] / 2.54 * 96, ch.size_cm[1] / 2.54 * 96) for ch in sheet.charts]
+    shapes += [(anchor, *png_size(png)) for anchor, png in sheet.images]
+    for anchor, w_px, h_px in shapes:
+        r0, c0 = L.rc(anchor)
+        col, px = c0, 0.0
+        while px < w_px:
+            px += 7 * widths.get(col, DEFAULT_WIDTH)
+            col += 1
+        last_row = max(last_row, r0 + math.ceil(h_px / ROW_PX) - 1)
+        last_col = max(last_col, col - 1)
+    return last_row, last_col
+
+
 def page_setup_xml(setup) -> tuple[str, str]:
     """(the sheetPr's pageSetUpPr, the pageMargins/pageSetup/headerFooter elements)."""
     if setup is None:

@@ -13,6 +13,8 @@ Every other part comes back byte-identical.
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ..errors import DriftsheetError
 from . import layout as L
 from .drawing import (OUR_NAME, anchor_name, anchor_rids, anchors, chart_anchor, chart_xml, drawing_xml,
@@ -23,7 +25,7 @@ from .plan import WritePlan
 from .ownership import (check_sheets, claim_problem, main_sheet_names, marked, record_written, results_claim,
                         rows_to_read, shifts_of)
 from .record import Record, first_row, read_record, results_cells, sheet_values
-from .sheetxml import cell_xml, ensure_drawing, patch_cells, replaces_formula, worksheet_xml
+from .sheetxml import cell_xml, ensure_drawing, patch_cells, print_extent, replaces_formula, worksheet_xml
 from .styles import Styles
 
 REL_STYLES = "http://schemas.openxmlformats.org/officeDocument/2006/relationships/styles"
@@ -128,6 +130,8 @@ def print_names(pkg: Package, sheet: Sheet) -> dict:
     names = [s.name for s in pkg.sheets()]
     idx = names.index(sheet.name)
     ps = sheet.print_setup
+    if ps and not ps.area and sheet.name not in L.INPUT_SHEETS:   # driftsheet's: what it wrote, charts included
+        ps = replace(ps, area=f"A1:{L.ref(*print_extent(sheet))}")
     area = L.qualified(sheet.name, ps.area) if ps and ps.area else None
     titles = None
     if ps and ps.title_rows:

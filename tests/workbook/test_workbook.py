@@ -517,3 +517,27 @@ def test_every_fact_of_the_report_sheet_shows_whole_in_its_columns(sample):
             assert 0.9 * len(f.label) <= room(label_col, value_col - 1), f.label
             assert 0.9 * len(f.text) <= room(value_col, last), (f.label, f.text)
     assert facts.results_title.endswith("; the nominal descent's)") == (sample == "launch-window.xlsx")
+
+
+def test_a_sheet_of_driftsheets_prints_what_it_wrote_not_a_long_lines_run():
+    """The Limits sheet printed microscopic in LibreOffice: its 400-character best-pad line ran
+    on to the right, and LibreOffice widened the page for it. A sheet of driftsheet's without
+    a print area of its own prints its cells, tables, charts and pictures: a chart of 16 by
+    10 cm at I12 covers 11 columns of 8.43 characters (7 px each: 59 px, 16 cm = 605 px) and
+    19 rows of 20 px (10 cm = 378 px)."""
+    from driftsheet.workbook.cells import Cell, Chart, Sheet
+    from driftsheet.workbook.package import Package
+    from driftsheet.workbook.sheetxml import print_extent
+    from driftsheet.workbook.writer import StylesPart, print_names, write_sheet
+    sheet = Sheet(L.LIMITS_SHEET, [Cell(2, 2, "x" * 400)], charts=[Chart(L.LIMITS_SHEET, "I12", "t", "x", "y", [],
+                                                                         size_cm=(16.0, 10.0))],
+                  print_setup=L.PrintSetup(True, 1, 0))
+    assert print_extent(sheet) == (30, 19)
+    pkg = Package.from_bytes(template_bytes())
+    write_sheet(pkg, sheet, StylesPart(pkg))
+    names = print_names(pkg, sheet)
+    area = next(d for (n, _), d in names.items() if n == "_xlnm.Print_Area")
+    assert area.text == L.qualified(L.LIMITS_SHEET, "A1:S30")
+    # the user's input sheets keep none: what they add there prints too
+    assert print_names(pkg, Sheet(L.RANGE_SHEET, [], print_setup=L.PRINT[L.RANGE_SHEET]))[
+        ("_xlnm.Print_Area", [s.name for s in pkg.sheets()].index(L.RANGE_SHEET))] is None
