@@ -55,7 +55,16 @@ FORECAST_TABLE_ROW = 16
 #: (P(outside), touchdown range against time) beside it.
 WINDOW_SHEET = "Launch Window"
 WINDOW_TABLE_ROW = 20
-WINDOW_CHARTS = ("Q2", "Q24")
+#: The window's two charts, side by side below its table (so that the sheet prints one page
+#: wide at the table's width): the first from column A, the second from column G.
+WINDOW_CHART_COLS = (1, 7)
+
+
+def window_chart_anchors(hours: int) -> tuple[str, str]:
+    """Where the window's charts go: two rows below the table of ``hours`` hours (its header
+    and units rows above them)."""
+    row = WINDOW_TABLE_ROW + 2 + hours + 2
+    return tuple(f"{column_letters(c)}{row}" for c in WINDOW_CHART_COLS)
 
 #: Every sheet driftsheet may own in a book, and so write whole. A sheet of one of these
 #: names counts as driftsheet's only where the record lists it and carries driftsheet's marker.

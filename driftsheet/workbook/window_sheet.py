@@ -82,12 +82,13 @@ def window_sheet(win: Window, about: list[tuple[str, object]]) -> Sheet:
     # P(outside) zoomed to its own highest interval
     highs = [h.risk.ci_high for h in win.hours if h.risk is not None]
     y_top = min(1.0, max(highs) * 1.1) if highs and max(highs) > 0 else None
+    at = L.window_chart_anchors(n)
     charts = [
-        Chart(s, L.WINDOW_CHARTS[0], "P(landing outside the range) by hour", "Valid time (UTC)", "P(outside)",
+        Chart(s, at[0], "P(landing outside the range) by hour", "Valid time (UTC)", "P(outside)",
               [series_of("P(outside)", s, table, 0, 6, n, "marker", COLOURS["mean_pass"]),
                series_of("95 % high", s, table, 0, 8, n, "line", COLOURS["upper"])],
               x_lim=x_lim, y_lim=(0.0, y_top) if y_top else None, x_format=x_fmt, y_format="0.0%", x_major=step),
-        Chart(s, L.WINDOW_CHARTS[1], "Touchdown range from the pad by hour", "Valid time (UTC)", "Range (m)",
+        Chart(s, at[1], "Touchdown range from the pad by hour", "Valid time (UTC)", "Range (m)",
               [series_of("Mean-pass touchdown", s, table, 0, 3, n, "marker", COLOURS["points"]),
                series_of("99.7 % radius", s, table, 0, 5, n, "line", COLOURS["radius"])], x_lim=x_lim,
               x_format=x_fmt, x_major=step),

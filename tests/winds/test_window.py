@@ -126,6 +126,17 @@ def test_the_launch_window_sheet_holds_the_table_and_two_native_charts(tmp_path,
     assert all('formatCode="dd hh:mm"' in c for c in ours)
     from openpyxl.utils.datetime import to_excel
     assert excel_time("2026-12-15T12:00Z") == to_excel(datetime.datetime(2026, 12, 15, 12))
+    # the charts side by side below the table, each in the columns it spans, so that the sheet
+    # prints one page wide at the table's width (they stood right of it, and the page shrank to 5 pt)
+    from driftsheet.workbook.sheetxml import print_extent
+    from driftsheet.workbook.window_sheet import window_sheet
+    sheet = window_sheet(o.window, o.about)
+    (r1, c1), (r2, c2) = (L.rc(ch.anchor) for ch in sheet.charts)
+    assert r1 == r2 > L.WINDOW_TABLE_ROW + 1 + len(o.window.hours) and (c1, c2) == (1, 7)
+    widths = sheet.column_widths()
+    spans = [sum(7 * widths[c] for c in range(a, b)) for a, b in ((c1, c2), (c2, len(HEADER) + 1))]
+    assert all(s >= ch.size_cm[0] / 2.54 * 96 for s, ch in zip(spans, sheet.charts))
+    assert print_extent(sheet)[1] == len(HEADER)
 
 
 def test_the_window_report_page_and_failure_modes(tmp_path, open_meteo, capsys):
