@@ -142,8 +142,8 @@ NARROW_MARGINS = (0.25, 0.25, 0.45, 0.45, 0.2, 0.2)
 @dataclass(frozen=True)
 class PrintSetup:
     """How a sheet prints: orientation, pages wide and tall to fit (0: as many as it takes),
-    the print area (None: the whole sheet), the rows repeated on every page and the page's
-    margins (:data:`MARGINS`)."""
+    the print area (None: the whole sheet), the rows repeated on every page, the page's
+    margins (:data:`MARGINS`) and the rows a new page starts after."""
 
     landscape: bool = True
     fit_width: int = 1
@@ -151,6 +151,7 @@ class PrintSetup:
     area: str | None = None
     title_rows: str | None = None
     margins: tuple[float, ...] = MARGINS
+    breaks_after: tuple[int, ...] = ()
 
 
 # ---------------------------------------------------------------------- input areas

@@ -250,6 +250,10 @@ def page_setup_xml(setup) -> tuple[str, str]:
     tail = (f'<pageMargins {margins}/>'
             f'<pageSetup paperSize="9" orientation="{orient}"{fit_attrs}/>'
             '<headerFooter><oddFooter>&amp;L&amp;A&amp;RPage &amp;P of &amp;N</oddFooter></headerFooter>')
+    if setup.breaks_after:   # manual page breaks: a break's id is the last row of the page before it
+        n = len(setup.breaks_after)
+        tail += (f'<rowBreaks count="{n}" manualBreakCount="{n}">'
+                 + "".join(f'<brk id="{r}" max="16383" man="1"/>' for r in setup.breaks_after) + "</rowBreaks>")
     return fit, tail
 
 

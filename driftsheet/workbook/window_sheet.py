@@ -94,5 +94,8 @@ def window_sheet(win: Window, about: list[tuple[str, object]]) -> Sheet:
               x_format=x_fmt, x_major=step),
     ]
     widths = {1: 24, 2: 13, 3: 12, 4: 20, 5: 12, 6: 16, 7: 13, 8: 12, 9: 12, 10: 12, 11: 15, 12: 16, 13: 11}
+    # the facts and the table on the first page, the charts on a page of their own (no table
+    # header repeated over them), the blank row above them with them: a chart's place is
+    # reckoned from rows of the default height, and the title row is taller
     return Sheet(s, cells, [table], charts, widths, freeze_rows=0,
-                 print_setup=L.PrintSetup(True, 1, 0, None, f"{L.WINDOW_TABLE_ROW}:{L.WINDOW_TABLE_ROW + 1}"))
+                 print_setup=L.PrintSetup(True, 1, 0, breaks_after=(L.rc(at[0])[0] - 2,)))

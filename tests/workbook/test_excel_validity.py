@@ -282,6 +282,11 @@ def test_the_results_book_prints_on_a_handful_of_pages_with_nothing_cut_off(tmp_
     sizes = pdf_font_sizes(pdf.read_bytes())
     body = [min(s) for s in (sizes[i] for i in main)]
     assert min(body) >= 8.0, body   # ... at 8 pt or more (the title row's 14 pt and the footer aside)
+    # and so does every other sheet, but the Report, which holds the whole report on one page
+    report = [i for i, t in enumerate(text) if t.rstrip().splitlines()[-1].lstrip().startswith(L.REPORT_SHEET)]
+    assert len(report) == 1
+    assert {i: min(s) for i, s in enumerate(sizes) if i != report[0] and min(s) < 8.0} == {}
+    assert min(sizes[report[0]]) >= 7.0
     assert "Warnings" in text[1] and "Failure modes" in text[1]   # the last rows of both columns on the page
     f214 = next(t for t in text if "F214 Input" in t)
     assert all(h in f214 for h in ("Alt (k ft)", "Heading", "Variable", "Speed", "kt"))

@@ -71,3 +71,29 @@ def test_the_launch_window_sheet_and_its_charts_open(tmp_path):
         assert len(re.findall(r"<c:pt idx=\"\d+\"><c:v>([^<]+)</c:v>", xml)) >= 2 * 12
     titles = " ".join(re.findall(r"<a:t>([^<]+)</a:t>", " ".join(charts)))
     assert "P(landing outside the range) by hour" in titles and "Touchdown range from the pad by hour" in titles
+
+
+def test_the_launch_window_and_limits_sheets_print_at_a_readable_size(tmp_path):
+    """The Launch Window sheet (its charts right of its table) and the Limits sheet (its
+    best-pad line running on) printed at 5 pt and under 3 pt in LibreOffice. With Calibri's
+    metrics both print at 6 pt or more now (the window's thirteen columns and the limits'
+    tables with their charts beside them take a landscape page's width at about 6.5 pt; their
+    pages, --report, are the printouts), and the window's charts on a page of their own."""
+    import subprocess
+
+    from driftsheet.workbook import layout as L
+    from helpers import calibri_metrics, pdf_font_sizes
+    book = tmp_path / "both.xlsx"
+    assert cli("window", ROOT / "samples" / "launch-window.xlsx", "-o", book, "--points", 500, "-q")[0] == 0
+    assert cli("limits", book, "--area-radius", 500, "--points", 500, "-q")[0] == 0
+    out, _ = convert(tmp_path, [book], "pdf", "pdf")
+    pdf = out / "both.pdf"
+    sizes = pdf_font_sizes(pdf.read_bytes())
+    feet = [subprocess.run(["pdftotext", "-f", str(i + 1), "-l", str(i + 1), "-layout", str(pdf), "-"],
+                           capture_output=True, text=True).stdout.rstrip().splitlines()[-1].split()
+            for i in range(len(sizes))]
+    pages = {name: [min(sizes[i]) for i, f in enumerate(feet) if " ".join(f).startswith(name)]
+             for name in (L.WINDOW_SHEET, L.LIMITS_SHEET)}
+    assert calibri_metrics(), "Calibri's metrics are needed: apt-get install fonts-crosextra-carlito (.ci/run does)"
+    assert all(pages.values()) and min(min(v) for v in pages.values()) >= 6.0, pages
+    assert len(pages[L.WINDOW_SHEET]) == 2                  # the facts and the table, then the charts
