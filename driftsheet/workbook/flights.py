@@ -56,8 +56,11 @@ def _keyed_sheet(name: str, columns, rows: list[list], width: float) -> Sheet:
         for j, v in enumerate(row, start=1):
             if v is not None:
                 cells.append(Cell(L.FLIGHT_FIRST_ROW + i, j, v, style="label"))
+    # a row a flight and a column an input: at full size across as many pages as the columns
+    # take (fitted to one page wide, 35 columns printed at 2.6 pt), the flight's name and the
+    # headers on each
     return Sheet(name, cells, widths={j: width for j in range(1, len(columns) + 1)},
-                 print_setup=L.PrintSetup(True, 1, 0, None, "1:2"))
+                 print_setup=L.PrintSetup(True, 0, 0, None, "1:2", title_cols="A:A"))
 
 
 def flights_package(flights: list[dict] = (), levels: list[list] = ()) -> Package:

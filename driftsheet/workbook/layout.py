@@ -143,7 +143,8 @@ NARROW_MARGINS = (0.25, 0.25, 0.45, 0.45, 0.2, 0.2)
 class PrintSetup:
     """How a sheet prints: orientation, pages wide and tall to fit (0: as many as it takes),
     the print area (None: the whole sheet), the rows repeated on every page, the page's
-    margins (:data:`MARGINS`) and the rows a new page starts after."""
+    margins (:data:`MARGINS`), the rows a new page starts after and the columns repeated on
+    every page."""
 
     landscape: bool = True
     fit_width: int = 1
@@ -152,6 +153,7 @@ class PrintSetup:
     title_rows: str | None = None
     margins: tuple[float, ...] = MARGINS
     breaks_after: tuple[int, ...] = ()
+    title_cols: str | None = None     # the columns repeated on every page ("A:A")
 
 
 # ---------------------------------------------------------------------- input areas

@@ -130,13 +130,19 @@ def print_names(pkg: Package, sheet: Sheet) -> dict:
     names = [s.name for s in pkg.sheets()]
     idx = names.index(sheet.name)
     ps = sheet.print_setup
-    if ps and not ps.area and sheet.name not in L.INPUT_SHEETS:   # driftsheet's: what it wrote, charts included
+    if ps and not ps.area and sheet.name in L.OWNED_SHEETS:   # driftsheet's own: what it wrote, charts included
+        # (a sheet the user types into, as Flights, keeps none: rows added there print too)
         ps = replace(ps, area=f"A1:{L.ref(*print_extent(sheet))}")
     area = L.qualified(sheet.name, ps.area) if ps and ps.area else None
-    titles = None
+    quoted = "'" + sheet.name.replace("'", "''") + "'!"
+    parts = []
+    if ps and ps.title_cols:   # Excel writes the columns first: 'Sheet'!$A:$A,'Sheet'!$1:$2
+        a, b = ps.title_cols.split(":")
+        parts.append(f"{quoted}${a}:${b}")
     if ps and ps.title_rows:
         a, b = ps.title_rows.split(":")
-        titles = "'" + sheet.name.replace("'", "''") + f"'!${a}:${b}"
+        parts.append(f"{quoted}${a}:${b}")
+    titles = ",".join(parts) or None
     return {("_xlnm.Print_Area", idx): DefinedName("_xlnm.Print_Area", idx, area) if area else None,
             ("_xlnm.Print_Titles", idx): DefinedName("_xlnm.Print_Titles", idx, titles) if titles else None}
 

@@ -541,3 +541,18 @@ def test_a_sheet_of_driftsheets_prints_what_it_wrote_not_a_long_lines_run():
     # the user's input sheets keep none: what they add there prints too
     assert print_names(pkg, Sheet(L.RANGE_SHEET, [], print_setup=L.PRINT[L.RANGE_SHEET]))[
         ("_xlnm.Print_Area", [s.name for s in pkg.sheets()].index(L.RANGE_SHEET))] is None
+
+
+def test_the_flights_sheet_prints_at_full_size_across_pages_with_its_names_and_headers():
+    """Its 35 columns fitted to one page wide printed at 2.6 pt: it prints at full size over
+    as many pages as its columns take, the flights' names (column A) and the two header rows
+    repeated on each, as Excel writes such print titles."""
+    from driftsheet.workbook.flights import flights_template_bytes
+    from driftsheet.workbook.package import Package
+    pkg = Package.from_bytes(flights_template_bytes())
+    idx = [s.name for s in pkg.sheets()].index(L.FLIGHTS_SHEET)
+    names = {(d.name, d.local_sheet_id): d.text for d in pkg.defined_names()}
+    assert names[("_xlnm.Print_Titles", idx)] == "'Flights'!$A:$A,'Flights'!$1:$2"
+    assert ("_xlnm.Print_Area", idx) not in names         # the user's sheet: flights added below it print too
+    xml = pkg.get(pkg.sheet_part(L.FLIGHTS_SHEET)).decode()
+    assert "fitToPage" not in xml and 'orientation="landscape"' in xml
