@@ -284,6 +284,7 @@ class BestPad:
     here_ci_high: float | None = None  # the upper end of today's pad's interval
     clearance_m: float | None = None       # how far inside the range boundary the landings' mean lies (m)
     here_clearance_m: float | None = None  # and from today's pad
+    nominal: bool = False                  # failure modes set: that mean is the nominal descent's landings'
 
     def where(self) -> str:
         """The move in words: "270 m west and 420 m south of today's pad", or that it stays."""
@@ -299,19 +300,20 @@ class BestPad:
         figure = (f"P(outside) {pct_band(self.p, self.ci_low, self.ci_high, places)}"
                   + (f" under the {self.model} model" if self.model else ""))
         if self.stays:
-            return figure + self._depth(self.clearance_m, "")
+            return figure + self._depth()
         if self.tied:   # as low a P(outside) as today's pad: the pad moved for the margin
-            return (figure + ", as at today's pad" + self._depth(self.clearance_m, "")
+            return (figure + ", as at today's pad" + self._depth()
                     + f", against {self.here_clearance_m:,.0f} m from today's pad")
         return (figure + f", against {pct(self.here_p, places)} at today's pad"
                 + (f" (under the {self.here_model} model)" if self.here_model != self.model else ""))
 
-    @staticmethod
-    def _depth(clearance: float | None, tail: str) -> str:
-        if clearance is None or not math.isfinite(clearance):
-            return tail
-        side = "inside" if clearance >= 0 else "outside"
-        return f"; the landings' mean lies {abs(clearance):,.0f} m {side} the range boundary{tail}"
+    def _depth(self) -> str:
+        """How far inside the range boundary the landings' mean lies here, in words."""
+        c = self.clearance_m
+        if c is None or not math.isfinite(c):
+            return ""
+        whose = "the nominal descent's landings' mean" if self.nominal else "the landings' mean"
+        return f"; {whose} lies {abs(c):,.0f} m {'inside' if c >= 0 else 'outside'} the range boundary"
 
     @property
     def tied(self) -> bool:
@@ -389,4 +391,4 @@ def best_pad(result: Result, area: Boundary, grid: int = 21) -> BestPad:
     return BestPad(float(e), float(n), best.p, best.ci_low, best.ci_high, here.p, len(tried), fine,
                    area=area.describe(), here_in_area=here_in_area, model=best.model, here_model=here.model,
                    threshold=result.decision.threshold if result.decision else None, here_ci_high=here.ci_high,
-                   clearance_m=depth(e, n), here_clearance_m=depth(0.0, 0.0))
+                   clearance_m=depth(e, n), here_clearance_m=depth(0.0, 0.0), nominal=result.failures_set)

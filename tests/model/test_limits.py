@@ -329,6 +329,11 @@ def test_with_p_outside_tied_the_best_pad_is_the_one_with_the_most_margin():
     assert cos > 0.99                                      # against the drift
     assert ", as at today's pad; the landings' mean lies " in best.describe()
     assert f"against {best.here_clearance_m:,.0f} m from today's pad" in best.describe()
+    # with failure modes set, the mean is the nominal descent's landings' (P(outside) is of all descents)
+    modes = best_pad(fly(flight(range_radius_m=50_000.0, points=2000, p_main_fails_pct=1.0)),
+                     Boundary("radius", radius_m=300.0))
+    assert modes.nominal and "; the nominal descent's landings' mean lies " in modes.describe()
+    assert not best.nominal
 
 
 def test_a_surface_wind_over_the_limit_rules_out_the_best_pad_too(tmp_path, capsys):
