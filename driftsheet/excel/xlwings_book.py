@@ -30,6 +30,7 @@ from ..workbook.cells import Cell, Chart
 from ..workbook.plan import WritePlan, build_plan
 from ..workbook.forecast_sheets import winds_of_book
 from ..workbook.names import BadReference, reference
+from ..workbook.writer import print_setup_of
 from ..workbook.xlsx_reader import is_percent_format
 from ..workbook.ownership import (check_sheets, claim_problem, is_ours, main_sheet_names, marked, record_written,
                                   results_claim, rows_to_read, shifts_of)
@@ -247,6 +248,8 @@ def write_plan(book, rep: WritePlan, native_charts: bool = False) -> list[str]:
             bottom = t.first_data_row + min(t.nrows, AUTOFIT_ROWS) - 1 if t.nrows else t.row + 1
             ws.range((t.row, t.col), (bottom, t.col + len(t.header) - 1)).columns.autofit()
         _charts(book, rep, ws, sheet.charts, native_charts)
+        if native_charts:   # desktop Excel: the page setup through its object model, as the file writer's
+            _page_setup(ws, print_setup_of(sheet))
         for i, (anchor, png) in enumerate(sheet.images):
             _picture(ws, png, f"driftsheet {sheet.name} {i + 1}", anchor)
         record.sheets.add(sheet.name)
@@ -272,6 +275,35 @@ def _write_record(book, record: Record) -> None:
             ws.api.Visible = 2  # xlSheetVeryHidden (desktop Excel's object model)
         except (AttributeError, OSError) as e:
             _say(f"could not hide the record sheet ({type(e).__name__}: {e})")
+
+
+#: Excel's XlPageOrientation.
+XL_PORTRAIT, XL_LANDSCAPE = 1, 2
+
+
+def _page_setup(ws, setup: "L.PrintSetup | None") -> None:
+    """Set a sheet's page setup through Excel's object model (PageSetup, HPageBreaks), as
+    :func:`driftsheet.workbook.sheetxml.page_setup_xml` writes it into a file: orientation,
+    fit to pages (False: as many as it takes), print area and titles, margins (points), the
+    manual page breaks."""
+    if setup is None:
+        return
+    ps = ws.api.PageSetup
+    ps.Orientation = XL_LANDSCAPE if setup.landscape else XL_PORTRAIT
+    ps.PaperSize = 9    # xlPaperA4
+    if setup.fit_width or setup.fit_height:
+        ps.Zoom = False
+        ps.FitToPagesWide = setup.fit_width or False
+        ps.FitToPagesTall = setup.fit_height or False
+    if setup.area:
+        ps.PrintArea = ":".join(L.ref(*L.rc(p), absolute=True) for p in setup.area.split(":"))
+    ps.PrintTitleRows = "$" + setup.title_rows.replace(":", ":$") if setup.title_rows else ""
+    ps.PrintTitleColumns = "$" + setup.title_cols.replace(":", ":$") if setup.title_cols else ""
+    for attr, inches in zip(("LeftMargin", "RightMargin", "TopMargin", "BottomMargin", "HeaderMargin",
+                             "FooterMargin"), setup.margins):
+        setattr(ps, attr, inches * 72)
+    for r in setup.breaks_after:
+        ws.api.HPageBreaks.Add(ws.api.Range(f"A{r + 1}"))
 
 
 def _chart_name(title: str) -> str:

@@ -125,14 +125,21 @@ def write_sheet(pkg: Package, sheet: Sheet, styles: StylesPart) -> str:
     return part
 
 
+def print_setup_of(sheet: Sheet) -> L.PrintSetup | None:
+    """How ``sheet`` prints: its declared setup, and on one of driftsheet's own sheets without
+    a print area the area of what it wrote, charts included (a sheet the user types into, as
+    Flights, keeps none: rows added there print too)."""
+    ps = sheet.print_setup
+    if ps and not ps.area and sheet.name in L.OWNED_SHEETS:
+        ps = replace(ps, area=f"A1:{L.ref(*print_extent(sheet))}")
+    return ps
+
+
 def print_names(pkg: Package, sheet: Sheet) -> dict:
     """The sheet's print area and print titles as local defined names (None to remove)."""
     names = [s.name for s in pkg.sheets()]
     idx = names.index(sheet.name)
-    ps = sheet.print_setup
-    if ps and not ps.area and sheet.name in L.OWNED_SHEETS:   # driftsheet's own: what it wrote, charts included
-        # (a sheet the user types into, as Flights, keeps none: rows added there print too)
-        ps = replace(ps, area=f"A1:{L.ref(*print_extent(sheet))}")
+    ps = print_setup_of(sheet)
     area = L.qualified(sheet.name, ps.area) if ps and ps.area else None
     quoted = "'" + sheet.name.replace("'", "''") + "'!"
     parts = []

@@ -200,3 +200,24 @@ def test_the_excel_button_reads_a_percent_cell_as_excel_shows_it():
     spec = SPEC_BY_KEY["outside_threshold_pct"]
     shown = [as_shown(spec, src.value("S", c), lambda c=c: src.shows_percent("S", c)) for c in ("C1", "C2", "C3")]
     assert shown == [pytest.approx(5.0), 0.05, 0.05]
+
+
+def test_under_desktop_excel_a_sheet_gets_the_page_setup_the_file_writer_gives_it():
+    """Press to Run under desktop Excel (Windows) sets each sheet's page setup through Excel's
+    object model, as the file writer writes it: A4, orientation, fit to pages (False for as
+    many as it takes), print area and titles absolute, margins in points, manual breaks. Excel
+    itself cannot run here: a stand-in object records what is set."""
+    from types import SimpleNamespace
+
+    from driftsheet.excel.xlwings_book import XL_LANDSCAPE, _page_setup
+    breaks = []
+    ws = SimpleNamespace(api=SimpleNamespace(PageSetup=SimpleNamespace(), Range=lambda a: f"range {a}",
+                                             HPageBreaks=SimpleNamespace(Add=breaks.append)))
+    setup = L.PrintSetup(True, 1, 0, "A1:M54", "20:21", L.NARROW_MARGINS, (33,), "A:A")
+    _page_setup(ws, setup)
+    ps = ws.api.PageSetup
+    assert (ps.Orientation, ps.PaperSize, ps.Zoom, ps.FitToPagesWide, ps.FitToPagesTall) == (XL_LANDSCAPE, 9, False,
+                                                                                          1, False)
+    assert (ps.PrintArea, ps.PrintTitleRows, ps.PrintTitleColumns) == ("$A$1:$M$54", "$20:$21", "$A:$A")
+    assert (ps.LeftMargin, ps.TopMargin, ps.FooterMargin) == (0.25 * 72, 0.45 * 72, 0.2 * 72)
+    assert breaks == ["range A34"]                          # a new page from row 34
