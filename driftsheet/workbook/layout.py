@@ -52,7 +52,7 @@ ENSEMBLE_SHEET = "Ensemble Winds"
 FORECAST_TABLE_ROW = 16
 #: driftsheet window: the hours of the launch window, their table from this header row (its
 #: facts above it, what the verdicts are judged against among them), and its two charts
-#: (P(outside), touchdown range against time) beside it.
+#: (P(outside), touchdown range against time) below it.
 WINDOW_SHEET = "Launch Window"
 WINDOW_TABLE_ROW = 20
 #: The window's two charts, side by side below its table (so that the sheet prints one page
@@ -135,7 +135,7 @@ def qualified(sheet: str, cell_or_range: str) -> str:
 
 #: Page margins (inches): left, right, top, bottom, header, footer.
 MARGINS = (0.3, 0.3, 0.6, 0.6, 0.3, 0.3)
-#: The main sheet's: narrow enough that its 92 rows print on two pages at 8 pt or more.
+#: The main sheet's: narrow enough that its inputs and Results print on two pages at 8 pt or more.
 NARROW_MARGINS = (0.25, 0.25, 0.45, 0.45, 0.2, 0.2)
 
 
