@@ -346,8 +346,9 @@ def best_pad(result: Result, area: Boundary, grid: int = 21) -> BestPad:
     keeps them, ``simulate(..., keep_passes=True)``). Every pad is judged as the run judged
     today's (:func:`pad_risk`): the lowest upper bound of P(outside), then the lowest P, then
     the landings' mean deepest inside the range boundary (where P(outside) is 0 % over much
-    of the area, the pad with the most margin). Today's pad is kept when it is in the area
-    and no position does better."""
+    of the area, the pad with the most margin), then the shortest move from today's pad (no
+    step sideways that gains nothing). Today's pad is kept when it is in the area and no
+    position does better."""
     if area.kind == "radius":
         e_lo, n_lo, e_hi, n_hi = -area.radius_m, -area.radius_m, area.radius_m, area.radius_m
     elif area.kind == "polygon":
@@ -370,8 +371,8 @@ def best_pad(result: Result, area: Boundary, grid: int = 21) -> BestPad:
         for e, n in zip(ee.ravel()[keep], nn.ravel()[keep]):
             if (e, n) not in tried:
                 rk = risk_of(result, e, n)
-                tried[(e, n)] = ((rk.ci_high, rk.p, -depth(e, n)), rk)   # the lowest upper bound, the lowest P,
-                # then the most margin
+                # the lowest upper bound, the lowest P, the most margin, then the shortest move
+                tried[(e, n)] = ((rk.ci_high, rk.p, -depth(e, n), float(np.hypot(e, n))), rk)
 
     search(np.linspace(e_lo, e_hi, grid), np.linspace(n_lo, n_hi, grid))
     if area.kind == "polygon":   # a sliver the grid misses still has its vertices' mean to try
@@ -384,7 +385,7 @@ def best_pad(result: Result, area: Boundary, grid: int = 21) -> BestPad:
     search(e0 + offsets, n0 + offsets)
     (e, n), (key, best) = min(tried.items(), key=lambda kv: kv[1][0])
     here = risk_of(result)
-    here_key = (here.ci_high, here.p, -depth(0.0, 0.0))
+    here_key = (here.ci_high, here.p, -depth(0.0, 0.0), 0.0)
     here_in_area = bool(area.inside(np.array([0.0]), np.array([0.0]))[0])
     if here_in_area and here_key <= key:   # no position does better than today's pad: stay
         e, n, best = 0.0, 0.0, here

@@ -394,3 +394,17 @@ def test_limits_without_a_range_boundary_name_the_cells_to_type(tmp_path, capsys
     assert (f"cell {radius} (Range radius around the pad) is blank and so is the sheet '{L.RANGE_SHEET}' cell "
             f"{L.ref(table[0], table[1])} (Range boundary polygon, the table from here)") in err
     assert err.rstrip().endswith("Nothing was written") and digest(path) == before
+
+
+def test_where_the_margin_ties_too_the_best_pad_is_the_shortest_move():
+    """A westerly and a range whose east edge is the nearest everywhere: every pad on a
+    north-south line has the same margin, so the best pad is straight upwind (west), not a
+    corner of the search's grid with a step north or south that gains nothing."""
+    square = [[-50_000, -50_000], [20_000, -50_000], [20_000, 50_000], [-50_000, 50_000]]
+    r = fly(flight(range_radius_m=None, range_polygon=square, points=2000))
+    import numpy as np
+    area = Boundary("polygon", polygon_m=np.array([[-300.0, -300.0], [300.0, -300.0], [300.0, 300.0], [-300.0, 300.0]]))
+    best = best_pad(r, area)                      # its whole west side is as far from the east edge
+    assert best.tied and best.east_m == pytest.approx(-300.0, abs=best.spacing_m)
+    assert abs(best.north_m) <= best.spacing_m
+    assert best.clearance_m - best.here_clearance_m == pytest.approx(-best.east_m, abs=1e-6)   # every metre west
