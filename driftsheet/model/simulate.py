@@ -562,7 +562,7 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
     configured = configured_model(inp, setup.has_ensemble)
     # the forecast model's deep σ grows with the age: it flies the passes, or is one of the models compared
     flies_forecast = configured.key == "forecast"
-    compared = compare_models and (inp.range_radius_m is not None or bool(inp.range_polygon))
+    compared = compare_models and setup.boundary.kind != "none"   # the other models are flown only against a boundary
     if flies_forecast or (compared and (inp.error_model == "forecast" or inp.advice_rule == "cautious")):
         late = age_note(inp, wind_source.valid_time, wind_source.fetched, scatter=flies_forecast)
         if late:
@@ -627,7 +627,7 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
     # the failure modes: every mean pass; passes where the mode has a probability
     weighted = [m for m in setup.modes if m.probability > 0]
     failing = [m for m in weighted if m is not nominal]
-    others = error_models(inp, setup.has_ensemble)[1:] if compare_models and rso.outside else []
+    others = error_models(inp, setup.has_ensemble)[1:] if compared else []
     n_cmp = min(n, inp.compare_max_points)   # the comparison models' passes, each with its own interval
     extra = _Extra(progress, n * len(failing) + n_cmp * len(others) * len(weighted))
     outcomes = [setup.outcome(nominal, flight, rso)]
