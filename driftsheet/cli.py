@@ -563,13 +563,15 @@ def _limits(argv: list[str]) -> int:
     if a.json:
         print(json.dumps(_jsonable(o.to_dict()), indent=1))
         return 0
+    from .model.limits import BOOK_WINDS
+    from .window_command import JUDGED_LABELS
     about = dict(o.about)
     models = list(dict.fromkeys(t.model for _, lim in o.rows for t in lim.trials))
     print(f"driftsheet {__version__}: apogee limits, seed {o.seed}, "
           + (f"{models[0]} model" if len(models) == 1 else
              f"the {' or '.join(models)} model, the most cautious in each trial (advice_rule cautious)" if models
              else "no trial flown"))
-    for key in ("Winds", "Error model", "Forecast age", *JUDGED_KEYS[:2]):
+    for key in ("Winds", "Error model", "Forecast age", *JUDGED_LABELS[:2]):
         if about.get(key):
             print(f"{key:<18} {about[key]}")
     for t, lim in o.rows:
@@ -661,25 +663,19 @@ def _window(argv: list[str]) -> int:
     return 0
 
 
-#: A limit's label without --hours: the F214 Input area's winds.
-BOOK_WINDS = "the book's winds"
-#: The facts a window's or the limits' verdicts are judged against, printed above them.
-JUDGED_KEYS = ("Threshold", "Range boundary", "Surface wind limit")
-
-
 def window_summary(o) -> str:
     """The window as a table for the terminal."""
     from .model.window import VERDICT_WORDS
     from .workbook.layout import WINDOW_SHEET
     from .model.wording import passes_words
-    from .window_command import flown_passes
+    from .window_command import JUDGED_LABELS, flown_passes
     combined = any(h.result.combined for h in o.window.hours if h.ok)
     lines = [f"driftsheet {__version__}: launch window of {counted(len(o.window.hours), 'hour')}, "
              f"{passes_words(o.points, flown_passes(o.window.hours))} an hour, "
              f"seed {o.seed}" + ("; P(outside) of all descents, weighted by the failure modes' chances" if combined
                                  else "")]
     about = dict(o.about)
-    lines += [f"{key:<18} {about[key]}" for key in JUDGED_KEYS if about.get(key)]
+    lines += [f"{key:<18} {about[key]}" for key in JUDGED_LABELS[:3] if about.get(key)]   # the modes: in the line above
     lines += [f"{'Valid time (UTC)':<18} {'wind mph':>8} {'touchdown m':>11} {'99.7 % m':>9} {'P(outside) (95 % interval)':>31} "
              f"{'model':>8}  advice"]
     for h in o.window.hours:

@@ -13,7 +13,7 @@ from pathlib import Path
 from .errors import DriftsheetError, InputError
 from .model.decision import configured_model
 from .model.geo import to_east_north, to_latlon
-from .model.limits import TRIAL_START_POINTS, BestPad, Limit, apogee_limit, best_pad, risk_of
+from .model.limits import BOOK_WINDS, TRIAL_START_POINTS, BestPad, Limit, apogee_limit, best_pad, risk_of
 from .model.montecarlo import new_seed
 from .model.rso import Boundary, launch_area_from_inputs
 from .model.simulate import simulate
@@ -123,7 +123,7 @@ def run_limits(path: Path | str, out: Path | str | None = None, *, hours: bool =
                 best = best_pad(result, area)
             except InputError as e:
                 raise run.error(e) from None
-            best = replace(best, winds=f"the winds of {hour}" if hour else "the book's winds")
+            best = replace(best, winds=f"the winds of {hour}" if hour else BOOK_WINDS)
             if not best.here_in_area:
                 run.notes.append(f"today's pad is outside the launch area ({area.describe()}): the best pad is "
                                  f"inside it, and 'here' is today's pad")

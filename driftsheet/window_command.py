@@ -226,6 +226,9 @@ def hour_warnings(hours: list[Hour]) -> list[str]:
     return said_once([(h.valid_time, h.result.warnings) for h in hours if h.ok])
 
 
+#: The labels of the facts a window's or the limits' verdicts are judged against
+#: (:func:`judged_facts`), in their order.
+JUDGED_LABELS = ("Threshold", "Range boundary", "Surface wind limit", "Failure modes")
 #: Where P(outside) is combined over the failure modes, or not, as a fact.
 FAILURE_FACT = {True: "set: P(outside) is of all descents, weighted by their chances",
                 False: "none set: P(outside) is of the nominal descent"}
@@ -238,12 +241,12 @@ def judged_facts(inp: Inputs) -> list[tuple[str, str]]:
     boundary = boundary_from_inputs(inp, to_east_north)
     where = {"radius": "range_radius_m", "polygon": "range_polygon"}.get(
         boundary.kind, "range_radius_m and range_polygon are blank: no P(outside), and no advice on the range")
-    return [("Threshold", f"{inp.outside_threshold_pct:g} % of landings outside (outside_threshold_pct): GO where "
-                          f"the whole 95 % interval of P(outside) lies below it, NO-GO where it lies above"),
-            ("Range boundary", f"{boundary.describe()} ({where})"),
-            ("Surface wind limit", f"{inp.surface_wind_limit_mph:g} mph at the pad (surface_wind_limit_mph): no "
-                                   f"launch above it"),
-            ("Failure modes", FAILURE_FACT[any_failure(inp)])]
+    return list(zip(JUDGED_LABELS, (
+        f"{inp.outside_threshold_pct:g} % of landings outside (outside_threshold_pct): GO where the whole 95 % "
+        f"interval of P(outside) lies below it, NO-GO where it lies above",
+        f"{boundary.describe()} ({where})",
+        f"{inp.surface_wind_limit_mph:g} mph at the pad (surface_wind_limit_mph): no launch above it",
+        FAILURE_FACT[any_failure(inp)])))
 
 
 def said_facts(about: list[tuple[str, object]]) -> list[tuple[str, object]]:

@@ -261,6 +261,10 @@ def apogee_limit(inp: Inputs, fly, top_ft: float, *, step_ft: float = STEP_FT,
     return lim
 
 
+#: Whose winds a limit without an hour flew: the F214 Input area's.
+BOOK_WINDS = "the book's winds"
+
+
 @dataclass(frozen=True)
 class BestPad:
     """The pad position in the launch area with the lowest P(outside)."""
@@ -277,7 +281,7 @@ class BestPad:
     lon_deg: float | None = None
     area: str = ""                # the launch area, in words
     here_in_area: bool = True     # whether today's pad stands in the launch area
-    winds: str = "the book's winds"   # whose winds the landings flew: the book's, or an hour's
+    winds: str = BOOK_WINDS           # whose winds the landings flew: the book's, or an hour's
     model: str = ""               # the error model whose figure decides at the best pad (short name)
     here_model: str = ""          # and at today's pad (under advice_rule cautious they may differ)
     threshold: float | None = None   # the go/no-go threshold the figures are read against

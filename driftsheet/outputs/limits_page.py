@@ -11,6 +11,7 @@ import numpy as np
 from matplotlib.ticker import MaxNLocator, PercentFormatter
 
 from .. import __version__
+from ..model.limits import BOOK_WINDS
 from ..model.rso import TAIL
 from ..model.wording import level_pct
 from ..utc import parse_utc
@@ -57,7 +58,7 @@ def _trials_axes(ax, lim, hour) -> None:
     ax.set_yscale("symlog", linthresh=lim.threshold / 10, linscale=0.5)
     ax.set_ylim(0.0, 1.0)
     ax.yaxis.set_major_formatter(PercentFormatter(1.0, decimals=1))
-    ax.set_xlabel("apogee (ft AGL)" + (f", winds of {hour}" if hour else ", the book's winds"), fontsize=7.5)
+    ax.set_xlabel("apogee (ft AGL)" + (f", winds of {hour}" if hour else f", {BOOK_WINDS}"), fontsize=7.5)
     ax.set_ylabel("P(outside)", fontsize=7.5)
     ax.legend(fontsize=6, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=3, frameon=False)
 
@@ -117,7 +118,7 @@ def _map_axes(ax, result, best, area, hour) -> None:
     ax.yaxis.set_major_locator(MaxNLocator(5))
     ax.tick_params(labelsize=6.5)
     ax.set_title(f"Landings at the book's apogee ({result.inputs.apogee_ft:,.0f} ft AGL)"
-                 + (f", winds of {hour}" if hour else ", the book's winds"), fontsize=7.5)
+                 + (f", winds of {hour}" if hour else f", {BOOK_WINDS}"), fontsize=7.5)
     ax.set_xlabel("east of today's pad (m)", fontsize=7.5)
     ax.set_ylabel("north (m)", fontsize=7.5)
     ax.grid(alpha=0.3)
@@ -160,7 +161,7 @@ def limits_figure(outcome, about: list[tuple[str, object]], book: str = ""):
         t, lim = shown
         und = ("" if not lim.undecided else f"{lim.undecided[0]:,.0f} ft" if lim.undecided[0] == lim.undecided[1]
                else f"{lim.undecided[0]:,.0f}–{lim.undecided[1]:,.0f} ft")
-        table.append([t or "the book's winds", f"{lim.limit_ft:,.0f} ft" if lim.limit_ft is not None else "—",
+        table.append([t or BOOK_WINDS, f"{lim.limit_ft:,.0f} ft" if lim.limit_ft is not None else "—",
                       f"{lim.nogo_ft:,.0f} ft" if lim.nogo_ft is not None else "—", und, f"{len(lim.trials)}",
                       textwrap.shorten(lim.brief or lim.stopped, 60) if lim.stopped else ""])
     step = 1.0 / (max(len(table), 12) + 1.5)
