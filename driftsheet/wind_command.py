@@ -280,7 +280,7 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
             old = read_stored(book, data, L.ENSEMBLE_SHEET, owned_sheet_names(pkg))
             if old is not None and old.times and not stale_note(old):
                 fetched = dict(prov).get("Fetched (UTC)") or "now"
-                sheets.append(marked_stale(old, f"yes: the F214 rows were fetched again ({kind}, {times[0]}, "
+                sheets.append(marked_stale(old, f"the F214 rows were fetched again ({kind}, {times[0]}, "
                                                 f"fetched {fetched}) without --ensemble; these members are of "
                                                 f"{old.times[0]}" + (f" to {old.times[-1]}" if len(old.times) > 1
                                                                      else ""), ENSEMBLE_TITLE))

@@ -346,21 +346,23 @@ def _held(stored: Stored) -> str:
 
 #: The provenance row that marks an Ensemble Winds sheet as stale.
 STALE = "Stale"
+#: How that row's value begins: a flag on the sheet, before the reason.
+STALE_FLAG = "yes: "
 
 
 def stale_note(stored: Stored | None) -> str | None:
     """Why a stored ensemble is stale (the F214 rows were fetched again without it), or None:
-    the sheet's "Stale" row without its "yes: ", which reads as a flag on the sheet but not
+    the sheet's "Stale" row without its flag ("yes: "), which reads as a flag on the sheet but not
     inside a sentence ("is stale (the F214 rows were fetched again ...)")."""
     if stored is None:
         return None
     why = stored.provenance.get(STALE)
-    return str(why).removeprefix("yes: ") if why else None
+    return str(why).removeprefix(STALE_FLAG) if why else None
 
 
 def marked_stale(stored: Stored, why: str, title: str) -> Sheet:
-    """The stored ensemble's sheet again, with a provenance row that says why it is stale."""
-    prov = Provenance([item for item in stored.provenance.items if item[0] != STALE] + [(STALE, why)])
+    """The stored ensemble's sheet again, with a provenance row that says it is stale, and why."""
+    prov = Provenance([item for item in stored.provenance.items if item[0] != STALE] + [(STALE, STALE_FLAG + why)])
     return forecast_sheet(L.ENSEMBLE_SHEET, title, prov, [stored.profiles[t] for t in stored.times])
 
 
