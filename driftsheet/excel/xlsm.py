@@ -123,7 +123,7 @@ def build_xlsm(values: dict | None = None) -> Package:
         sheet.code_name = CODE_NAMES[sheet.name]
     pkg = book_with_sheets([*sheets, conf_sheet()], names)
     cells, result_names = blank_results()
-    write_plan(pkg, WritePlan(L.RESULTS.title(), cells, result_names, [], [], None), "the template")
+    write_plan(pkg, WritePlan(L.RESULTS.title(), cells, result_names, [], None), "the template")
     return pkg
 
 

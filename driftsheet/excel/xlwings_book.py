@@ -254,7 +254,6 @@ def write_plan(book, rep: WritePlan, native_charts: bool = False) -> list[str]:
             _picture(ws, png, f"driftsheet {sheet.name} {i + 1}", anchor)
         record.sheets.add(sheet.name)
         record.marked.add(sheet.name)
-    _charts(book, rep, main, rep.main_charts, native_charts)
     _drop_named(main, _chart_name(L.SCATTER_TITLE), native_charts)   # driftsheet 0.3's, now on Landing Points
     for name, (sheet, r, c) in rep.names.items():
         book.names.add(name, f"={L.qualified(sheet, L.ref(r, c))}")

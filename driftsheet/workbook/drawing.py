@@ -157,10 +157,6 @@ def anchor_rids(anchor: bytes) -> list[str]:
     return [m.decode() for m in re.findall(rb'\b(?:[\w.-]+:)?(?:id|embed)="(rId[^"]*)"', anchor)]
 
 
-def max_shape_id(xml: bytes) -> int:
-    return max([int(x) for x in re.findall(rb'<(?:[\w.-]+:)?cNvPr\b[^>]*\bid="(\d+)"', xml)] + [1])
-
-
 def replace_anchors(xml: bytes, remove: list[re.Match], add: list[str]) -> bytes:
     """A user's drawing with the ``remove`` anchors taken out and ``add`` put at the end."""
     out, pos = [], 0

@@ -35,8 +35,7 @@ class WritePlan:
     results_anchor: tuple[int, int]
     results_cells: list[Cell]           # on the main sheet, relative to nothing: absolute
     names: dict[str, tuple[str, int, int]]  # result defined names -> (sheet, row, col)
-    sheets: list[Sheet]
-    main_charts: list[Chart]
+    sheets: list[Sheet]                 # the output sheets, their charts on them (none on the main sheet)
     run: L.RunInfo
     flown: str = ""     # the inputs the run flew, for the record (:func:`flown.flown_inputs`)
 
@@ -65,7 +64,7 @@ def build_plan(result: Result, results_anchor: tuple[int, int] | None = None,
     if report:
         sheets.append(report_sheet(result, run.at))
     return WritePlan(results_anchor=layout.title(), results_cells=cells, names=names, sheets=sheets,
-                     main_charts=[], run=run, flown=flown_inputs(result.inputs))
+                     run=run, flown=flown_inputs(result.inputs))
 
 
 # ---------------------------------------------------------------------- results area

@@ -449,7 +449,3 @@ def ensure_ref(xml: bytes, name: str, rid: str) -> bytes:
     after = re.search(rb"<(?:[\w.-]+:)?(" + b"|".join(x.encode() for x in _AFTER[name]) + rb")[\s/>]", xml)
     at = after.start() if after else xml.rindex(b"</")
     return xml[:at] + el + xml[at:]
-
-
-def ensure_drawing(xml: bytes, rid: str) -> bytes:
-    return ensure_ref(xml, "drawing", rid)

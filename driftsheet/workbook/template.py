@@ -172,7 +172,7 @@ def build_template(values: dict[str, Any] | None = None) -> Package:
     sheets, names = input_sheets(values if values is not None else paper_example())
     pkg = book_with_sheets(sheets, names)
     cells, result_names = blank_results()
-    write_plan(pkg, WritePlan(L.RESULTS.title(), cells, result_names, [], [], None), "the template")
+    write_plan(pkg, WritePlan(L.RESULTS.title(), cells, result_names, [], None), "the template")
     check_defined_names([d.name for d in pkg.defined_names()])
     return pkg
 

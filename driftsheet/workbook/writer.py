@@ -18,14 +18,14 @@ from dataclasses import replace
 from ..errors import DriftsheetError
 from . import layout as L
 from .drawing import (OUR_NAME, anchor_name, anchor_rids, anchors, chart_anchor, chart_xml, drawing_xml,
-                      max_shape_id, picture_anchor, replace_anchors)
+                      picture_anchor, replace_anchors)
 from .package import CT, REL_CHART, REL_DRAWING, REL_IMAGE, DefinedName, Package
 from .cells import Sheet
 from .plan import WritePlan
 from .ownership import (check_sheets, claim_problem, main_sheet_names, marked, record_written, results_claim,
                         rows_to_read, shifts_of)
 from .record import Record, first_row, read_record, results_cells, sheet_values
-from .sheetxml import cell_xml, ensure_drawing, patch_cells, print_extent, replaces_formula, worksheet_xml
+from .sheetxml import cell_xml, patch_cells, print_extent, replaces_formula, worksheet_xml
 from .styles import Styles
 
 REL_STYLES = "http://schemas.openxmlformats.org/officeDocument/2006/relationships/styles"
@@ -169,18 +169,13 @@ def _is_ours(pkg: Package, dpart: str, anchor: bytes) -> bool:
     return False
 
 
-def write_main_charts(pkg: Package, main_part: str, charts) -> None:
-    """Put driftsheet's charts on the main sheet: into its drawing, replacing our old ones."""
+def remove_main_charts(pkg: Package, main_part: str) -> None:
+    """Take driftsheet's charts off the main sheet's drawing (an older driftsheet's scatter:
+    it is on Landing Points now), leaving every shape of the user's."""
     drel = next((r for r in pkg.rels(main_part) if r.type == REL_DRAWING), None)
     if drel is None:
-        if not charts:
-            return
-        dpart = pkg.unused_name("xl/drawings/drawing{}.xml")
-        pkg.set(dpart, drawing_xml([]), CT["drawing"])
-        rid = pkg.add_rel(main_part, REL_DRAWING, dpart)
-        pkg.set(main_part, ensure_drawing(pkg.get(main_part), rid))
-    else:
-        dpart = drel.target
+        return
+    dpart = drel.target
     xml = pkg.get(dpart)
     ours = [a for a in anchors(xml) if _is_ours(pkg, dpart, a.group(0))]
     for a in ours:
@@ -189,14 +184,7 @@ def write_main_charts(pkg: Package, main_part: str, charts) -> None:
             pkg.remove_rel(dpart, rid)
             if rel and not rel.external:
                 delete_tree(pkg, {rel.target} | subparts(pkg, rel.target), dpart)
-    first_id = max_shape_id(xml) + 1
-    new = []
-    for i, ch in enumerate(charts):
-        cpart = pkg.unused_name("xl/charts/chart{}.xml")
-        pkg.set(cpart, chart_xml(ch), CT["chart"])
-        new.append(chart_anchor(ch.anchor, ch.size_cm, pkg.add_rel(dpart, REL_CHART, cpart), first_id + i, ch.title,
-                                declare=True))
-    pkg.set(dpart, replace_anchors(xml, ours, new))
+    pkg.set(dpart, replace_anchors(xml, ours, []))
 
 
 def write_owned_sheets(pkg: Package, sheets: list[Sheet], book: str = "the workbook",
@@ -265,8 +253,8 @@ def write_plan(pkg: Package, plan: WritePlan, book: str = "the workbook", extra_
     had = bool(record.claimed(L.MAIN_SHEET))
     patch_sheet(pkg, main_part, writes, claim.clear)
     record_written(record, plan.results_anchor, plan.results_cells, plan.flown)
-    if plan.main_charts or record.legacy or had:
-        write_main_charts(pkg, main_part, plan.main_charts)
+    if record.legacy or had:
+        remove_main_charts(pkg, main_part)
 
     for name, (sheet, r, c) in plan.names.items():
         names[(name, None)] = DefinedName(name, None, L.qualified(sheet, L.ref(r, c)))
