@@ -289,15 +289,15 @@ def _page_setup(ws, setup: "L.PrintSetup | None") -> None:
         return
     ps = ws.api.PageSetup
     ps.Orientation = XL_LANDSCAPE if setup.landscape else XL_PORTRAIT
-    ps.PaperSize = 9    # xlPaperA4
+    ps.PaperSize = L.PAPER_A4
     if setup.fit_width or setup.fit_height:
         ps.Zoom = False
         ps.FitToPagesWide = setup.fit_width or False
         ps.FitToPagesTall = setup.fit_height or False
     if setup.area:
-        ps.PrintArea = ":".join(L.ref(*L.rc(p), absolute=True) for p in setup.area.split(":"))
-    ps.PrintTitleRows = "$" + setup.title_rows.replace(":", ":$") if setup.title_rows else ""
-    ps.PrintTitleColumns = "$" + setup.title_cols.replace(":", ":$") if setup.title_cols else ""
+        ps.PrintArea = L.absolute(setup.area)
+    ps.PrintTitleRows = L.absolute(setup.title_rows) if setup.title_rows else ""
+    ps.PrintTitleColumns = L.absolute(setup.title_cols) if setup.title_cols else ""
     for attr, inches in zip(("LeftMargin", "RightMargin", "TopMargin", "BottomMargin", "HeaderMargin",
                              "FooterMargin"), setup.margins):
         setattr(ps, attr, inches * 72)

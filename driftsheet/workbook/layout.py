@@ -127,12 +127,19 @@ def span(cell_or_range: str) -> tuple[int, int, int, int]:
     return min(r0, r1), min(c0, c1), max(r0, r1), max(c0, c1)
 
 
-def qualified(sheet: str, cell_or_range: str) -> str:
-    """A reference with its sheet, for a defined name: 'Input & Output'!$C$5."""
-    parts = [ref(*rc(p), absolute=True) for p in cell_or_range.split(":")]
-    return "'" + sheet.replace("'", "''") + "'!" + ":".join(parts)
+def absolute(span: str) -> str:
+    """A cell, a range, whole rows ("20:21") or whole columns ("A:A") as an absolute
+    reference: $C$5, $A$1:$M$54, $20:$21, $A:$A."""
+    return ":".join(ref(*rc(p), absolute=True) if _CELL.match(p) else f"${p}" for p in span.split(":"))
 
 
+def qualified(sheet: str, span: str) -> str:
+    """A reference with its sheet, for a defined name: 'Input & Output'!$C$5, 'Flights'!$1:$2."""
+    return "'" + sheet.replace("'", "''") + "'!" + absolute(span)
+
+
+#: The paper every sheet prints on: A4 (the file's paperSize, Excel's XlPaperSize).
+PAPER_A4 = 9
 #: Page margins (inches): left, right, top, bottom, header, footer.
 MARGINS = (0.3, 0.3, 0.6, 0.6, 0.3, 0.3)
 #: The main sheet's: narrow enough that its inputs and Results print on two pages at 8 pt or more.

@@ -248,7 +248,7 @@ def page_setup_xml(setup) -> tuple[str, str]:
     margins = " ".join(f'{k}="{v:g}"' for k, v in zip(("left", "right", "top", "bottom", "header", "footer"),
                                                      setup.margins))
     tail = (f'<pageMargins {margins}/>'
-            f'<pageSetup paperSize="9" orientation="{orient}"{fit_attrs}/>'
+            f'<pageSetup paperSize="{L.PAPER_A4}" orientation="{orient}"{fit_attrs}/>'
             '<headerFooter><oddFooter>&amp;L&amp;A&amp;RPage &amp;P of &amp;N</oddFooter></headerFooter>')
     if setup.breaks_after:   # manual page breaks: a break's id is the last row of the page before it
         n = len(setup.breaks_after)

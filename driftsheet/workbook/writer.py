@@ -141,15 +141,9 @@ def print_names(pkg: Package, sheet: Sheet) -> dict:
     idx = names.index(sheet.name)
     ps = print_setup_of(sheet)
     area = L.qualified(sheet.name, ps.area) if ps and ps.area else None
-    quoted = "'" + sheet.name.replace("'", "''") + "'!"
-    parts = []
-    if ps and ps.title_cols:   # Excel writes the columns first: 'Sheet'!$A:$A,'Sheet'!$1:$2
-        a, b = ps.title_cols.split(":")
-        parts.append(f"{quoted}${a}:${b}")
-    if ps and ps.title_rows:
-        a, b = ps.title_rows.split(":")
-        parts.append(f"{quoted}${a}:${b}")
-    titles = ",".join(parts) or None
+    # Excel writes the columns first: 'Sheet'!$A:$A,'Sheet'!$1:$2
+    titles = ",".join(L.qualified(sheet.name, t) for t in (ps.title_cols, ps.title_rows) if t) if ps else ""
+    titles = titles or None
     return {("_xlnm.Print_Area", idx): DefinedName("_xlnm.Print_Area", idx, area) if area else None,
             ("_xlnm.Print_Titles", idx): DefinedName("_xlnm.Print_Titles", idx, titles) if titles else None}
 
