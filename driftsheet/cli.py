@@ -564,7 +564,7 @@ def _limits(argv: list[str]) -> int:
         print(json.dumps(_jsonable(o.to_dict()), indent=1))
         return 0
     from .model.limits import BOOK_WINDS
-    from .window_command import JUDGED_LABELS
+    from .model.window import JUDGED_LABELS
     about = dict(o.about)
     models = list(dict.fromkeys(t.model for _, lim in o.rows for t in lim.trials))
     print(f"driftsheet {__version__}: apogee limits, seed {o.seed}, "
@@ -668,7 +668,8 @@ def window_summary(o) -> str:
     from .model.window import VERDICT_WORDS
     from .workbook.layout import WINDOW_SHEET
     from .model.wording import passes_words
-    from .window_command import JUDGED_LABELS, flown_passes
+    from .model.window import JUDGED_LABELS
+    from .window_command import flown_passes
     combined = any(h.result.combined for h in o.window.hours if h.ok)
     lines = [f"driftsheet {__version__}: launch window of {counted(len(o.window.hours), 'hour')}, "
              f"{passes_words(o.points, flown_passes(o.window.hours))} an hour, "

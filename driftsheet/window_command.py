@@ -22,7 +22,7 @@ from .model.montecarlo import new_seed
 from .model.profiles import MIN_ROWS, Ensemble, WindSource, f214_rows
 from .model.rso import boundary_from_inputs
 from .model.simulate import simulate
-from .model.window import Hour, Window, window
+from .model.window import JUDGED_LABELS, Hour, Window, window
 from .model.wording import passes_words, counted
 from .runner import open_run
 from . import utc
@@ -226,9 +226,6 @@ def hour_warnings(hours: list[Hour]) -> list[str]:
     return said_once([(h.valid_time, h.result.warnings) for h in hours if h.ok])
 
 
-#: The labels of the facts a window's or the limits' verdicts are judged against
-#: (:func:`judged_facts`), in their order.
-JUDGED_LABELS = ("Threshold", "Range boundary", "Surface wind limit", "Failure modes")
 #: Where P(outside) is combined over the failure modes, or not, as a fact.
 FAILURE_FACT = {True: "set: P(outside) is of all descents, weighted by their chances",
                 False: "none set: P(outside) is of the nominal descent"}

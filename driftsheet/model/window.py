@@ -17,6 +17,9 @@ from .wording import pct, sentence, counted
 
 #: The verdict words of a window's table; an hour without a boundary has no verdict.
 VERDICT_WORDS = {**WORDS, None: "no boundary"}
+#: The labels of the facts a window's or the limits' verdicts are judged against, in their
+#: order (driftsheet.window_command.judged_facts gives them their values).
+JUDGED_LABELS = ("Threshold", "Range boundary", "Surface wind limit", "Failure modes")
 
 
 @dataclass

@@ -13,6 +13,7 @@ from matplotlib.ticker import MaxNLocator, PercentFormatter
 from .. import __version__
 from ..model.limits import BOOK_WINDS
 from ..model.rso import TAIL
+from ..model.window import JUDGED_LABELS
 from ..model.wording import level_pct
 from ..utc import parse_utc
 from .figures import hour_ticks, plt
@@ -169,8 +170,7 @@ def limits_figure(outcome, about: list[tuple[str, object]], book: str = ""):
         for x, text in zip(xs, row):
             ax.text(x, 1.0 - i * step, text, fontsize=6, va="top", transform=ax.transAxes,
                     fontweight="bold" if i == 0 else "normal")
-    facts_footer(fig, 0.068, 0.063, 6, about, ("Winds", "Error model", "Threshold", "Range boundary",
-                                              "Surface wind limit", "Failure modes", "Passes, seed", "Held as typed",
+    facts_footer(fig, 0.068, 0.063, 6, about, ("Winds", "Error model", *JUDGED_LABELS, "Passes, seed", "Held as typed",
                                               "Forecast age"), f"driftsheet {__version__}. {TAIL}")
     return fig
 

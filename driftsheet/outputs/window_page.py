@@ -11,7 +11,7 @@ from matplotlib.ticker import PercentFormatter
 
 from .. import __version__
 from ..model.rso import TAIL
-from ..model.window import VERDICT_WORDS, Window
+from ..model.window import JUDGED_LABELS, VERDICT_WORDS, Window
 from ..model.wording import level_pct, pct, pct_interval, sentence
 from ..utc import parse_utc
 from .figures import hour_ticks, plt
@@ -118,8 +118,8 @@ def window_figure(win: Window, about: list[tuple[str, object]], book: str = ""):
     if note:
         ax.text(0, 1.0 - (len(rows) + 1.3) * step, "\n".join(textwrap.wrap(note, 175)), fontsize=5.8, va="top",
                 transform=ax.transAxes)
-    facts_footer(fig, 0.075, 0.068, 6.5, about, ("Winds", "Threshold", "Range boundary", "Surface wind limit",
-                                                         "Passes an hour, seed", "Forecast age", "Failure modes"),
+    facts_footer(fig, 0.075, 0.068, 6.5, about, ("Winds", *JUDGED_LABELS[:3], "Passes an hour, seed", "Forecast age",
+                                                 JUDGED_LABELS[3]),
                  f"driftsheet {__version__}. {TAIL}")
     return fig
 
