@@ -556,3 +556,12 @@ def test_the_flights_sheet_prints_at_full_size_across_pages_with_its_names_and_h
     assert ("_xlnm.Print_Area", idx) not in names         # the user's sheet: flights added below it print too
     xml = pkg.get(pkg.sheet_part(L.FLIGHTS_SHEET)).decode()
     assert "fitToPage" not in xml and 'orientation="landscape"' in xml
+
+
+def test_the_notes_that_send_a_user_to_another_sheet_name_the_layouts_sheet():
+    """The radii's notes say where their polygon goes ("on the Range sheet"): the model words
+    it, the layout places the table, and a sheet renamed in one must be renamed in the other."""
+    from driftsheet.model.inputs import SPEC_BY_KEY
+    for radius, table in (("range_radius_m", L.RANGE_AREA), ("launch_area_radius_m", L.LAUNCH_AREA)):
+        assert f"on the {table.sheet} sheet" in SPEC_BY_KEY[radius].note
+        assert L.input_sheet(radius) != table.sheet        # it is another sheet, which the note must name
