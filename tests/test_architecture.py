@@ -1,6 +1,6 @@
 """The shape of the code: layers and no cycles (import-linter), no borrowed private names,
-the model's conventions cited at real sections of docs/MODEL.md, and the README's module map
-in step with the tree."""
+the model's conventions cited at real sections of docs/MODEL.md, and docs/architecture.md's
+module map in step with the tree."""
 import ast
 import re
 import shutil
@@ -112,9 +112,9 @@ def test_docs_model_md_covers_every_convention(topic):
     assert len(body.split()) > 40  # a section, not a heading
 
 
-def readme_module_map() -> set[str]:
-    readme = (ROOT / "README.md").read_text()
-    block = readme.split("<!-- module map", 1)[1].split("\n\n", 1)[0]
+def docs_module_map() -> set[str]:
+    page = (ROOT / "docs" / "architecture.md").read_text()
+    block = page.split("<!-- module map", 1)[1].split("\n\n", 1)[0]
     out, folder = set(), ""
     for line in block.splitlines()[1:]:
         m = re.match(r"^(\s*)- `([^`]+)`", line)
@@ -130,10 +130,13 @@ def readme_module_map() -> set[str]:
     return out
 
 
-def test_the_readme_module_map_matches_the_tree():
+def test_the_docs_module_map_matches_the_packages():
+    """docs/architecture.md lists every module of every package (the top level's modules, which
+    issue 40 is moving into packages, are described there in words, not listed), and nothing
+    that is not in the tree."""
     tree = {str(p.relative_to(ROOT)) for p in PACKAGE.rglob("*") if p.suffix in (".py", ".bas")
-            and p.name != "__init__.py" or p == PACKAGE / "__init__.py" or p == PACKAGE / "excel" / "__init__.py"}
-    assert readme_module_map() == tree
+            and p.parent != PACKAGE and (p.name != "__init__.py" or p == PACKAGE / "excel" / "__init__.py")}
+    assert docs_module_map() == tree
 
 
 def _ruff(*args: str) -> subprocess.CompletedProcess:

@@ -218,10 +218,10 @@ def test_new_from_a_design(tmp_path, capsys):
     assert rc == 1 and "has no parachute" in err and not (tmp_path / "c.xlsx").exists()
 
 
-def test_the_readmes_import_is_what_the_sample_gives(tmp_path, capsys, monkeypatch):
+def test_the_design_import_pages_import_is_what_the_sample_gives(tmp_path, capsys, monkeypatch):
     from helpers import ROOT
-    readme = (ROOT / "README.md").read_text()
-    after = readme.split("    driftsheet import samples/dual-deploy.ork book.xlsx\n\n", 1)[1].split("\n\n", 1)[0]
+    page = (ROOT / "docs" / "design-import.md").read_text()
+    after = page.split("    driftsheet import samples/dual-deploy.ork book.xlsx\n\n", 1)[1].split("\n\n", 1)[0]
     shown = [line[4:] for line in after.splitlines()]
     monkeypatch.chdir(tmp_path)
     assert cli("new", "book.xlsx", "-q", capsys=capsys)[0] == 0

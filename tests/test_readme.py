@@ -1,22 +1,44 @@
-"""The README stays true: every input name is documented, and its set-up commands exist."""
+"""The README and the docs/ pages it leads to stay true: the README is short, every docs/ page
+it links exists, its set-up commands exist, every input name is documented (docs/inputs.md),
+and the example outputs shown (the README's and the docs' pages') are what the samples print."""
+import re
 from pathlib import Path
 
 from driftsheet.workbook import layout as L
 from driftsheet.model.inputs import SPECS
 
-README = (Path(__file__).resolve().parent.parent / "README.md").read_text()
 ROOT = Path(__file__).resolve().parent.parent
+README = (ROOT / "README.md").read_text()
 
 
-def test_every_input_name_is_in_the_readme():
-    missing = [s.key for s in SPECS if f"`{s.key}`" not in README]
+def doc(name: str) -> str:
+    return (ROOT / "docs" / name).read_text()
+
+
+def test_the_readme_is_for_users_short_and_every_docs_link_resolves():
+    assert len(README.splitlines()) < 250
+    links = re.findall(r"\]\((docs/[^)#\s]+)", README)
+    assert len(links) >= 10 and all((ROOT / link).is_file() for link in links), links
+    # every page of docs/ is reachable from the README (the scripts that write them aside)
+    pages = {f"docs/{p.name}" for p in (ROOT / "docs").glob("*.md")}
+    assert pages <= set(links), pages - set(links)
+    # and every relative link of a docs page resolves too (pictures included)
+    for page in (ROOT / "docs").glob("*.md"):
+        for target in re.findall(r"\]\(([^)#\s:]+)[)#]", page.read_text()):
+            assert (page.parent / target).exists(), f"{page.name}: {target}"
+
+
+def test_every_input_name_is_in_the_inputs_page():
+    inputs = doc("inputs.md")
+    missing = [s.key for s in SPECS if f"`{s.key}`" not in inputs]
     assert not missing
 
 
-def test_every_result_stem_is_in_the_readme():
+def test_every_result_stem_is_in_the_inputs_page():
+    inputs = doc("inputs.md")
     for stem in ("result_range_mean", "result_bearing_", "result_landing_energy_j", "result_ellipse1_",
                  "result_seed", "result_model", "result_warnings"):
-        assert stem in README
+        assert stem in inputs
     assert all(n.startswith("result") for n in L.RESULTS.names())
 
 
@@ -26,9 +48,9 @@ def test_setup_commands_point_at_real_files():
     assert (ROOT / "samples/paper-example.png").exists()
 
 
-def _block_after(command: str) -> list[str]:
-    """The lines of the README's output block shown under ``command``."""
-    lines = README.splitlines()
+def _block_after(command: str, text: str) -> list[str]:
+    """The lines of the output block shown under ``command`` in ``text`` (the README or a page)."""
+    lines = text.splitlines()
     i = next(k for k, line in enumerate(lines) if line.strip() == command)
     out = []
     for line in lines[i + 2:]:
@@ -38,50 +60,50 @@ def _block_after(command: str) -> list[str]:
     return out
 
 
-def test_the_readmes_failure_mode_run_is_what_the_sample_gives(tmp_path, capsys):
+def _printed_is_the_block(printed: list[str], block: list[str]) -> None:
+    """Every line a command printed is in the block (which wraps the long ones), in order,
+    and the block holds nothing else."""
+    shown = " ".join(" ".join(b.split()) for b in block)
+    said = [" ".join(x.split()) for x in printed if x.strip()]
+    assert [x for x in said if x not in shown] == []
+    assert shown == " ".join(said)
+
+
+def test_the_launch_day_pages_failure_mode_run_is_what_the_sample_prints(tmp_path, capsys):
+    """The sample's seed is fixed, so the run is exact: the page shows all of it."""
     from helpers import cli
-    shown = _block_after("driftsheet samples/launch-window.xlsx -o day.xlsx")
+    shown = _block_after("driftsheet samples/launch-window.xlsx -o day.xlsx", doc("launch-day.md"))
     rc, out, err = cli(ROOT / "samples/launch-window.xlsx", "-o", tmp_path / "day.xlsx", capsys=capsys)
     assert rc == 0, err
-    got = out.splitlines()
-    for prefix in ("If main only fails", "If drogue only fails", "If both fail"):
-        want = next(line for line in shown if line.startswith(prefix))
-        have = next(line for line in got if line.startswith(prefix))
-        # the mean pass (touchdown, time, speed, energy) is exact; P(outside) is a sample
-        assert have.split("; P(outside)")[0] == want.split("; P(outside)")[0]
-    assert any(line.startswith("Combined    P(outside)") for line in got)
+    printed = [x for x in (out + err).splitlines() if not x.startswith("Results written")]
+    assert any(x.startswith("If both fail") for x in printed) and any(x.startswith("Combined") for x in printed)
+    _printed_is_the_block(printed, shown)
 
 
-def test_the_readmes_window_run_is_what_the_sample_gives(tmp_path, capsys):
-    import json
-
+def test_the_launch_day_pages_window_and_the_readmes_excerpt_are_what_the_sample_prints(tmp_path, capsys):
+    """The window on the sample, seed 1, is exact: the page's block is all it prints (its
+    warnings wrapped), and every line of the README's excerpt is a line of it."""
     from helpers import cli
-    shown = _block_after("driftsheet window samples/launch-window.xlsx -o window.xlsx --report window.pdf")
-    table = {line.split()[0]: line.split()[-1] if "<- best" not in line else line.split()[-3]
-             for line in shown if line.startswith("2027-")}
-    rc, out, err = cli("window", ROOT / "samples/launch-window.xlsx", "-o", tmp_path / "w.xlsx", "--json",
-                       capsys=capsys)
+    shown = _block_after("driftsheet window samples/launch-window.xlsx -o window.xlsx --report window.pdf",
+                         doc("launch-day.md"))
+    rc, out, err = cli("window", ROOT / "samples/launch-window.xlsx", "-o", tmp_path / "w.xlsx", capsys=capsys)
     assert rc == 0, err
-    d = json.loads(out)
-    words = {"go": "GO", "no-go": "NO-GO", "undecided": "undecided"}
-    assert {h["valid_time"]: words[h["verdict"]] for h in d["window"]} == table
-    best = next(line for line in shown if "<- best" in line).split()[0]
-    assert d["best_hour"] == best
-    # the warnings the window prints are the block's, wrapped as the README wraps them
-    block = " ".join(shown)
-    warned = [w for w in err.splitlines() if w.startswith("driftsheet: warning:")]
-    assert warned and all(w in block for w in warned)
-    assert block.count("driftsheet: warning:") == len(warned)
+    printed = [x for x in (out + err).splitlines() if not x.startswith("Written to")]
+    _printed_is_the_block(printed, shown)
+    assert sum(x.startswith("2027-06-12T") for x in printed) == 12
+    assert sum(x.startswith("driftsheet: warning:") for x in printed) == 3
+    excerpt = _block_after("driftsheet window samples/launch-window.xlsx -o window.xlsx", README)
+    assert len(excerpt) >= 4 and all(line in [x.strip() for x in printed] for line in excerpt), excerpt
 
 
-def test_the_readmes_recorded_descents_and_their_verification_are_what_the_samples_give(tmp_path, capsys,
+def test_the_verification_pages_recorded_descents_and_verify_are_what_the_samples_give(tmp_path, capsys,
                                                                                          monkeypatch):
     """Both are exact (the recorded tracks, and each model's Gaussian with its exact moments):
-    every line the README shows under the two commands is printed, and nothing else."""
+    every line the page shows under the two commands is printed, and nothing else."""
     import shutil
 
     from helpers import cli
-    lines = README.splitlines()
+    lines = doc("verification.md").splitlines()
     i = next(k for k, line in enumerate(lines) if line.strip() == "driftsheet verify real.xlsx")
     shown, blanks = [], 0
     for line in lines[i + 2:]:
@@ -103,19 +125,19 @@ def test_the_readmes_recorded_descents_and_their_verification_are_what_the_sampl
     assert sorted(shown) == sorted(printed)
 
 
-def test_the_readme_counts_the_error_model_rows_there_are():
-    assert f"`result_error_model1` to `{L.ERROR_MODEL_ROWS}`" in README
+def test_the_inputs_page_counts_the_error_model_rows_there_are():
+    assert f"`result_error_model1` to `{L.ERROR_MODEL_ROWS}`" in doc("inputs.md")
     assert f"result_error_model{L.ERROR_MODEL_ROWS}" in L.RESULTS.names()
     assert f"result_error_model{L.ERROR_MODEL_ROWS + 1}" not in L.RESULTS.names()
 
 
-def test_the_readmes_calibration_figures_are_what_the_samples_give(tmp_path, capsys):
-    """The fits are deterministic (closed-form likelihoods): the figures the README quotes
+def test_the_verification_pages_calibration_figures_are_what_the_samples_give(tmp_path, capsys):
+    """The fits are deterministic (closed-form likelihoods): the figures the page quotes
     are the fits' own, to the digits it quotes them."""
     import re
 
     from helpers import cli
-    text = " ".join(README.split())
+    text = " ".join(doc("verification.md").split())
     k_r, k_r_se, k_v, k_v_se = map(float, re.search(
         r"It returns k_r = ([\d.]+) ± ([\d.]+) and k_v = ([\d.]+) ± ([\d.]+)\.", text).groups())
     rc, out, err = cli("calibrate", ROOT / "samples/flights-synthetic.xlsx", "--model", "paper", "-o",
@@ -127,11 +149,11 @@ def test_the_readmes_calibration_figures_are_what_the_samples_give(tmp_path, cap
     assert (round(got["k_variability"][0], 2), round(got["k_variability"][1], 2)) == (k_v, k_v_se)
 
 
-def test_the_readmes_worked_example_is_what_the_sample_prints(tmp_path, capsys):
+def test_the_examples_pages_worked_example_is_what_the_sample_prints(tmp_path, capsys):
     """The paper's flight at 10,000 passes, seed 1 is exact: every line the run prints is in
-    the README's block (which wraps the long ones), and the block holds nothing else."""
+    the page's block (which wraps the long ones), and the block holds nothing else."""
     from helpers import cli
-    lines = README.splitlines()
+    lines = doc("examples.md").splitlines()
     i = next(k for k, line in enumerate(lines) if "Run `driftsheet samples/paper-example.xlsx --points 10000 --seed 1"
              in line)
     block = []
@@ -142,7 +164,27 @@ def test_the_readmes_worked_example_is_what_the_sample_prints(tmp_path, capsys):
     rc, out, err = cli(ROOT / "samples/paper-example.xlsx", "--points", 10000, "--seed", 1, "-o", tmp_path / "out.xlsx",
                        capsys=capsys)
     assert rc == 0, err
-    printed = [x for x in (out + err).splitlines() if x.strip() and not x.startswith("Results written")]
-    shown = " ".join(" ".join(b.split()) for b in block)
-    assert [x for x in printed if " ".join(x.split()) not in shown] == []
-    assert len(shown) == len(" ".join(" ".join(x.split()) for x in printed))
+    _printed_is_the_block([x for x in (out + err).splitlines() if not x.startswith("Results written")], block)
+
+
+def test_every_command_line_the_readme_shows_takes_the_options_it_is_shown_with(capsys):
+    """A new user copies the README's command lines: each option shown is one its command's
+    --help offers (cheap: argparse only, nothing is run)."""
+    import shlex
+
+    from helpers import cli
+    subcommands = set(re.search(r"driftsheet \{([a-z,]+)\}", cli("--help", capsys=capsys)[1]).group(1).split(","))
+    lines = [line.split("#")[0].strip() for line in README.splitlines()
+             if line.startswith("    driftsheet ") or line.startswith("    pip install -e . && driftsheet ")]
+    shown: dict[str, set[str]] = {}
+    for line in lines:
+        words = shlex.split(line.split("&& ")[-1])[1:]
+        command = words[0] if words[0] in subcommands else ""
+        shown.setdefault(command, set()).update(w for w in words if re.match(r"--?[a-z]", w))
+    assert {"", "new", "wind", "window", "limits", "import"} <= set(shown)
+    for command, options in shown.items():
+        try:
+            rc, out, _ = cli(*([command] if command else []), "--help", capsys=capsys)
+        except SystemExit:
+            out = capsys.readouterr()[0]
+        assert [o for o in options if o not in out] == [], command

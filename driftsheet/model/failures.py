@@ -37,8 +37,8 @@ class ModeSpec:
 
 
 #: The modes exclude each other: "main only fails" is the flights on which the main fails
-#: and the drogue works, "both fail" those on which neither opens (README: how to turn
-#: overall failure rates into these).
+#: and the drogue works, "both fail" those on which neither opens (README and docs/launch-day.md:
+#: how to turn overall failure rates into these).
 MODE_SPECS = (
     ModeSpec("nominal", "Nominal", True, True),
     ModeSpec("main_fails", "Main only fails (drogue works)", True, False),

@@ -145,7 +145,7 @@ def _tokens(header: str) -> list[str]:
     return [t for t in re.split(r"[\s_()\[\],;:]+", header.lower().replace("m/s", " m/s ")) if t]
 
 
-#: The column names a CSV wind table may use (the README lists them): the quantity's word
+#: The column names a CSV wind table may use (docs/winds.md lists them): the quantity's word
 #: first, then its unit, and for heights the datum (AMSL when none is given).
 HEIGHT_WORDS, DIRECTION_WORDS, SPEED_WORDS = ("height", "alt", "altitude", "hght"), ("direction", "dir", "drct",
                                                                                    "wdir"), ("speed", "spd", "sknt")
@@ -168,7 +168,7 @@ def _unit(header: str, words: tuple, units: dict, what: str, where: str) -> tupl
     if other or len(set(found)) != 1:
         said = f"is in {' '.join(other)}" if other else ("names no unit" if not found else "names two units")
         raise ForecastProblem(f"{where}: the {what} column '{header}' {said}; expected one of the units the "
-                              f"README lists ({', '.join(sorted(set(units.values())))}), as in {LISTED}")
+                              f"docs/winds.md lists ({', '.join(sorted(set(units.values())))}), as in {LISTED}")
     return found[0], datum
 
 

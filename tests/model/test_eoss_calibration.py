@@ -65,7 +65,7 @@ def test_calibrate_on_them_reaches_the_bound_recommends_nothing_worse_and_ignore
 
 
 def test_the_earlier_gaussian_defaults_core_held_too_many_as_the_docs_say(flights):
-    """README and docs/MODEL.md: the earlier Gaussian defaults (σ deep 1.5, σ local 2 m/s) held
+    """docs/verification.md and docs/MODEL.md: the earlier Gaussian defaults (σ deep 1.5, σ local 2 m/s) held
     31 of the 47 real landings in their 50 % region, p = 0.04."""
     old = [Flight(f.name, f.inputs.replace(sigma_deep_ms=1.5, sigma_local_ms=2.0, tail_dof="gaussian"),
                   f.observed_east_m, f.observed_north_m) for f in flights]

@@ -1,5 +1,5 @@
 """Winds from files, read as strictly as the forecast: the hours asked for from a CSV table,
-only the units the README lists, times through the one UTC parser, no height twice, and
+only the units docs/winds.md lists, times through the one UTC parser, no height twice, and
 soundings that were cut short refused by line."""
 from pathlib import Path
 

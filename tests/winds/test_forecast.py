@@ -507,13 +507,13 @@ def test_the_readmes_everyday_use_runs_as_written(tmp_path, open_meteo, capsys, 
 
 
 def test_wind_stores_the_site_it_was_given_in_a_book_without_one(tmp_path, open_meteo, capsys, monkeypatch):
-    """Issue 36: the README's sequence, as written: a new book has no launch site; `wind --lat
+    """Issue 36: docs/winds.md's sequence, as written: a new book has no launch site; `wind --lat
     --lon` fetches for that site and stores it, says so, and the run's map then has it."""
     import shlex
 
     from helpers import ROOT
-    readme = (ROOT / "README.md").read_text()
-    block = readme.split("writes the paper's example with no launch site", 1)[1].split("\n\n", 2)[1]
+    page = (ROOT / "docs" / "winds.md").read_text()
+    block = page.split("writes the paper's example with no launch site", 1)[1].split("\n\n", 2)[1]
     commands = [shlex.split(line.strip()) for line in block.splitlines() if line.strip().startswith("driftsheet")]
     assert [c[1] for c in commands] == ["new", "wind", "day.xlsx"] and "--kml" in commands[2]
     monkeypatch.chdir(tmp_path)

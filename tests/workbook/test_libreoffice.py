@@ -151,8 +151,8 @@ def test_every_sheet_of_every_book_prints_whole_at_7_pt_or_more(produced):
         read_printed(d / "pdf" / FLIGHTS.replace("xlsx", "pdf")).texts)
 
 
-def test_the_paper_examples_results_book_prints_as_the_readme_says(produced):
-    """The results book of the paper sample prints on eleven pages, as the README says: the input
+def test_the_paper_examples_results_book_prints_as_docs_excel_md_says(produced):
+    """The results book of the paper sample prints on eleven pages, as docs/excel.md says: the input
     sheet one page wide and four tall (its notes and long results wrapped, their rows grown; the
     F214 Input area's 100 rows),
     Range, Model tuning, the two plots and the points' summary with the scatter one page each,

@@ -61,7 +61,7 @@ def test_every_input_has_a_defined_name_units_and_an_input_style(tmp_path):
         want = spec.rule.validation(L.input_cell(spec.key))
         assert (dv.type, dv.formula1) == (want.kind, want.formula1), spec.key
         assert dv.error.startswith(spec.label) and dv.allow_blank == (not spec.required)
-    assert "auto" in covered[L.MAIN_SHEET, L.input_cell("points")].formula1  # the README advertises points = auto
+    assert "auto" in covered[L.MAIN_SHEET, L.input_cell("points")].formula1  # docs/inputs.md advertises points = auto
 
 
 def test_inputs_are_read_from_moved_areas(tmp_path):
