@@ -244,6 +244,7 @@ def design_ascent(root, d: Design, sim, path: Path, raw: bytes):
     """The Ascent sheet's tables from the chosen simulation's data branch, and notes; a sheet
     of no tables (saying why) where the simulation holds no thrust, so that an Ascent sheet of
     an earlier import never stays beside another rocket."""
+    from .model.ascent_check import roll_warning
     from .model.ascent_source import NONE, SIMULATION, AscentSource
     from .model.databranch import ascent_table, flown_conditions, has_thrust
     from .model.design import launch_length_m
@@ -262,7 +263,9 @@ def design_ascent(root, d: Design, sim, path: Path, raw: bytes):
     cond = flown_conditions(el, launch_length_m(root))
     notes = list(cond.notes) + [f"the Ascent sheet holds the thrust, mass and Cd(Mach) up to apogee of {table.source}: "
                                 f"set ascent to yes to fly apogee in the book's winds"]
-    return AscentSource(SIMULATION, path.name, digest, table=table, conditions=cond), notes
+    source = AscentSource(SIMULATION, path.name, digest, table=table, conditions=cond)
+    rolls = roll_warning(source)
+    return source, notes + ([rolls] if rolls else [])
 
 
 #: The largest motor file read (a RASP file is a few kB).

@@ -146,11 +146,42 @@ def as_simulated(source: AscentSource, weathercock: str = DYNAMIC) -> Comparison
                       c.apogee_m, c.east_m, c.north_m, offset or 0.0, words, not_free(source), roll_note(source))
 
 
+def fastest_roll(source: AscentSource) -> float:
+    """The simulation's fastest roll rate before apogee (rad/s; 0 where its branch records none)."""
+    roll = source.simulation()[0].column("roll_rate")
+    return float(np.nanmax(np.abs(roll))) if roll is not None else 0.0
+
+
+def rolls_words(rate: float) -> str:
+    return f"rolls at up to {rate:.1f} rad/s, and driftsheet flies no roll"
+
+
 def roll_note(source: AscentSource) -> str:
     """What the simulation's roll is, where it rolls faster than ROLL_NOTE_RAD_S, or ""."""
-    roll = source.simulation()[0].column("roll_rate")
+    fastest = fastest_roll(source)
+    return f"it {rolls_words(fastest)}" if fastest > ROLL_NOTE_RAD_S else ""
 
-    fastest = float(np.nanmax(np.abs(roll))) if roll is not None else 0.0
+
+#: An apogee this far (m) from the pad or more has a bearing worth giving against its wind's.
+OFF_LINE_MIN_M = 10.0
+
+
+def roll_warning(source: AscentSource) -> str:
+    """Where the simulation's rocket rolls (canted fins): that it does, that driftsheet's ascent
+    flies no roll, and how far off its wind's line OpenRocket's rolling flight put its apogee
+    (driftsheet's lies on the line, as RocketPy's rolling flights do: docs/MODEL.md "The ascent");
+    "" where it does not roll."""
+    fastest = fastest_roll(source)
     if fastest <= ROLL_NOTE_RAD_S:
         return ""
-    return f"it rolls at up to {fastest:.1f} rad/s, and driftsheet flies no roll"
+    table, c = source.simulation()
+    words = f"the rocket of {table.source} {rolls_words(fastest)}"
+    if c.east_m is None or c.north_m is None or c.wind_ms <= 0:
+        return words
+    offset = math.hypot(c.east_m, c.north_m)
+    if offset < OFF_LINE_MIN_M:
+        return words
+    off = (math.degrees(math.atan2(c.east_m, c.north_m)) - c.wind_from_deg + 180.0) % 360.0 - 180.0
+    return (f"{words}: OpenRocket's rolling flight put its apogee {abs(off):.0f}° off its wind's line "
+            f"({offset * abs(math.sin(math.radians(off))):.0f} m across a {offset:.0f} m offset), where the ascent's "
+            f'lies on it (as RocketPy\'s rolling flights do; docs/MODEL.md "The ascent")')

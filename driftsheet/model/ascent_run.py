@@ -10,7 +10,8 @@ from ..errors import InputError
 from ..units import FT
 from .ascent import Apogee, AscentData, AscentError, Atmosphere, Rod
 from .ascent_response import book_ascent
-from .ascent_source import AscentSource, ascent_data, atmosphere_of, rod_of
+from .ascent_check import roll_warning
+from .ascent_source import SIMULATION, AscentSource, ascent_data, atmosphere_of, rod_of
 from .inputs import Inputs
 from .wind import WindProfile
 
@@ -106,3 +107,14 @@ def fly_book(inp: Inputs, source: AscentSource | None, wind: WindProfile) -> tup
                         (inp.apogee_ft, inp.apogee_offset_m, inp.apogee_offset_bearing_deg), float(ap.time_s[0]),
                         float(ap.rod_exit_ms[0]))
     return flown, BookAscent(source, data, rod, atm, ap), point
+
+
+def ascent_warnings(ascent: BookAscent) -> list[str]:
+    """What a run flying ``ascent`` must say of it: where the simulation's rocket rolls, that the
+    ascent flies no roll (:func:`ascent_check.roll_warning`)."""
+    out = []
+    if ascent.source.kind == SIMULATION:
+        rolls = roll_warning(ascent.source)
+        if rolls:
+            out.append(f"The ascent: {rolls}")
+    return out

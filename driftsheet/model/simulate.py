@@ -23,7 +23,7 @@ from .parsing import whole_text
 from .profiles import EXAMPLE_WINDS, TYPED, Ensemble, WindSource
 from .rso import (Boundary, LandingEnergy, Outside, RsoResult, advise, apogee_offset_en, boundary_from_inputs,
                   containment_radii, outside_share, pad_outside_note, rso_result, wilson_interval)
-from .ascent_run import ApogeePoint, BookAscent, fly_book, typed_point
+from .ascent_run import ApogeePoint, BookAscent, ascent_warnings, fly_book, typed_point
 from .stats import ScatterStats, range_bearing, summarize
 from .tails import GAUSSIAN
 from .touchdown import Touchdown, deployment
@@ -677,6 +677,8 @@ def simulate(inputs: Inputs | dict, points: int | str | None = None, seed: int |
         typed_inputs = inp
         inp, book_ascent, point = fly_book(inp, ascent, wind)
     warnings = check_warnings(inp, wind)
+    if book_ascent is not None:
+        warnings += ascent_warnings(book_ascent)
     example = example_rocket_note(typed_inputs) if typed_inputs is not None else None
     if example and example not in warnings:   # the rocket as typed is the paper's, whatever apogee it flies
         warnings.insert(0, example)

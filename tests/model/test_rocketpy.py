@@ -59,8 +59,9 @@ def test_the_ascent_lands_its_apogee_where_rocketpy_s_point_mass_does(wind):
 NOSE_TIP, MOTOR_AT, DRY_CG = 1.5, 0.45, 0.6
 
 
-def rocketpy_6dof():
-    """RocketPy's 6-DOF rocket of the K400C motor, and its motor file read by driftsheet."""
+def rocketpy_6dof(cant_deg: float = 0.0):
+    """RocketPy's 6-DOF rocket of the K400C motor (its fins canted ``cant_deg``), and its motor
+    file read by driftsheet."""
     m = read_eng(MOTOR.read_text())
     motor = rp.GenericMotor(thrust_source=str(MOTOR), burn_time=float(m.time_s[-1]), chamber_radius=0.027,
                             chamber_height=0.3, chamber_position=0.15, propellant_initial_mass=m.propellant_kg,
@@ -70,7 +71,7 @@ def rocketpy_6dof():
                        center_of_mass_without_motor=DRY_CG, coordinate_system_orientation="tail_to_nose")
     rocket.add_motor(motor, position=MOTOR_AT)
     rocket.add_nose(length=0.3, kind="vonKarman", position=NOSE_TIP)
-    rocket.add_trapezoidal_fins(n=4, root_chord=0.12, tip_chord=0.06, span=0.08, position=0.13)
+    rocket.add_trapezoidal_fins(n=4, root_chord=0.12, tip_chord=0.06, span=0.08, position=0.13, cant_angle=cant_deg)
     return rocket, m
 
 
@@ -127,3 +128,26 @@ def test_the_pitch_dynamics_land_apogee_where_rocketpy_s_six_degrees_of_freedom_
     assert math.hypot(ours.east_m[0] - f.apogee_x, ours.north_m[0] - f.apogee_y) < 0.01 * abs(f.apogee_x)
     assert lumped.east_m[0] == pytest.approx(f.apogee_x, rel=0.05)
     assert instant.east_m[0] < 2 * f.apogee_x
+
+
+@pytest.mark.slow
+def test_a_rolling_rocket_s_apogee_stays_on_its_wind_s_line_in_rocketpy_s_six_degrees_of_freedom():
+    """Canted fins (0.2°) roll RocketPy's rocket at up to 7 rad/s, as fast as Simulation_scripting.ork
+    rolls in OpenRocket, whose rolling flight puts that apogee 14° off its wind's line: RocketPy's
+    puts it within 0.1° of the line and of its unrolling flight's apogee (docs/MODEL.md "The ascent",
+    "No roll"): the cross-wind offset is OpenRocket's rolling flight's, not a rolling rocket's as such."""
+    import numpy as np
+    got = []
+    for cant in (0.0, 0.2):
+        rocket, _m = rocketpy_6dof(cant)
+        env = rp.Environment(gravity=9.80665, latitude=0, longitude=0, elevation=0)
+        env.set_atmospheric_model(type="custom_atmosphere", wind_u=[(0, 5.0), (30000, 5.0)], wind_v=[(0, 0), (30000, 0)])
+        env.earth_rotation_vector = [0.0, 0.0, 0.0]
+        f = rp.Flight(rocket=rocket, environment=env, rail_length=RAIL, inclination=90, heading=0,
+                      terminate_on_apogee=True)
+        roll = float(np.max(np.abs(np.array(f.w3.get_source())[:, 1])))
+        got.append((f.apogee_x, f.apogee_y, roll))
+    (x0, y0, roll0), (x, y, roll) = got
+    assert roll0 < 0.01 and 5.0 < roll < 10.0           # rolling as fast as OpenRocket's rolling design
+    assert x < -400 and abs(math.degrees(math.atan2(y, -x))) < 0.1      # upwind, on the wind's line
+    assert x == pytest.approx(x0, rel=0.01)

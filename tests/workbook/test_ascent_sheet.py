@@ -30,7 +30,7 @@ def test_import_stores_the_simulation_s_tables_and_conditions(tmp_path, capsys):
     book = new_book(tmp_path)
     rc, _out, err = cli("import", design, book, "--simulation", "Simulation 4", capsys=capsys)
     assert rc == 0, err
-    assert "set ascent to yes" in err
+    assert "set ascent to yes" in err and "roll" not in err   # it does not roll
     src = stored(book)
     el = [s for s in design_root(design).iter("simulation") if s.findtext("name") == "Simulation 4"][0]
     want, cond = ascent_table(el, design.name), flown_conditions(el)
@@ -48,6 +48,24 @@ def test_import_stores_the_simulation_s_tables_and_conditions(tmp_path, capsys):
     assert src.conditions.apogee_m == pytest.approx(cond.apogee_m) and src.conditions.wind_ms == 2.0
     assert src.conditions.wind_from_deg == 90.0            # OpenRocket's default: a wind from the east
     assert read_book_inputs(book, book.read_bytes()).values["rod_length_m"] == 1.0
+
+
+def test_a_rolling_rocket_s_import_and_its_run_say_that_the_ascent_flies_no_roll(tmp_path, capsys):
+    """Simulation_scripting.ork's canted fins roll it at up to 6.5 rad/s, and OpenRocket's rolling
+    flight puts its apogee 14° off its wind's line (51 m across a 213 m offset), which the ascent
+    never does: the import says so, and so does every run that flies the ascent from that sheet."""
+    from driftsheet.runner import run_book
+    from helpers import set_cell
+    book = new_book(tmp_path)
+    rc, _out, err = cli("import", DESIGNS / "openrocket--Simulation_scripting.ork", book, "--simulation",
+                        "No controlling", capsys=capsys)
+    assert rc == 0, err
+    said = ("simulation 'No controlling', data branch 'Primary stage' rolls at up to 6.5 rad/s, and driftsheet flies no roll: OpenRocket's rolling "
+            "flight put its apogee 14° off its wind's line (51 m across a 213 m offset)")
+    assert said in err
+    set_cell(book, "ascent", "yes")
+    warnings = run_book(book, points=200, write=False).result.warnings
+    assert any(said in w for w in warnings), warnings
 
 
 def test_a_real_motor_file_is_stored_and_read_back(tmp_path, capsys):
