@@ -138,20 +138,30 @@ def main() -> None:
     readme_pictures()
 
 
+def book_inputs(path: Path) -> Inputs:
+    """The inputs of the bundled book at ``path``, as a run of it reads them: the pictures are
+    drawn from the book the README tells the reader to run, never from a second copy of its
+    inputs (a book holds its own values of every default, so a copy made from today's
+    defaults drew 11.96 % where the committed book gave 10.71 %)."""
+    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    book = read_book_inputs(path, path.read_bytes())
+    return Inputs.from_dict(book.values)
+
+
 def readme_pictures() -> None:
-    """The README's pictures: the paper example's scatter and wind profile, its one-page RSO
-    report, the same flight under the three wind-error models, and the launch-window
-    sample's window and limits pages."""
+    """The README's pictures, each from the bundled book it shows (run as the README runs it):
+    the paper example's scatter and wind profile, its one-page RSO report, the same flight
+    under the three wind-error models, and the launch-window sample's window and limits
+    pages."""
     from driftsheet import simulate
     from driftsheet.outputs.figures import error_models_figure, overview_figure, plt
     from driftsheet.outputs.rso_page import report_figure
-    d = paper_example()
-    d.update(SAMPLES["paper-example.xlsx"])
-    result = simulate(d, points=10_000, seed=1)
+    inputs = book_inputs(HERE / "paper-example.xlsx")
+    result = simulate(inputs, points=10_000, seed=1)
     for name, fig, dpi in (("paper-example.png", overview_figure(result), 110),
                            ("paper-example-report.png", report_figure(result, "2026-01-01 00:00:00",
                                                                      "paper-example.xlsx"), 90),
-                           ("error-models.png", error_models_figure(paper_example()), 80)):
+                           ("error-models.png", error_models_figure(inputs), 80)):
         fig.savefig(HERE / name, format="png", dpi=dpi)
         plt.close(fig)
         print("wrote", HERE / name)
