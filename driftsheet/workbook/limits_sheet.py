@@ -90,7 +90,8 @@ def limits_sheet(rows: list[tuple[str | None, object]], about: list[tuple[str, o
                             x_lim=x_lim, y_lim=(0.0, axis_top(limits)) if limits else None, x_format=x_fmt,
                             x_major=step))
     # widened to the headings as written, and no wider: the tables print one page wide at a readable size
-    widths = {1: 17, 2: 12, 3: 11, 4: 15, 5: 12, 6: 13, 7: 18, 8: 22}
+    # (column A to 'Limit at the best pad', which printed cut at 18)
+    widths = {1: 19, 2: 12, 3: 11, 4: 15, 5: 12, 6: 13, 7: 18, 8: 22}
     return Sheet(s, cells, tables=tables, charts=charts, widths=widths, freeze_rows=0,
                  print_setup=L.PrintSetup(True, 1, 0, breaks_after=(below - 2,) if charts else ()))
 

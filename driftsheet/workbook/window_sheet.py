@@ -146,7 +146,8 @@ def window_sheet(win: Window, about: list[tuple[str, object]]) -> Sheet:
                series_of("99.7 % radius", s, table, 0, 5, n, "line", COLOURS["radius"])], x_lim=x_lim,
               y_lim=(0.0, axis_top(ranges)) if ranges else None, x_format=x_fmt, x_major=step, text_pt=CHART_PT),
     ]
-    widths = {1: 24, 2: 13, 3: 12, 4: 20, 5: 12, 6: 16, 7: 13, 8: 12, 9: 12, 10: 12, 11: 15, 12: 16, 13: 11}
+    # column A holds its longest label, "Error model (the first hour's)", whole (at 25 it printed cut)
+    widths = {1: 26, 2: 13, 3: 12, 4: 20, 5: 12, 6: 16, 7: 13, 8: 12, 9: 12, 10: 12, 11: 15, 12: 16, 13: 11}
     # the facts and the table on the first page, the charts on a page of their own (no table
     # header repeated over them), the blank row above them with them: a chart's place is
     # reckoned from rows of the default height, and the title row is taller

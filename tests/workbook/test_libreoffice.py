@@ -45,9 +45,17 @@ def produced(tmp_path_factory):
     return d, books, p
 
 
+#: The Verification sheet's per-flight rows as they printed before c4807f1 (review of issue 39):
+#: the model's name in a column 10 wide, unwrapped, a number beside it, so "forecast, Ga";
+#: the models' table above held the same name whole, and the page held "Gaussian" after it.
+OLD_VERIFICATION_ROWS = [["forecast, Gaussian", 2, 2], ["R3320833", "forecast, Gaussian", 7448.2],
+                         ["Gaussian tails", None, None]]
+
+
 def _cut_book(path):
     """A book of one sheet of driftsheet's making that prints badly: a long text beside a
-    filled cell (cut at it) and a title in 5 pt type."""
+    filled cell (cut at it), a title in 5 pt type, and the Verification sheet's old rows (a
+    name cut by the number beside it)."""
     from driftsheet.workbook.cells import Cell, Sheet
     from driftsheet.workbook.package import new_package
     from driftsheet.workbook.styles import LOOKS, Look
@@ -57,9 +65,11 @@ def _cut_book(path):
     try:
         pkg = new_package()
         styles = StylesPart(pkg)
+        old = [Cell(4 + i, 1 + j, v, "#,##0" if isinstance(v, float) else "General", "label")
+               for i, row in enumerate(OLD_VERIFICATION_ROWS) for j, v in enumerate(row) if v is not None]
         write_sheet(pkg, Sheet("Cut", [Cell(1, 1, "in five-point type", style="tiny"),
                                        Cell(2, 1, "a long line of text that runs into its neighbour", style="note"),
-                                       Cell(2, 2, "neighbour")], widths={1: 10, 2: 10},
+                                       Cell(2, 2, "neighbour")] + old, widths={1: 18, 2: 10, 3: 10},
                                print_setup=L.PrintSetup(False, 1, 1)), styles)
         styles.save()
         path.write_bytes(package_bytes(pkg))
@@ -127,6 +137,10 @@ def test_the_print_check_sees_a_cut_text_and_small_type(produced):
     # cut by its neighbour: drawn under a clip, or (as here) its hidden end not drawn at all
     assert any("printed cut: 'a long line" in p or "Cut!A2 not printed: 'a long line" in p for p in found), found
     assert any(": 5.0 pt: in" in p for p in found), found
+    # beside a number LibreOffice draws "forecast, Ga" with no clip, the name whole a row above
+    # and "Gaussian" after it on the page: the cell's room shows the cut (issue 39, item 5)
+    assert any(p.startswith("Cut!B5 cut by its neighbour: 'forecast, Gaussian'") for p in found), found
+    assert not any("Cut!A4" in p for p in found), found      # the same name whole in its wider column
 
 
 def test_every_sheet_of_every_book_prints_whole_at_7_pt_or_more(produced):
