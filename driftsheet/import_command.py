@@ -288,11 +288,11 @@ def import_motor(motor: Path, book: Path, out: Path | None = None):
     from .input_files import read_input
     raw = read_input(motor, "a RASP .eng motor file of a few kB", MAX_ENG_BYTES)
     try:
-        m = read_eng(raw.decode("utf-8", errors="replace"))
+        m = read_eng(raw.decode("utf-8-sig", errors="replace"))   # a byte-order mark (Windows' Notepad) dropped
     except InputError as e:
         raise DriftsheetError(f"{motor.name}: {e.problem}; expected {e.expected}") from None
     target, keep_vba = output_target(book, out)
-    notes = []
+    notes = [f"{motor.name}: {m.cut_off_words()}"] if m.cut_off_words() else []
     if m.others:
         notes.append(f"{motor.name} holds {len(m.others) + 1} motors: the first, {m.name}, is read (not "
                      + ", ".join(m.others) + ")")

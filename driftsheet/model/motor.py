@@ -5,7 +5,9 @@ RASP's format, as the motor databases publish it: lines starting with ``;`` are 
 header line ``NAME DIAMETER_MM LENGTH_MM DELAYS PROPELLANT_KG TOTAL_KG MAKER``; then one
 ``TIME THRUST`` pair a line (s, N), the thrust at t = 0 taken as 0 where the file starts later,
 and ending with a thrust of 0. Several motors may follow one another; the first is read, and
-the others are named.
+the others are named. Read as OpenRocket reads the files the databases publish: a time given
+twice is a step in the thrust there (two points at 0 s, 0 N and then the first thrust, are "not
+uncommon"), and a curve whose last point is above 0 N stops there (it is said).
 
 With the book's mass at apogee (the burnt-out rocket, casing included) the rocket's mass is that
 plus the propellant not yet burnt, which burns in proportion to the impulse given so far (as
@@ -50,6 +52,13 @@ class Motor:
     @property
     def burn_s(self) -> float:
         return float(self.time_s[-1])
+
+    def cut_off_words(self) -> str:
+        """Where the curve ends above 0 N (a RASP file should end at 0 N): what is taken; else ""."""
+        if self.thrust_n[-1] <= 0:
+            return ""
+        return (f"its curve ends at {self.thrust_n[-1]:,.1f} N at {self.burn_s:.3f} s, not at 0 N: the thrust is "
+                f"taken to stop there, as OpenRocket and RocketPy read it")
 
     def propellant_left(self, t) -> np.ndarray:
         """Propellant not yet burnt at ``t`` (kg): it burns in proportion to the impulse."""
@@ -110,15 +119,14 @@ def read_eng(text: str) -> Motor:
     t = [p[1] for p in pts]
     f = [p[2] for p in pts]
     for (i, ti, _), prev in zip(pts[1:], t):
-        if ti <= prev:
-            raise _bad(i, f"has time {ti:g} s after {prev:g} s", "times that increase down the file")
+        if ti < prev:
+            raise _bad(i, f"has time {ti:g} s after {prev:g} s", "times that increase down the file (a time "
+                                                                "given twice is a step in the thrust)")
     for i, ti, fi in pts:
         if fi < 0 or not math.isfinite(fi) or ti < 0:
             raise _bad(i, f"has the point {ti:g} s, {fi:g} N", "times from 0 and thrusts of 0 N or more")
     if t[0] > 0:
         t, f = [0.0] + t, [0.0] + f
-    if f[-1] != 0:
-        raise _bad(pts[-1][0], f"ends motor {first.name!r} at {f[-1]:g} N", "a last point of 0 N (burnout)")
     if not 0 < first.propellant_kg < first.total_kg:
         raise _bad(line, f"gives propellant {first.propellant_kg:g} kg and total {first.total_kg:g} kg",
                    "a propellant mass above 0 and under the motor's total mass (kg)")

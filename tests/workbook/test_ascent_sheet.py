@@ -80,6 +80,20 @@ def test_a_real_motor_file_is_stored_and_read_back(tmp_path, capsys):
     assert src.motor.total_impulse_ns == pytest.approx(m.total_impulse_ns)
 
 
+def test_a_motor_file_saved_with_a_byte_order_mark_or_ending_above_0_n_is_imported_and_told(tmp_path, capsys):
+    """Windows' Notepad saves UTF-8 with a byte-order mark before the first comment; a real curve
+    (AeroTech_L2775ST-PS.eng) ends above 0 N: both are read, the second said."""
+    marked = tmp_path / "K400C.eng"
+    marked.write_bytes(b"\xef\xbb\xbf" + (MOTORS / "AeroTech_K400C.eng").read_bytes())
+    book = new_book(tmp_path)
+    rc, out, err = cli("import", marked, book, capsys=capsys)
+    assert rc == 0, err
+    assert "K400C (AT), 1,307 N s" in out
+    rc, out, err = cli("import", MOTORS / "AeroTech_L2775ST-PS.eng", book, capsys=capsys)
+    assert rc == 0, err
+    assert "AeroTech_L2775ST-PS.eng: its curve ends at 14.4 N at 1.189 s, not at 0 N" in err
+
+
 def test_a_design_without_thrust_leaves_no_earlier_rocket_s_tables(tmp_path, capsys):
     """A RockSim design stores no thrust: an Ascent sheet of an earlier import must not stay
     beside the new rocket."""
