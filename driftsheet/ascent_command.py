@@ -73,14 +73,16 @@ def comparisons(path: Path, simulation: str | None = None, weathercock: str = DY
 
 
 def book_apogee(path: Path):
-    """The apogee point of a book's ascent in its own winds (its Ascent sheet, its rod)."""
-    from .model.ascent_run import fly_book
+    """The apogee point of a book's ascent in its own winds (its Ascent sheet, its rod), and what
+    a run flying it would warn of."""
+    from .model.ascent_run import ascent_warnings, fly_book
     from .model.wind import WindProfile
     inp, src, run = book_sheet(path)
     try:
-        return fly_book(inp, src, WindProfile.from_rows(inp.f214_input))[2]
+        _flown, ascent, point = fly_book(inp, src, WindProfile.from_rows(inp.f214_input))
     except InputError as e:
         raise run.error(e) from None
+    return point, ascent_warnings(ascent)
 
 
 ACCEPTANCE = (f"the acceptance: height within {100 * ALT_TOL:g} % of OpenRocket's, position within "

@@ -610,12 +610,15 @@ def _ascent(argv: list[str]) -> int:
         if len(cs) > 1:
             print(summary_line(cs))
         return 0
-    point = book_apogee(a.path)
+    point, warnings = book_apogee(a.path)
+    for w in warnings:
+        print(f"driftsheet: warning: {w}", file=sys.stderr)
     if a.json:
-        print(json.dumps(_jsonable(dict(apogee=point.to_dict())), indent=1, allow_nan=False))
+        print(json.dumps(_jsonable(dict(apogee=point.to_dict(), warnings=warnings)), indent=1, allow_nan=False))
     else:
         print(f"Apogee      {point.describe()}")
-        print(f"            {point.time_s:.1f} s after ignition; off the rod at {point.rod_exit_ms:.1f} m/s")
+        print(f"            {point.time_s:.1f} s after ignition; off the rod at {point.rod_exit_ms:.1f} m/s, "
+              f"{point.rod_exit_aoa_deg:.0f}° of angle of attack")
     return 0
 
 

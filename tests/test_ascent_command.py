@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import pytest
 
@@ -60,6 +61,7 @@ def test_a_book_s_apogee_is_flown_in_its_winds_and_a_motor_has_nothing_to_compar
     rc, out, err = cli("ascent", book, capsys=capsys)
     assert rc == 0, err
     assert "flown in these winds from motor K400C" in out and "off the rod at" in out
+    assert re.search(r"off the rod at [\d.]+ m/s, \d+° of angle of attack", out), out
     rc, _out, err = cli("ascent", book, "--as-simulated", capsys=capsys)
     assert rc == 1 and "not a simulation" in err
 

@@ -54,6 +54,10 @@ EDGE = 1e-9
 #: (its natural frequency plus its damping rate; tests/model/test_ascent.py checks that halving it
 #: moves apogee by under 0.1 %).
 PITCH_STEP = 1.0
+#: The angle of attack (deg) up to which the body's normal force is linear in it, as fitted to a
+#: data branch's rows (under the fins' stall, 20° in OpenRocket): a rocket that leaves its rod at
+#: more, in a cross wind too strong for its speed, flies the model's extrapolation, and is warned of.
+AOA_FITTED_DEG = 15.0
 #: The weathercocking flown: the body's own pitch dynamics, or along the airspeed at once.
 DYNAMIC, INSTANT = "dynamic", "instant"
 
@@ -240,6 +244,9 @@ class Apogee:
     # aoa_e, aoa_n, aoa_u: the body's axis less the airspeed's direction (at small angles the
     # angle of attack's east, north and up parts, rad)
     track: dict = field(default_factory=dict)
+    # the angle (deg) between the rod and the airspeed as each pass leaves the rod: its angle of
+    # attack there (the cross wind over the speed)
+    rod_exit_aoa_deg: np.ndarray | None = None
 
     @property
     def offset_m(self) -> np.ndarray:
@@ -301,7 +308,7 @@ def fly(data: AscentData, rod: "Rod | list[Rod]", atmosphere: Atmosphere, winds:
     pitch = data.pitch
     on_rod = np.ones(passes, dtype=bool)
     done = np.zeros(passes, dtype=bool)
-    out = {k: np.full(passes, np.nan) for k in ("z", "e", "n", "t", "v", "rod")}
+    out = {k: np.full(passes, np.nan) for k in ("z", "e", "n", "t", "v", "rod", "aoa")}
     thrust_max = float(np.max(data.thrust_n))
     if thrust_max <= data.mass_at(0.0) * g * float(axis[2].min()):
         raise AscentError(f"the thrust (at most {thrust_max:,.1f} N) never lifts the rocket's "
@@ -420,6 +427,10 @@ def fly(data: AscentData, rod: "Rod | list[Rod]", atmosphere: Atmosphere, winds:
                 exit_state = state.copy()
                 exit_state[0:6] += f * (new[0:6] - state[0:6])      # the body still along the rod
                 out["rod"][leaving] = np.sqrt((exit_state[3:6, leaving] ** 2).sum(0))
+                we, wn = winds(exit_state[2], t0 + float(np.min(f[leaving])) * h)
+                va = exit_state[3:6] - np.stack([we, wn, np.zeros(passes)])
+                along = (axis * va).sum(0) / np.maximum(np.sqrt((va * va).sum(0)), 1e-12)
+                out["aoa"][leaving] = np.degrees(np.arccos(np.clip(along, -1.0, 1.0)))[leaving]
                 # every pass steps (the others by nothing), so that the winds see each pass as itself
                 free, fast_free = rk4(t0 + f * h, (1.0 - f) * h, exit_state, np.zeros(passes, dtype=bool), table,
                                       ptable)
@@ -445,7 +456,7 @@ def fly(data: AscentData, rod: "Rod | list[Rod]", atmosphere: Atmosphere, winds:
                 keep(t1)
             if done.all():
                 return Apogee(out["z"], out["e"], out["n"], out["t"], out["v"], out["rod"],
-                              {k: np.array(v) for k, v in track.items()})
+                              {k: np.array(v) for k, v in track.items()}, out["aoa"])
             if on_rod.any() and t1 > max(float(data.time_s[-1]), data.burn_end_s) + 1.0:
                 raise AscentError("the rocket never leaves the rod")
     raise AscentError(f"no apogee within {MAX_ASCENT_S:.0f} s of ignition")

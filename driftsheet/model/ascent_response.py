@@ -158,7 +158,7 @@ def ascent_response(data: AscentData, rod: Rod, atmosphere: Atmosphere, wind: Wi
     bias = 0.5 * ((d(0) + d(1) - 2 * f0).sum(1) + (d(2) + d(3) - 2 * f0).sum(1))
     first = lambda x: np.asarray(x[:1])   # the mean pass's: pass 0
     mean = Apogee(first(ap.altitude_m), first(ap.east_m), first(ap.north_m), first(ap.time_s), first(ap.speed_ms),
-                  first(ap.rod_exit_ms))
+                  first(ap.rod_exit_ms), rod_exit_aoa_deg=first(ap.rod_exit_aoa_deg))
 
     return AscentResponse(mean, root, grad, bias)
 

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 from ..errors import InputError
 from ..units import FT
-from .ascent import Apogee, AscentData, AscentError, Atmosphere, Rod
+from .ascent import AOA_FITTED_DEG, Apogee, AscentData, AscentError, Atmosphere, Rod
 from .ascent_response import book_ascent
 from .ascent_check import roll_warning
 from .ascent_source import SIMULATION, AscentSource, ascent_data, atmosphere_of, rod_of
@@ -33,6 +33,7 @@ class ApogeePoint:
     typed: tuple[float, float, float] | None = None   # (apogee ft, offset m, bearing °) as the book has them
     time_s: float | None = None
     rod_exit_ms: float | None = None
+    rod_exit_aoa_deg: float | None = None   # the angle of attack leaving the rod (the cross wind over the speed)
 
     @property
     def flown(self) -> bool:
@@ -53,6 +54,7 @@ class ApogeePoint:
                    bearing_deg=self.bearing_deg, how=self.how)
         if self.flown and self.typed is not None:
             out.update(tables=self.tables, rod=self.rod, time_s=self.time_s, rod_exit_ms=self.rod_exit_ms,
+                       rod_exit_aoa_deg=self.rod_exit_aoa_deg,
                        typed=dict(zip(("altitude_ft", "offset_m", "bearing_deg"), self.typed)))
         return out
 
@@ -105,14 +107,24 @@ def fly_book(inp: Inputs, source: AscentSource | None, wind: WindProfile) -> tup
     flown = inp.replace(**changes)
     point = ApogeePoint(z_ft, offset, bearing, FLOWN, source.describe(), rod_words(rod),
                         (inp.apogee_ft, inp.apogee_offset_m, inp.apogee_offset_bearing_deg), float(ap.time_s[0]),
-                        float(ap.rod_exit_ms[0]))
+                        float(ap.rod_exit_ms[0]), float(ap.rod_exit_aoa_deg[0]) if ap.rod_exit_aoa_deg is not None else None)
     return flown, BookAscent(source, data, rod, atm, ap), point
 
 
 def ascent_warnings(ascent: BookAscent) -> list[str]:
-    """What a run flying ``ascent`` must say of it: where the simulation's rocket rolls, that the
-    ascent flies no roll (:func:`ascent_check.roll_warning`)."""
+    """What a run flying ``ascent`` must say of it: where the mean pass leaves the rod at an angle
+    of attack above AOA_FITTED_DEG (a cross wind too strong for its speed there), that its apogee
+    is the model's extrapolation; where the simulation's rocket rolls, that the ascent flies no
+    roll (:func:`ascent_check.roll_warning`)."""
     out = []
+    ap = ascent.apogee
+    if ap.rod_exit_aoa_deg is not None and float(ap.rod_exit_aoa_deg[0]) > AOA_FITTED_DEG:
+        out.append(f"The ascent: the rocket comes off the rod at {float(ap.rod_exit_ms[0]):.1f} m/s "
+                   f"({rod_words(ascent.rod)}) in a cross wind that gives it {float(ap.rod_exit_aoa_deg[0]):.0f}° of angle of "
+                   f"attack, more than the {AOA_FITTED_DEG:g}° up to which its normal force is taken as linear "
+                   f"(the fins stall beyond): its turn into the wind, and the apogee flown, are the model's "
+                   f'extrapolation there (docs/MODEL.md "The ascent"); a rocket faster off the rod (a longer rod, '
+                   f"more thrust) leaves it at a smaller angle")
     if ascent.source.kind == SIMULATION:
         rolls = roll_warning(ascent.source)
         if rolls:

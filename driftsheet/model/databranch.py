@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from .ascent import AscentData, DragTable, Pitch, PitchTable
+from .ascent import AOA_FITTED_DEG, AscentData, DragTable, Pitch, PitchTable
 
 #: The columns the ascent reads: the table's field, OpenRocket's English name (SI in its files).
 COLUMNS = (("time_s", "Time"), ("thrust_n", "Thrust"), ("mass_kg", "Mass"), ("mach", "Mach number"),
@@ -58,7 +58,7 @@ COARSE_ROWS_S = 0.1
 COARSE_PIECES = 10
 #: The normal force is fitted to rows at an angle of attack between these (rad): above the lower,
 #: it is written with digits enough to fit; the upper is under the fins' stall (OpenRocket's 20°).
-CNA_AOA_RAD = (0.003, math.radians(15.0))
+CNA_AOA_RAD = (0.003, math.radians(AOA_FITTED_DEG))
 #: The body's lift (sin² of the angle) is fitted where at least three rows lie above this angle (rad).
 BODY_LIFT_AOA_RAD = math.radians(5.0)
 #: CNa and CP are taken in groups of this many rows, in order of Mach.

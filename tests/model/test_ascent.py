@@ -115,6 +115,17 @@ def test_calm_air_and_a_vertical_rod_put_apogee_over_the_pad():
     assert ap.offset_m[0] < 1.0
 
 
+def test_the_rocket_leaves_its_rod_at_the_closed_form_s_speed_and_angle_of_attack():
+    """No drag, constant thrust and mass up a vertical rod of length L: it leaves at
+    v = sqrt(2 (T/m - g) L), and a cross wind w puts its airspeed atan(w / v) off its axis there."""
+    ap = fly(motor(100.0, 2.0, 2.0), Rod(1.5), FLAT, constant_wind(6.0, 270.0))
+    v = math.sqrt(2 * (100.0 / 2.0 - G) * 1.5)
+    assert ap.rod_exit_ms[0] == pytest.approx(v, rel=3e-4)         # the exit found inside a 0.01 s step
+    assert ap.rod_exit_aoa_deg[0] == pytest.approx(math.degrees(math.atan(6.0 / ap.rod_exit_ms[0])), rel=1e-9)
+    assert ap.rod_exit_aoa_deg[0] == pytest.approx(math.degrees(math.atan(6.0 / v)), rel=3e-4)
+    assert fly(motor(100.0, 2.0, 2.0), Rod(1.5), FLAT).rod_exit_aoa_deg[0] == pytest.approx(0.0, abs=1e-9)
+
+
 def test_a_tilted_rod_in_calm_air_puts_apogee_the_way_the_rod_leans():
     ap = fly(motor(100.0, 2.0, 2.0, 0.5), Rod(1.0, 10.0, 45.0), FLAT)
     assert ap.offset_m[0] > 10.0

@@ -48,6 +48,7 @@ def book(**kw) -> Inputs:
 def test_a_westerly_puts_the_flown_apogee_upwind_and_the_results_say_it_was_flown(source):
     r = driftsheet.simulate(book(), points=2000, ascent=source)
     assert r.apogee.flown and 180 < r.apogee.bearing_deg < 360 and r.apogee.offset_m > 50
+    assert 0 < r.apogee.rod_exit_aoa_deg < 15 and not any("angle of attack" in w for w in r.warnings)
     assert r.inputs.apogee_ft == pytest.approx(r.apogee.altitude_ft) and r.inputs.motor_ejection
     assert "flown in these winds" in r.apogee.describe()
     j = r.to_dict()["apogee"]
@@ -55,6 +56,17 @@ def test_a_westerly_puts_the_flown_apogee_upwind_and_the_results_say_it_was_flow
     typed = driftsheet.simulate(book(ascent=False), points=2000, ascent=source)
     assert typed.to_dict()["apogee"] == dict(altitude_ft=2000.0, altitude_m=2000.0 * FT, offset_m=0.0,
                                              bearing_deg=0.0, how="typed")
+
+
+def test_a_rocket_that_leaves_its_rod_at_a_large_angle_of_attack_is_warned_of(source):
+    """In a 12 kt surface wind the design leaves its 1 m rod at 19 m/s, 18° off the airspeed: more
+    than the 15° under which the normal force is fitted (the fins stall above), so the ascent's
+    apogee there is the model's extrapolation, and the run says so."""
+    r = driftsheet.simulate(book(f214_input=[[0, 270, 0, 12]] + WESTERLY[1:]), points=200, ascent=source)
+    assert r.apogee.rod_exit_aoa_deg > 15
+    said = [w for w in r.warnings if "angle of attack" in w]
+    assert len(said) == 1 and f"off the rod at {r.apogee.rod_exit_ms:.1f} m/s" in said[0], r.warnings
+    assert f"{r.apogee.rod_exit_aoa_deg:.0f}° of angle of attack, more than the 15°" in said[0]
 
 
 def test_without_the_ascent_sheet_the_ascent_is_refused_by_name():
