@@ -5,7 +5,8 @@ are flown: first every one's mean ascent, in one vectorised batch (each pass off
 its mean-pass descent from that apogee, which gives where its landings' mean falls; then the
 tilts whose mean lands furthest inside the range, and the vertical rod, are run in full (every
 pass, the book's error model, the book's seed: common random numbers, so that they differ by the
-tilt alone), and the one with the lowest upper bound of P(outside) (then P itself) is the best.
+tilt alone), and the one with the lowest upper bound of P(outside) (then P itself, then the
+smallest tilt, then the mean landing deepest inside the range) is the best.
 The tilt whose mean pass lands nearest the range's centre is found from the first stage.
 """
 from __future__ import annotations
@@ -157,5 +158,5 @@ def search(inp: Inputs, source: AscentSource, wind: WindProfile, boundary,
             r = run(inp.replace(rod_tilt_deg=t.tilt_deg, rod_bearing_deg=t.bearing_deg))
             t.p, t.ci_low, t.ci_high, t.verdict, t.points = r.p, r.ci_low, r.ci_high, r.verdict, r.points
     ran = [t for t in trials if t.run]
-    best = min(ran, key=lambda t: (t.ci_high, t.p, t.tilt_deg))
+    best = min(ran, key=lambda t: (t.ci_high, t.p, t.tilt_deg, -t.margin_m))   # a tie: the deepest mean landing
     return TiltSearch(inp.tilt_max_deg, vertical, best, centred, trials)

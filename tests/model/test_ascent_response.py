@@ -119,6 +119,26 @@ def test_the_run_s_scatter_matches_ascents_and_descents_flown_slice_by_slice(sou
     assert abs(r.east_m.std() / fixed.east_m.std() - 1) > 0.05
 
 
+def test_the_tilt_breaks_a_tie_of_p_outside_by_the_smallest_tilt_then_the_deepest_mean_landing(source, monkeypatch):
+    """Rods whose full runs tie (none of their passes outside) are told apart by the tilt, then by
+    how deep inside the range their mean lands: in a westerly, the rod leaning west (270°) over
+    those leaning north, east or south, whatever order they were tried in."""
+    from types import SimpleNamespace
+    import driftsheet.model.tilt as T
+    from driftsheet.model.geo import to_east_north
+    from driftsheet.model.rso import boundary_from_inputs
+    monkeypatch.setattr(T, "TILT_STEPS", 1)
+    monkeypatch.setattr(T, "BEARING_STEP_DEG", 90.0)
+    monkeypatch.setattr(T, "FULL_RUNS", 4)
+    inp = book(range_radius_m=20_000.0, tilt_max_deg=20.0)
+    tie = lambda i: SimpleNamespace(p=0.0 if i.rod_tilt_deg else 0.5, ci_low=0.0, ci_high=0.002 if i.rod_tilt_deg else 0.6,
+                                    verdict="GO", points=1000)
+    found = T.search(inp, source, WindProfile.from_rows(inp.f214_input), boundary_from_inputs(inp, to_east_north), tie)
+    assert [t.run for t in found.trials] == [True] * 5
+    deepest = max(found.trials[1:], key=lambda t: t.margin_m)
+    assert deepest.bearing_deg == 270.0 and found.best is deepest
+
+
 def test_slices_hold_their_heights():
     bottoms = np.array([200.0, 100.0, 0.0])            # three slices from 300 m down
     z = np.array([350.0, 300.0, 250.0, 200.0, 150.0, 100.0, 50.0, 0.0, -1.0])
