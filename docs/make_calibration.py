@@ -228,7 +228,7 @@ def main() -> None:
         "Made by `python3 docs/make_calibration.py` from the tracks in `../shared/real-descents/eoss-calibration/` "
         "(EOSS flights 291–353, APRS position reports logged by the EOSS tracking software; their README gives the "
         "source, the licence and how they were extracted). Every number here is computed by driftsheet from the flights "
-        "workbook that `driftsheet flight eoss-*.csv -o eoss.xlsx --time-zone America/Denver` writes; the flights are "
+        "workbook that `driftsheet flight eoss-???.csv -o eoss.xlsx --time-zone America/Denver` writes; the flights are "
         "1–2 h old soundings (each flight's own ascent) predicting its own descent from 24,000 ft.",
         "",
         f"## The flights: {len(flights)} of the {tracks} tracks",
