@@ -202,3 +202,32 @@ def test_the_bundled_books_are_what_their_declarations_write():
         if key == "launch-window":   # its winds come from its table: checked by the window's own tests
             continue
         assert template_bytes(example_inputs(key)) == (ROOT / "samples" / SAMPLE_FILES[key]).read_bytes(), key
+
+
+def test_the_inputs_pages_defaults_are_the_templates():
+    """Every default the inputs table gives is the value a new template holds (the paper's
+    example), read from the same declaration the template is built from."""
+    from driftsheet.model.inputs import paper_example
+
+    values = paper_example()
+    checked = 0
+    for line in doc("inputs.md").splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if not line.startswith("| ") or len(cells) != 5:
+            continue
+        names = re.findall(r"`([a-z0-9_]+)`", cells[1])
+        defaults = [re.sub(r"\s*\(.*\)$", "", d.strip()) for d in re.split(r",\s(?=\S)", cells[4])]
+        if not names or len(names) != len(defaults) or any(n not in values for n in names) or names == ["f214_input"]:
+            continue
+        for name, said in zip(names, defaults):
+            have = values[name]
+            if said == "blank":
+                assert have in (None, ()), name
+            elif said in ("yes", "no"):
+                assert have is (said == "yes"), name
+            elif re.fullmatch(r"[\d,.]+", said):
+                assert float(said.replace(",", "")) == float(have), (name, said, have)
+            else:
+                assert said == have, name
+            checked += 1
+    assert checked >= 60
