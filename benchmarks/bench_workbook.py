@@ -19,7 +19,7 @@ import tempfile
 from pathlib import Path
 
 import driftsheet
-from driftsheet.runner import run_book
+from driftsheet.commands.run import run_book
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from timing import best
 

@@ -51,7 +51,7 @@ def design_sources(path: Path, simulation: str | None = None, first: bool = Fals
 
 def book_sheet(path: Path) -> tuple:
     """(the book's checked inputs, its Ascent sheet) of a book, read only."""
-    from .runner import open_run
+    from .commands.book import open_run
     from .workbook.ascent_sheet import read_ascent
     with open_run(path, write=False) as run:
         src = read_ascent(run.path, run.data, run.owned_sheets)

@@ -10,61 +10,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
-import time
 from pathlib import Path
-from typing import Callable
 
 from . import __version__
 from .errors import DriftsheetError, option_expected
 from .model.wording import pct_band as band, level_pct, counted, pct_interval
-from .progress import Throttle
+from .commands.console import Progress, jsonable
 from .workbook.safe_io import Signals, Terminated
 
 USAGE_EXIT, ERROR_EXIT = 2, 1
 BROKEN_PIPE_EXIT = 141   # 128 + SIGPIPE, as a shell reports a command whose reader closed the pipe
-#: Runs shorter than this (s) show no progress bar.
-PROGRESS_DELAY_S = 1.0
-
-
-class Progress:
-    """A progress bar on stderr when stderr is a terminal (never into a log or a pipe),
-    shown once the passes have run for ``delay_s`` (1 s), then redrawn in place at most five
-    times a second. ``clock`` is injectable for tests."""
-
-    def __init__(self, enabled: bool, stream=None, delay_s: float | None = None,
-                 clock: Callable[[], float] = time.monotonic, unit: str = "passes"):
-        self.enabled, self._stream, self.unit = enabled, stream, unit
-        self.throttle = Throttle(PROGRESS_DELAY_S if delay_s is None else delay_s, 0.2, clock)
-        self.shown = False
-
-    @property
-    def stream(self):
-        return self._stream or sys.stderr
-
-    @property
-    def terminal(self) -> bool:
-        """Is the stream a terminal? A file, a pipe or a captured stream is not."""
-        try:
-            return bool(self.stream.isatty())
-        except (AttributeError, ValueError, OSError):   # no isatty, or a closed stream
-            return False
-
-    def __call__(self, done: int, total: int) -> None:
-        if not self.enabled or not self.terminal or not self.throttle.due(done, total):
-            return
-        frac = done / total
-        bar = "#" * int(30 * frac)
-        self.stream.write(f"\r{self.unit} [{bar:<30}] {frac:4.0%}  {done:,}/{total:,}")
-        self.stream.flush()
-        self.shown = True
-
-    def finish(self) -> None:
-        if self.shown:
-            self.stream.write("\n")
-
-
 def _new(argv: list[str]) -> int:
     p = argparse.ArgumentParser(prog="driftsheet new", description="Write a fresh driftsheet template workbook.")
     p.add_argument("path", type=Path, help="where to write it (.xlsx, or .xlsm with the Press to Run button)")
@@ -202,7 +158,7 @@ def _flights_command(a, copy_name: str, work, save, summary, sheet: str) -> int:
     if a.json:
         d = res.to_dict()
         d["output"] = str(target) if target else None
-        print(json.dumps(_jsonable(d), indent=1))
+        print(json.dumps(jsonable(d), indent=1))
     else:
         print(summary(res))
         if target:
@@ -602,7 +558,7 @@ def _ascent(argv: list[str]) -> int:
     if a.as_simulated or a.path.suffix.lower() in DESIGN_SUFFIXES:
         cs = comparisons(a.path, a.simulation, a.weathercock)
         if a.json:
-            print(json.dumps(_jsonable(dict(comparisons=[c.to_dict() for c in cs], summary=summary_line(cs))),
+            print(json.dumps(jsonable(dict(comparisons=[c.to_dict() for c in cs], summary=summary_line(cs))),
                              indent=1, allow_nan=False))
             return 0
         for c in cs:
@@ -614,7 +570,7 @@ def _ascent(argv: list[str]) -> int:
     for w in warnings:
         print(f"driftsheet: warning: {w}", file=sys.stderr)
     if a.json:
-        print(json.dumps(_jsonable(dict(apogee=point.to_dict(), warnings=warnings)), indent=1, allow_nan=False))
+        print(json.dumps(jsonable(dict(apogee=point.to_dict(), warnings=warnings)), indent=1, allow_nan=False))
     else:
         print(f"Apogee      {point.describe()}")
         print(f"            {point.time_s:.1f} s after ignition; off the rod at {point.rod_exit_ms:.1f} m/s, "
@@ -643,7 +599,7 @@ def _tilt(argv: list[str]) -> int:
     for n in notes:
         print(f"driftsheet: warning: {n}", file=sys.stderr)
     if a.json:
-        print(json.dumps(_jsonable(found.to_dict()), indent=1, allow_nan=False))
+        print(json.dumps(jsonable(found.to_dict()), indent=1, allow_nan=False))
         return 0
     print("\n".join(lines(found)))
     if target:
@@ -703,7 +659,7 @@ def _limits(argv: list[str]) -> int:
         from .workbook.safe_io import save_atomic
         save_atomic(lambda f: save_limits_pdf(o, o.about, f, a.book.name, written_stamp(a.book)), a.report)
     if a.json:
-        print(json.dumps(_jsonable(o.to_dict()), indent=1))
+        print(json.dumps(jsonable(o.to_dict()), indent=1))
         return 0
     from .model.limits import BOOK_WINDS
     from .model.window import JUDGED_LABELS
@@ -814,7 +770,7 @@ def _window(argv: list[str]) -> int:
         from .outputs.window_page import save_window_pdf
         save_atomic(lambda f: save_window_pdf(o.window, o.about, f, a.book.name, written_stamp(a.book)), a.report)
     if a.json:
-        print(json.dumps(_jsonable(o.to_dict()), indent=1, allow_nan=False))
+        print(json.dumps(jsonable(o.to_dict()), indent=1, allow_nan=False))
     elif not a.quiet:
         print(window_summary(o))
     return 0
@@ -1011,10 +967,10 @@ def _run(a) -> int:
     kw = dict(points=a.points, seed=a.seed, progress=progress, allow_many_points=a.allow_many_points,
               need_site=bool(a.kml or a.geojson or a.basemap), site_check=site_check)
     if a.book.suffix.lower() == ".json":
-        from .json_command import run_json
+        from .commands.run import run_json
         outcome = run_json(a.book, a.output, **kw)
     else:
-        from .runner import run_book
+        from .commands.run import run_book
         outcome = run_book(a.book, a.output, write=not a.no_save, **kw)
     progress.finish()
     result = outcome.result
@@ -1041,22 +997,10 @@ def _run(a) -> int:
     if a.json:
         d = outcome.data()
         d["output"] = str(outcome.output) if outcome.output else None
-        print(json.dumps(_jsonable(d), indent=1, allow_nan=False))
+        print(json.dumps(jsonable(d), indent=1, allow_nan=False))
     elif not a.quiet:
         print(summary(result, outcome.output))
     return 0
-
-
-def _jsonable(x):
-    if isinstance(x, dict):
-        return {k: _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    if hasattr(x, "item"):   # a numpy scalar: as a Python one, a non-finite one as null too
-        return _jsonable(x.item())
-    return x
 
 
 if __name__ == "__main__":

@@ -24,7 +24,7 @@ from .model.sweep import Draws, Sweep, sweepable
 from .model.wind import WindProfile
 from .model.surface import over_limit_wind
 from . import utc
-from .runner import open_run
+from .commands.book import open_run
 from .utc import past_note
 from .window_command import (age_at_launch, age_words, hours_asked, judged_facts, plan_hours, said_facts, said_once,
                              stored_hours, unused_age)

@@ -11,7 +11,7 @@ from .model.montecarlo import new_seed
 from .model.simulate import simulate
 from .model.tilt import TiltSearch, search
 from .model.wind import WindProfile
-from .runner import open_run
+from .commands.book import open_run
 from .workbook import layout as L
 from .workbook.flown import flown_inputs
 from .workbook.forecast_sheets import winds_of_book

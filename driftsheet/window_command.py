@@ -24,7 +24,7 @@ from .model.rso import boundary_from_inputs
 from .model.simulate import simulate
 from .model.window import JUDGED_LABELS, Hour, Window, window
 from .model.wording import passes_words, counted
-from .runner import book_ascent, open_run
+from .commands.book import book_ascent, open_run
 from . import utc
 from .utc import hour_text, parse_utc, past_note
 from .wind_command import parse_time

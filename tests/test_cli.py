@@ -301,8 +301,8 @@ class Closed(io.StringIO):
 def test_progress_bar_shows_on_a_run_in_a_terminal_and_not_in_a_log(tmp_path, capsys, monkeypatch):
     import sys
 
-    import driftsheet.cli
-    monkeypatch.setattr(driftsheet.cli, "PROGRESS_DELAY_S", 0.0)  # as if the run were long
+    from driftsheet.commands import console
+    monkeypatch.setattr(console, "PROGRESS_DELAY_S", 0.0)  # as if the run were long
     book = new_book(tmp_path)
     rc, out, err = cli(book, "--points", 2_000, "--seed", 1, capsys=capsys)
     assert rc == 0 and "passes [" not in err                        # captured: not a terminal
@@ -356,7 +356,7 @@ def test_ctrl_c_while_the_heavy_modules_load_is_a_message_not_a_traceback(tmp_pa
     real = builtins.__import__
 
     def interrupted(name, globals_=None, locals_=None, fromlist=(), level=0):
-        if level == 1 and name == "runner":
+        if level == 1 and name == "commands.run":
             raise KeyboardInterrupt
         return real(name, globals_, locals_, fromlist, level)
     monkeypatch.setattr(builtins, "__import__", interrupted)
@@ -367,14 +367,14 @@ def test_ctrl_c_while_the_heavy_modules_load_is_a_message_not_a_traceback(tmp_pa
 def test_a_signal_just_after_the_save_still_says_what_was_saved(tmp_path, capsys, monkeypatch):
     import os
     import signal
-    from driftsheet import runner
+    from driftsheet.commands import book as held
     book = new_book(tmp_path)
-    real = runner.save_atomic
+    real = held.save_atomic
 
     def then_killed(*a, **k):
         real(*a, **k)
         os.kill(os.getpid(), signal.SIGTERM)
-    monkeypatch.setattr(runner, "save_atomic", then_killed)
+    monkeypatch.setattr(held, "save_atomic", then_killed)
     rc, out, err = cli(book, "--points", 200, "--report", tmp_path / "r.pdf", capsys=capsys)
     assert rc == 130 and f"interrupted; already saved: {book}; nothing else was written" in err
     assert not (tmp_path / "r.pdf").exists()
@@ -384,16 +384,16 @@ def test_a_sigterm_during_the_run_leaves_no_lock_file(tmp_path, capsys, monkeypa
     """Issue 18, item 20: the lock beside the book goes, as the temporary files do."""
     import os
     import signal
-    from driftsheet import runner
+    from driftsheet.commands import run
     book = new_book(tmp_path)
     before = digest(book)
-    real = runner.simulate
+    real = run.simulate
 
     def killed(*a, **k):
         assert (tmp_path / f".{book.name}.driftsheet-lock").exists()   # held during the run
         os.kill(os.getpid(), signal.SIGTERM)
         return real(*a, **k)
-    monkeypatch.setattr(runner, "simulate", killed)
+    monkeypatch.setattr(run, "simulate", killed)
     rc, out, err = cli(book, "--points", 200, capsys=capsys)
     assert rc == 130 and "interrupted; the workbook is unchanged" in err and digest(book) == before
     assert sorted(p.name for p in tmp_path.iterdir()) == [book.name]
@@ -442,7 +442,7 @@ def test_a_landing_far_too_fast_for_the_model_is_warned_of(tmp_path, capsys):
 
 # ---------------------------------------------------------------------- issue 20: nothing loaded or built that nothing uses
 def test_a_whole_run_loads_no_plotting_library_and_no_excel(tmp_path):
-    """After importing the runner, and after a whole run of a book (its Report sheet
+    """After importing the run command, and after a whole run of a book (its Report sheet
     included, now cells and a native chart), neither matplotlib nor xlwings is loaded, nor
     openpyxl: the book is read and written straight from its XML."""
     import shutil
@@ -452,7 +452,7 @@ def test_a_whole_run_loads_no_plotting_library_and_no_excel(tmp_path):
     book = tmp_path / "book.xlsx"
     shutil.copy(ROOT / "samples" / "paper-example.xlsx", book)
     heavy = "('matplotlib', 'xlwings', 'openpyxl')"
-    code = (f"import sys\nimport driftsheet.runner\nafter_import = sorted(m for m in {heavy} "
+    code = (f"import sys\nimport driftsheet.commands.run\nafter_import = sorted(m for m in {heavy} "
             "if m in sys.modules)\nfrom driftsheet.cli import main\n"
             f"rc = main([{str(book)!r}, '--points', '2000', '-q'])\n"
             f"print(rc, after_import, sorted(m for m in {heavy} if m in sys.modules))")

@@ -55,7 +55,7 @@ def test_a_westerly_is_met_by_a_rod_tilted_west_and_never_beyond_the_maximum(tmp
     # the book's run, its rod set to the tilt found: its report gives the Tilt sheet's answer (not stale: the
     # search does not depend on the book's own rod), and its JSON the same rods
     from driftsheet.outputs.report import report
-    from driftsheet.runner import run_book
+    from driftsheet.commands.run import run_book
     for k, v in (("ascent", "yes"), ("rod_tilt_deg", best["tilt_deg"]), ("rod_bearing_deg", best["bearing_deg"])):
         set_cell(book, k, v)
     result = run_book(book, points=500, write=False).result
@@ -95,7 +95,7 @@ def test_a_tilt_sheet_is_marked_stale_when_the_winds_change(tmp_path, capsys, mo
     title = next(wb[L.TILT_SHEET].iter_rows(max_row=1, values_only=True))[0]
     assert title.startswith("STALE: these tilts were flown before inputs were changed (rod_length_m)"), title
     from driftsheet.outputs.report import report
-    from driftsheet.runner import run_book
+    from driftsheet.commands.run import run_book
     result = run_book(book, points=200, write=False).result
     assert result.rod_tilt.stale == "marked stale"
     assert next(f.text for f in report(result, "now").inputs if f.label == "Rod tilt, best") == \

@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from driftsheet.errors import FileProblem
-from driftsheet.runner import run_book
+from driftsheet.commands.run import run_book
 from driftsheet.workbook import layout as L
 from driftsheet.workbook import safe_io
 from driftsheet.workbook.package import Package

@@ -1,8 +1,8 @@
-"""The runner: one run on a workbook: read, simulate, write back, save (a JSON file of inputs
-runs through :mod:`driftsheet.json_command`).
+"""One command's hold on a workbook: checked, locked and read once, with its inputs, and saved
+atomically (:class:`BookRun`, :func:`open_run`); every command that works on a book holds it so.
 
-This is the imperative shell the command line and scripts use. The user's file is only
-replaced, atomically, once the run has succeeded; any error leaves it byte-identical.
+The user's file is only replaced, atomically, once the command has succeeded; any error
+leaves it byte-identical.
 """
 from __future__ import annotations
 
@@ -10,26 +10,20 @@ import time
 from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Iterator
+from typing import Any, Iterator
 
-from .errors import DriftsheetError, InputError
-from .model.inputs import Inputs, legacy_error_model
-from .model.simulate import simulate
-from .workbook.design_sheet import read_design, rocket_source
-from .workbook.tilt_sheet import read_tilt
-from .workbook.forecast_sheets import foreign_sheet_notes, winds_of_book
-from .workbook.ownership import owned_sheet_names
-from .workbook.package import Package
-from .json_command import Outcome, option_problem, require_site, with_overrides
-from .workbook.plan import build_plan
-from .workbook.reader import check_inputs, passes_source
-from .workbook.targets import output_target
-from .workbook.safe_io import (BookLock, check_readable, check_writable, copy_note, digest, hard_link_note,
+from ..errors import DriftsheetError, InputError
+from ..model.inputs import Inputs, legacy_error_model
+from ..model.wording import counted
+from ..workbook.ownership import owned_sheet_names
+from ..workbook.package import Package
+from ..workbook.reader import check_inputs
+from ..workbook.safe_io import (BookLock, check_readable, check_writable, copy_note, digest, hard_link_note,
                                read_workbook_bytes, real_target, remove_stale_temps, save_atomic)
-from .workbook.stale import mark_changed_inputs
-from .workbook.writer import ownership_notes, stamp_copy, write_plan
-from .workbook.xlsx_reader import BookInputs, read_book_inputs
-from .model.wording import counted
+from ..workbook.targets import output_target
+from ..workbook.writer import stamp_copy
+from ..workbook.xlsx_reader import BookInputs, read_book_inputs
+from .outcome import option_problem, with_overrides
 
 #: How long (s) a run waits for another run of the same book to finish before it stops.
 LOCK_WAIT_S = 0.0
@@ -70,7 +64,7 @@ class BookRun:
     def save(self) -> None:
         """Save the package over the book (or as -o), atomically, unless only reading."""
         if self.path.suffix.lower() == ".xlsm" and not self.keep_vba:
-            from .excel.xlsm import drop_macros
+            from ..excel.xlsm import drop_macros
             drop_macros(self.pkg)
         if not self.write:
             return
@@ -110,7 +104,7 @@ def open_run(path: Path | str, out: Path | str | None = None, *, points: int | s
         book = read_book_inputs(path, pkg)   # the one unpacking of the book's parts
         notes += book.notes
         if path.suffix.lower() == ".xlsm":
-            from .excel.xlsm import macro_problems  # only a macro book needs the VBA project's reader
+            from ..excel.xlsm import macro_problems  # only a macro book needs the VBA project's reader
             problems = macro_problems(pkg)
             if problems and keep_vba:
                 notes.append(f"{path.name}: {'; '.join(problems)} (LibreOffice rebuilds the VBA project when it saves "
@@ -128,40 +122,5 @@ def book_ascent(run: BookRun):
     """The book's Ascent sheet (what `driftsheet import` stored) where ``ascent`` is yes, else None."""
     if not run.inp.ascent:
         return None
-    from .workbook.ascent_sheet import read_ascent
+    from ..workbook.ascent_sheet import read_ascent
     return read_ascent(run.path, run.data, run.owned_sheets)
-
-
-def run_book(path: Path | str, out: Path | str | None = None, *, points: int | str | None = None,
-             seed: int | str | None = None, progress: Callable[[int, int], None] | None = None,
-             allow_many_points: bool = False, write: bool = True, need_site: bool = False,
-             lock_wait_s: float | None = None, now=None, site_check=None) -> Outcome:
-    """Run the model on workbook ``path`` and write the results into it (or into ``out``).
-
-    Only what driftsheet owns in the book changes (see :mod:`driftsheet.workbook.writer`).
-    ``need_site`` (for a map) makes a missing launch site an error before anything runs, and
-    ``site_check(inputs)`` (a basemap placed round the pad) may refuse the site then too."""
-    with open_run(path, out, points=points, seed=seed, write=write, lock_wait_s=lock_wait_s) as run:
-        if need_site:
-            require_site(run.inp, run.path.name, run.book.locator)
-        if site_check is not None:
-            site_check(run.inp)
-        source, ensemble, wind_notes = winds_of_book(run.path, run.data, run.inp, run.book.locator, run.owned_sheets,
-                                                     at=now)
-        notes = (run.notes + foreign_sheet_notes(run.sheet_names, run.owned_sheets) + wind_notes
-                 + ownership_notes(run.pkg, run.book.results_anchor, run.path.name))
-        try:
-            result = simulate(run.inp, progress=progress, allow_many_points=allow_many_points, ensemble=ensemble,
-                              wind_source=source, ascent=book_ascent(run))
-        except InputError as e:
-            raise run.error(e) from None
-        result.warnings[:0] = notes   # about the book and its winds: in the results too, first
-        result.rocket_source = rocket_source(read_design(run.path, run.data, run.owned_sheets), run.inp)
-        result.rod_tilt = read_tilt(run.pkg, run.inp)   # before this run marks a Tilt sheet of other inputs stale
-        result.passes_source = passes_source(run.overrides, run.book.values, run.book.locator)
-        run.notes = []
-        plan = build_plan(result, run.book.results_anchor)
-        run.notes += [n for n in write_plan(run.pkg, plan, run.path.name) if n not in result.warnings]   # moved notes
-        run.notes += mark_changed_inputs(run.pkg, run.inp, run.write)   # a window or limits of other inputs say so
-        run.save()
-    return Outcome(result, plan, run.target if write else None, run.notes, plan.run)
