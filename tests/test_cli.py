@@ -257,7 +257,7 @@ class Terminal(io.StringIO):
 
 
 def test_progress_bar_waits_its_delay_then_throttles_and_always_shows_the_end():
-    from driftsheet.cli import Progress
+    from driftsheet.commands.console import Progress
     clock, out = FakeClock(), Terminal()
     bar = Progress(True, out, delay_s=1.0, clock=clock)
     bar(10, 100)
@@ -282,7 +282,7 @@ def test_progress_bar_waits_its_delay_then_throttles_and_always_shows_the_end():
 
 def test_progress_goes_to_a_terminal_only():
     """A log, a pipe or a captured stream gets no progress bar: it filled logs line by line."""
-    from driftsheet.cli import Progress
+    from driftsheet.commands.console import Progress
     clock = FakeClock()
     for stream in (io.StringIO(), Closed()):
         bar = Progress(True, stream, delay_s=0.0, clock=clock)
@@ -706,8 +706,8 @@ def test_the_json_is_strict_json_whatever_numpy_scalar_holds_a_value():
     Infinity, which no strict JSON parser reads)."""
     import numpy as np
 
-    from driftsheet.cli import _jsonable
-    d = _jsonable({"a": np.float32("inf"), "b": [np.int64(3), np.float64("nan"), float("-inf")], "c": np.float32(1.5)})
+    from driftsheet.commands.console import jsonable
+    d = jsonable({"a": np.float32("inf"), "b": [np.int64(3), np.float64("nan"), float("-inf")], "c": np.float32(1.5)})
     assert d == {"a": None, "b": [3, None, None], "c": 1.5}
     json.loads(json.dumps(d), parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
 
