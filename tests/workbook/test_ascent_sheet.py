@@ -54,7 +54,7 @@ def test_a_rolling_rocket_s_import_and_its_run_say_that_the_ascent_flies_no_roll
     """Simulation_scripting.ork's canted fins roll it at up to 6.5 rad/s, and OpenRocket's rolling
     flight puts its apogee 14° off its wind's line (51 m across a 213 m offset), which the ascent
     never does: the import says so, and so does every run that flies the ascent from that sheet."""
-    from driftsheet.runner import run_book
+    from driftsheet.commands.run import run_book
     from helpers import set_cell
     book = new_book(tmp_path)
     rc, _out, err = cli("import", DESIGNS / "openrocket--Simulation_scripting.ork", book, "--simulation",
