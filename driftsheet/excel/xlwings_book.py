@@ -43,6 +43,7 @@ TITLE = "driftsheet"
 XL_XY_SCATTER, XL_XY_SCATTER_LINES_NO_MARKERS = -4169, 75
 XL_CATEGORY, XL_VALUE = 1, 2
 MARKER_CIRCLE, MARKER_DIAMOND = 8, 2
+MSO_LINE_DASH = 4      # MsoLineDashStyle msoLineDash
 
 
 
@@ -366,10 +367,12 @@ def _native_chart(book, ws, spec: Chart, name: str) -> None:
         ser.XValues = src.range((s.first_row, s.x_col), (s.last_row, s.x_col)).api
         ser.Values = src.range((s.first_row, s.y_col), (s.last_row, s.y_col)).api
         colour = int(s.colour[4:6] + s.colour[2:4] + s.colour[0:2], 16)  # BGR
-        if s.style == "line":
+        if s.style in ("line", "held"):
             ser.ChartType = XL_XY_SCATTER_LINES_NO_MARKERS
             ser.Format.Line.ForeColor.RGB = colour
             ser.Format.Line.Weight = LINE_WIDTH_PT
+            if s.style == "held":
+                ser.Format.Line.DashStyle = MSO_LINE_DASH
         else:
             ser.ChartType = XL_XY_SCATTER
             ser.MarkerStyle = MARKER_CIRCLE if s.style == "markers" else MARKER_DIAMOND

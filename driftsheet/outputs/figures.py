@@ -12,7 +12,7 @@ import numpy as np
 from ..model.simulate import Result, simulate
 from ..model.wording import level_pct, pct
 from .style import (DIRECTION_LIMITS, LINE_WIDTH_PT, MARKER_SIZE, MIN_TYPE_PT, PLOT_MAX_POINTS,
-                    fit_limits, hex_colour, scatter_limits)
+                    fit_limits, hex_colour, profile_top_ft, scatter_limits)
 
 
 #: Tick spacings (hours) a time axis may take: divisors of a day, so every day starts on a tick.
@@ -96,7 +96,7 @@ def wind_axes(ax, result: Result, legend: dict | None = None, size: float = MIN_
     w, inp = result.wind, result.inputs
     ground, top = inp.launch_alt_ft, inp.top_amsl_ft
     span = max(top - ground, 100.0)
-    lo, hi = ground - 0.08 * span, top + 0.1 * span   # room under the ground for its label
+    lo, hi = ground - 0.08 * span, profile_top_ft(ground, top)   # room under the ground for its label
     h = np.linspace(ground, hi, 400)     # the winds the flight meets: from the ground up
     spd, hdg, var = w.speed_kt_at(h), w.heading_deg_at(h), w.variable_at(h)
     data = (h >= w.bottom_ft) & (h <= w.top_ft)
@@ -177,15 +177,15 @@ def overview_figure(result: Result, title: str = ""):
 def chart_figure(chart, series_values):
     """A chart drawn with matplotlib, for backends without native charts. ``chart`` has a
     title, axis titles, limits and a size (cm); ``series_values`` are (series, x, y) with
-    each series' title, style ("markers", "marker" or "line") and colour."""
+    each series' title, style ("markers", "marker", "line" or "held", a dashed line) and colour."""
     w, h = chart.size_cm
     fig, ax = plt.subplots(figsize=(w / 2.54, h / 2.54), dpi=100)
     hidden = set(getattr(chart, "hidden_legend", ()))
     n = len(series_values)
     for i, (s, x, y) in enumerate(series_values):   # drawn first on top, as LibreOffice draws a native chart
         colour, z, label = "#" + s.colour, 2 + n - i, "_nolegend_" if i in hidden else s.title
-        if s.style == "line":
-            ax.plot(x, y, color=colour, lw=LINE_WIDTH_PT, label=label, zorder=z)
+        if s.style in ("line", "held"):
+            ax.plot(x, y, color=colour, lw=LINE_WIDTH_PT, label=label, zorder=z, ls="--" if s.style == "held" else "-")
         elif s.style == "markers":
             ax.scatter(x, y, s=MARKER_SIZE["markers"], color=colour, lw=0, alpha=0.5, label=label, zorder=z)
         else:

@@ -20,7 +20,9 @@ COLOURS = {"points": "4472C4", "origin": "000000", "mean_pass": "C00000", "mean"
            # the limits' and the window's lines: the limit, an undecided trial, the landings from
            # the best pad, a 95 % upper bound, the 99.7 % radius
            "limit": "70AD47", "undecided": "ED7D31", "moved": "70AD47", "upper": "ED7D31", "radius": "C00000",
-           "threshold": "595959"}
+           "threshold": "595959",
+           # the wind held beyond the F214 table's rows (no data there): a grey dashed line
+           "held": "808080"}
 #: Each error model's line on the verification chart, in the order verify lists them
 #: (forecast, paper, AR(1), profile), then the ideal line.
 MODEL_COLOURS = ("C00000", "4472C4", "7030A0", "00B050")
@@ -47,6 +49,38 @@ MIN_TYPE_PT = 7.0
 PLOT_MAX_POINTS = 20_000
 #: The direction axis of the wind charts (deg true).
 DIRECTION_LIMITS = (0.0, 360.0)
+#: A wind profile shows the flight's heights: the ground to apogee and this share of the
+#: flight's height above it (the report's profile and the workbook's Plot 1 charts).
+PROFILE_HEADROOM = 0.1
+#: The tick spacings an altitude axis may take (times a power of ten), and its fewest and
+#: most steps.
+NICE_STEPS = (1.0, 2.0, 2.5, 5.0)
+ALTITUDE_STEPS = (4, 12)
+
+
+def profile_top_ft(ground_ft: float, apogee_amsl_ft: float) -> float:
+    """The top of a wind profile (ft AMSL): apogee and :data:`PROFILE_HEADROOM` of the
+    flight's height (at least 100 ft) above it."""
+    return apogee_amsl_ft + PROFILE_HEADROOM * max(apogee_amsl_ft - ground_ft, 100.0)
+
+
+def altitude_axis(ground_ft: float, apogee_amsl_ft: float) -> tuple[float, float, float]:
+    """A native chart's altitude axis for a flight (ft AMSL): (bottom, top, tick step), the
+    bottom the ground rounded down to a tick, the top :func:`profile_top_ft` rounded up to
+    one, the step 1, 2, 2.5 or 5 times a power of ten: of those that give :data:`ALTITUDE_STEPS`
+    steps, the one whose axis is shortest (the coarser where two are as short), so the axis
+    reads in round heights and holds the flight with little to spare."""
+    top = profile_top_ft(ground_ft, apogee_amsl_ft)
+    few, most = ALTITUDE_STEPS
+    best = None
+    for k in range(int(math.floor(math.log10(top - ground_ft))) - 2, int(math.log10(top - ground_ft)) + 2):
+        for m in NICE_STEPS:
+            step = m * 10.0 ** k
+            lo, hi = math.floor(ground_ft / step) * step, math.ceil(top / step) * step
+            if few <= round((hi - lo) / step) <= most and (best is None or hi - lo <= best[1] - best[0]):
+                best = (lo, hi, step)
+    assert best is not None   # consecutive steps differ by at most 2.5 times: some give 4 to 12
+    return best
 
 
 def hex_colour(key: str) -> str:

@@ -67,7 +67,7 @@ class Series:
     y_col: int
     first_row: int
     last_row: int
-    style: str  # "markers" (small dots), "marker" (one big marker), "line"
+    style: str  # "markers" (small dots), "marker" (one big marker), "line", "held" (a dashed line: no data)
     colour: str
 
 

@@ -39,8 +39,9 @@ def _colour(rgb: str) -> str:
 
 def _series(i: int, s) -> str:
     ref = lambda col: L.qualified(s.sheet, f"{L.ref(s.first_row, col)}:{L.ref(s.last_row, col)}")
-    if s.style == "line":
-        sp = f'<c:spPr><a:ln w="{int(LINE_WIDTH_PT * EMU_PER_PT)}">{_colour(s.colour)}</a:ln></c:spPr>'
+    if s.style in ("line", "held"):   # held: the wind held beyond the data, dashed
+        dash = '<a:prstDash val="dash"/>' if s.style == "held" else ""
+        sp = f'<c:spPr><a:ln w="{int(LINE_WIDTH_PT * EMU_PER_PT)}">{_colour(s.colour)}{dash}</a:ln></c:spPr>'
         marker = '<c:marker><c:symbol val="none"/></c:marker>'
     else:
         sp = '<c:spPr><a:ln><a:noFill/></a:ln></c:spPr>'

@@ -19,7 +19,7 @@ from ..model.decision import VERDICT_WORDS
 from ..model.failures import SPEC_OF, mode_probabilities
 from ..model.simulate import Result
 from ..model.stats import range_bearing
-from ..outputs.style import COLOURS, DIRECTION_LIMITS
+from ..outputs.style import COLOURS, DIRECTION_LIMITS, altitude_axis
 from ..units import KNOT
 from . import layout as L
 from .cells import Cell, Chart, Series, Sheet, Table, series_of
@@ -266,8 +266,13 @@ def _model_cells(lay: L.ResultsLayout, result: Result | None) -> list[Cell]:
 
 # ---------------------------------------------------------------------- output sheets
 def _wind_sheet(result: Result) -> Sheet:
-    w = result.wind
-    h, spd, hdg, var = wind_table(w, result.inputs.top_amsl_ft)
+    """Plot 1: the F214 rows as read, the profile interpolated every 100 ft, and the charts of
+    both against altitude over the flight's heights (:func:`~driftsheet.outputs.style.altitude_axis`):
+    the profile from the ground to the axis's top, the wind held beyond the table's rows its
+    own grey dashed series, named so, and the F214 rows inside the axis."""
+    w, inp = result.wind, result.inputs
+    y_lim = altitude_axis(inp.launch_alt_ft, inp.top_amsl_ft)
+    h, spd, hdg, var = wind_table(w, y_lim[1])
     f214 = Table(1, L.WIND_F214_COL, ["Alt", "Alt", "Heading FROM", "Variable", "Speed", "Speed"],
                  ["k ft AMSL", "ft AMSL", "° true", "1 = VRB", "kt", "m/s"],
                  [w.alt_ft / 1000, w.alt_ft, w.heading_deg, w.variable.astype(int), w.speed_kt, w.speed_kt * KNOT],
@@ -275,17 +280,14 @@ def _wind_sheet(result: Result) -> Sheet:
     prof = Table(1, L.WIND_PROFILE_COL, ["Altitude", "Speed", "Speed", "Direction FROM", "Variable"],
                  ["ft AMSL", "kt", "m/s", "° true", "1 = VRB"],
                  [h, spd, spd * KNOT, hdg, var.astype(int)], ["#,##0", "0.00", "0.00", "0.0", "0"])
-    nf, nh = len(w.alt_ft), len(h)
     charts = [
         Chart(L.WIND_SHEET, L.WIND_CHARTS[0], "Wind speed against altitude", "Speed (kt)", "Altitude (ft AMSL)",
-              [series_of("Interpolated (100 ft)", L.WIND_SHEET, prof, 1, 0, nh, "line", COLOURS["profile"]),
-               series_of("F214 rows", L.WIND_SHEET, f214, 4, 1, nf, "marker", COLOURS["f214"])]),
+              _profile_series(w, prof, f214, h, 1, 4, inp.launch_alt_ft, y_lim), y_lim=y_lim[:2], y_major=y_lim[2]),
         Chart(L.WIND_SHEET, L.WIND_CHARTS[1], "Wind direction (FROM) against altitude", "Direction (° true)",
-              "Altitude (ft AMSL)",
-              [series_of("Interpolated (100 ft)", L.WIND_SHEET, prof, 3, 0, nh, "line", COLOURS["profile"]),
-               series_of("F214 rows", L.WIND_SHEET, f214, 2, 1, nf, "marker", COLOURS["f214"])],
-              x_lim=DIRECTION_LIMITS),
+              "Altitude (ft AMSL)", _profile_series(w, prof, f214, h, 3, 2, inp.launch_alt_ft, y_lim),
+              x_lim=DIRECTION_LIMITS, y_lim=y_lim[:2], y_major=y_lim[2]),
     ]
+    nf = len(w.alt_ft)
     note = "F214 rows as read (sorted); the profile is interpolated every 100 ft, direction along the shorter arc"
     borrowed = list(w.alt_ft[w.heading_vrb] / 1000.0)
     if borrowed:   # the heading column is charted: it holds the heading flown, and says whose it is
@@ -293,6 +295,35 @@ def _wind_sheet(result: Result) -> Sheet:
                  f"{'s' if len(borrowed) > 1 else ''} was typed VRB: shown is the nearest row's, which the model flies")
     return Sheet(L.WIND_SHEET, [Cell(nf + 4, L.WIND_F214_COL, note, style="note")],
                  [f214, prof], charts, {c: 11.0 for c in range(1, 15)}, print_setup=L.PRINT[L.WIND_SHEET])
+
+
+def _profile_series(w, prof: Table, f214: Table, h: np.ndarray, prof_col: int, f214_col: int, ground_ft: float,
+                    y_lim: tuple[float, float, float]) -> list[Series]:
+    """One wind chart's series (the profile's column ``prof_col`` and the F214 rows' column
+    ``f214_col`` against altitude), each a run of rows inside ``y_lim``: the profile from the
+    ground up, as data between the table's lowest row and its top, and as the wind held (the
+    nearest row's, no data) below and above them, each held run meeting the data at its end
+    row; the F214 rows inside the axis."""
+    def rows(lo_i: int, hi_i: int, title: str, style: str, colour: str) -> list[Series]:
+        if hi_i <= lo_i:
+            return []
+        return [Series(title, L.WIND_SHEET, prof.col + prof_col, prof.col, prof.first_data_row + lo_i,
+                       prof.first_data_row + hi_i, style, colour)]
+    ground = int(np.searchsorted(h, ground_ft, "left"))    # the first row at or above the ground
+    top = int(np.searchsorted(h, y_lim[1], "right")) - 1
+    first = int(np.searchsorted(h, w.bottom_ft, "left"))      # the data's rows: the table's lowest to its top
+    last = int(np.searchsorted(h, w.top_ft, "right")) - 1
+    out = rows(max(ground, first), min(top, last), "Interpolated (100 ft)", "line", COLOURS["profile"])
+    out += rows(ground, min(first, top), f"Held below the lowest row ({w.bottom_ft:,.0f} ft): no data", "held",
+                COLOURS["held"])
+    out += rows(max(last, ground), top, f"Held above the table's top ({w.top_ft:,.0f} ft): no data", "held",
+                COLOURS["held"])
+    inside = np.flatnonzero((w.alt_ft >= y_lim[0]) & (w.alt_ft <= y_lim[1]))   # sorted: one run of rows
+    if inside.size:
+        out.append(Series("F214 rows", L.WIND_SHEET, f214.col + f214_col, f214.col + 1,
+                          f214.first_data_row + int(inside[0]), f214.first_data_row + int(inside[-1]), "marker",
+                          COLOURS["f214"]))
+    return out
 
 
 def _descent_sheet(result: Result) -> Sheet:

@@ -6,6 +6,7 @@ import zipfile
 
 import pytest
 
+from driftsheet.outputs.style import COLOURS
 from driftsheet.workbook import layout as L
 from helpers import CONVERT_FILTERS, ROOT, cli, lo_convert
 
@@ -116,6 +117,65 @@ def test_charts_are_parsed_with_their_data(produced):
         titles = " ".join(re.findall(r"<a:t>([^<]+)</a:t>", " ".join(charts)))
         for t in ("Landing scatter", "Wind speed", "Wind direction", "Descent time", "Descent velocity"):
             assert t in titles
+
+
+def test_the_wind_profile_charts_show_the_flights_heights(produced):
+    """Issue 39, item 3, on the native charts of Plot 1 (the report's profile was scaled, the
+    sheet's ran to 30,000 ft for a 10,300 ft flight, and drew the wind held above the table's
+    top as the solid "Interpolated" line): each sample's altitude axis runs from the ground,
+    rounded down to a tick, to apogee + 10 % of the flight's height, rounded up to one; the
+    interpolated line holds only heights between the F214 table's lowest row and its top; the
+    held wind, where the axis passes the table, is a grey dashed series named so, meeting the
+    line at the table's top; every 100 ft from the ground to the axis's top is on one or the
+    other; the F214 rows drawn are those inside the axis; every point is inside the axis (and
+    LibreOffice parsed them: the test above)."""
+    from helpers import named_value, read_book
+    from test_chart_bounds import charts_of, values
+    d, books, _ = produced
+    held_seen = 0
+    for b in books:
+        wb = read_book(b)
+        ground, apogee = named_value(wb, "launch_alt_ft"), named_value(wb, "apogee_ft") + named_value(wb, "launch_alt_ft")
+        ws = wb[L.WIND_SHEET]
+        rows = [r for r in ws.iter_rows(min_row=3, max_col=2, values_only=True) if isinstance(r[1], (int, float))]
+        table = sorted(float(r[1]) for r in rows)       # the F214 rows' altitudes (ft AMSL), column B
+        with zipfile.ZipFile(b) as z:
+            xmls = {n: z.read(n).decode() for n in z.namelist() if re.match(r"xl/charts/chart\d+\.xml$", n)}
+        wind = [c for c in charts_of(b) if c[0].startswith("Wind ")]
+        assert len(wind) == 2, b.name
+        for title, series, axes in wind:
+            x_axis, y_axis = axes
+            y0, y1 = float(y_axis["min"]), float(y_axis["max"])
+            xml = next(x for x in xmls.values() if f"<a:t>{title}</a:t>" in x)
+            step = float(re.findall(r'<c:majorUnit val="([^"]+)"/>', xml)[-1])
+            top = apogee + 0.1 * (apogee - ground)
+            assert y0 <= ground < y0 + step and top <= y1 < top + step, (b.name, title, y0, y1, step)
+            assert y0 % step == 0 and y1 % step == 0 and 4 <= (y1 - y0) / step <= 12, (b.name, title)
+            heights = set()
+            for name, xr, yr in series:
+                xs, ys = values(wb, xr), values(wb, yr)
+                assert all(y0 <= y <= y1 for y in ys), (b.name, title, name)
+                if x_axis:
+                    assert all(float(x_axis["min"]) <= x <= float(x_axis["max"]) for x in xs), (b.name, title, name)
+                ser = re.search(r"<c:ser>(?:(?!</c:ser>).)*?<c:v>" + re.escape(name) + r"</c:v>.*?</c:ser>", xml,
+                                re.S).group(0)
+                if name == "F214 rows":
+                    assert sorted(ys) == [a for a in table if y0 <= a <= y1], (b.name, title)
+                    continue
+                assert ys == [ys[0] + 100 * i for i in range(len(ys))], (b.name, title, name)   # a run of rows
+                heights |= set(ys)
+                if name == "Interpolated (100 ft)":
+                    assert table[0] <= min(ys) and max(ys) <= table[-1], (b.name, title)
+                    assert "prstDash" not in ser
+                else:
+                    where = "above the table's top" if ys[0] >= table[-1] else "below the lowest row"
+                    assert name.startswith(f"Held {where}") and name.endswith("no data"), name
+                    assert ys[0] == table[-1] if where.startswith("above") else ys[-1] == min(table[0], y1)
+                    assert '<a:prstDash val="dash"/>' in ser and COLOURS["held"] in ser, (b.name, name)
+                    held_seen += 1
+            first = -(-ground // 100) * 100
+            assert heights == {first + 100 * i for i in range(int((y1 - first) // 100) + 1)}, (b.name, title)
+    assert held_seen >= 2   # the paper's example flies past its table's top (24,750 ft AMSL): both charts
 
 
 def test_the_launch_window_sheet_and_its_charts_open(produced):

@@ -210,7 +210,9 @@ def test_native_charts_have_the_right_series(tmp_path, capsys):
         landings = re.search(r"<c:ser>(?:(?!</c:ser>).)*?<c:v>Landings \(2,000\)</c:v>.*?</c:ser>", chart).group(0)
         assert '<c:size val="2"/>' in landings and "<a:ln><a:noFill/></a:ln></c:spPr></c:marker>" in landings
     wind = " ".join(charts[L.WIND_SHEET])
-    assert "'Plot 1 - Wind Profile'!$J$3:$J$251" in wind  # speed (kt), 0 to 24,800 ft every 100 ft
+    # speed (kt) every 100 ft over the flight's heights: data from the ground (750 ft, so 800)
+    # to the table's top (24,000), held from there to the axis's top (27,500: 24,750 ft + 10 %)
+    assert "'Plot 1 - Wind Profile'!$J$11:$J$243" in wind and "'Plot 1 - Wind Profile'!$J$243:$J$278" in wind
     descent = " ".join(charts[L.DESCENT_SHEET])
     assert "'Plot 2 - Descent'!$L$3:$L$242" in descent  # time since apogee per slice
 
