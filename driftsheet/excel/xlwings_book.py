@@ -42,6 +42,7 @@ from ..workbook.stale import changed_note, changed_sheets, changed_why, stale_li
 TITLE = "driftsheet"
 XL_XY_SCATTER, XL_XY_SCATTER_LINES_NO_MARKERS = -4169, 75
 XL_CATEGORY, XL_VALUE = 1, 2
+XL_SCALE_LOGARITHMIC = -4133
 MARKER_CIRCLE, MARKER_DIAMOND = 8, 2
 MSO_LINE_DASH = 4      # MsoLineDashStyle msoLineDash
 
@@ -383,6 +384,8 @@ def _native_chart(book, ws, spec: Chart, name: str) -> None:
     c.ChartTitle.Text = spec.title
     for i in sorted(spec.hidden_legend, reverse=True):   # a series drawn twice is named once
         c.Legend.LegendEntries(i + 1).Delete()
+    if spec.y_log:   # before its bounds, which are then powers of ten
+        c.Axes(XL_VALUE).ScaleType = XL_SCALE_LOGARITHMIC
     for axis, title, lim, major in ((XL_CATEGORY, spec.x_title, spec.x_lim, spec.x_major),
                                     (XL_VALUE, spec.y_title, spec.y_lim, spec.y_major)):
         ax = c.Axes(axis)

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..model.simulate import Result, simulate
 from ..model.wording import level_pct, pct
-from .style import (DIRECTION_LIMITS, LINE_WIDTH_PT, MARKER_SIZE, MIN_TYPE_PT, PLOT_MAX_POINTS,
+from .style import (DIRECTION_LIMITS, LINE_WIDTH_PT, MARKER_SIZE, MIN_TYPE_PT, P_LOG_FLOOR_SHARE, PLOT_MAX_POINTS,
                     fit_limits, hex_colour, profile_top_ft, scatter_limits)
 
 
@@ -48,7 +48,7 @@ def p_outside_axis(ax, threshold: float, size: float = MIN_TYPE_PT) -> None:
     (the linear part), then 0.1 %, 1 %, 10 %, 100 %, and its label says where the scale
     changes (a bottom tick of "0.0%" on a log axis read as a decade)."""
     from matplotlib.ticker import FixedLocator, FuncFormatter
-    lin = threshold / 10
+    lin = threshold * P_LOG_FLOOR_SHARE
     ax.set_yscale("symlog", linthresh=lin, linscale=0.5)
     ax.set_ylim(0.0, 1.0)
     decades = [10.0 ** k for k in range(int(np.floor(np.log10(lin))), 1) if 10.0 ** k >= lin * 0.999]
@@ -192,6 +192,8 @@ def chart_figure(chart, series_values):
             ax.plot(x, y, "D", color=colour, ms=MARKER_SIZE["marker"], label=label, ls="none", zorder=z)
     if chart.x_lim:
         ax.set_xlim(*chart.x_lim)
+    if chart.y_log:
+        ax.set_yscale("log")
     if chart.y_lim:
         ax.set_ylim(*chart.y_lim)
     ax.set_title(chart.title, fontsize=10)

@@ -49,6 +49,10 @@ MIN_TYPE_PT = 7.0
 PLOT_MAX_POINTS = 20_000
 #: The direction axis of the wind charts (deg true).
 DIRECTION_LIMITS = (0.0, 360.0)
+#: A P(outside) axis is logarithmic above this share of the threshold (a tenth: 0.1 % for a
+#: 1 % threshold), where the threshold's line and the hours round it read apart: the report
+#: draws what is under it linearly, down to 0, and a sheet's chart at its foot.
+P_LOG_FLOOR_SHARE = 0.1
 #: A wind profile shows the flight's heights: the ground to apogee and this share of the
 #: flight's height above it (the report's profile and the workbook's Plot 1 charts).
 PROFILE_HEADROOM = 0.1

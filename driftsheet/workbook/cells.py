@@ -92,6 +92,7 @@ class Chart:
     #: enough that the sheet's print scale takes none under 7 pt.
     text_pt: float = 10.0
     hidden_legend: tuple[int, ...] = ()   # series (by index) the legend leaves out
+    y_log: bool = False         # a logarithmic y axis (base 10; ``y_lim`` then powers of ten)
 
 
 @dataclass

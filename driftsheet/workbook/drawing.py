@@ -64,8 +64,8 @@ def _text_props(size_pt: float) -> str:
 
 
 def _axis(ax_id: int, cross: int, pos: str, title: str, lim, fmt: str = "#,##0", major: float | None = None,
-          text_pt: float = 10.0) -> str:
-    scaling = '<c:orientation val="minMax"/>'
+          text_pt: float = 10.0, log: bool = False) -> str:
+    scaling = ('<c:logBase val="10"/>' if log else "") + '<c:orientation val="minMax"/>'
     if lim:
         scaling += f'<c:max val="{num(lim[1])}"/><c:min val="{num(lim[0])}"/>'
     return (f'<c:valAx><c:axId val="{ax_id}"/><c:scaling>{scaling}</c:scaling><c:delete val="0"/>'
@@ -108,7 +108,8 @@ def chart_xml(chart) -> bytes:
             f'<c:plotArea>{_plot_layout(chart)}<c:scatterChart><c:scatterStyle val="lineMarker"/><c:varyColors val="0"/>'
             f'{series}<c:axId val="500100"/><c:axId val="500200"/></c:scatterChart>'
             + _axis(500100, 500200, "b", chart.x_title, chart.x_lim, chart.x_format, chart.x_major, chart.text_pt)
-            + _axis(500200, 500100, "l", chart.y_title, chart.y_lim, chart.y_format, chart.y_major, chart.text_pt)
+            + _axis(500200, 500100, "l", chart.y_title, chart.y_lim, chart.y_format, chart.y_major, chart.text_pt,
+                    chart.y_log)
             + f'</c:plotArea><c:legend><c:legendPos val="{chart.legend}"/>'
             + "".join(f'<c:legendEntry><c:idx val="{i}"/><c:delete val="1"/></c:legendEntry>'
                       for i in chart.hidden_legend)

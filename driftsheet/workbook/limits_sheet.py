@@ -11,7 +11,8 @@ from ..model.window import UNCHECKED_GO_WORDS
 from ..outputs.style import COLOURS
 from . import layout as L
 from .cells import Cell, Chart, Sheet, Table, series_of
-from .window_sheet import axis_top, excel_time, fit_facts, hourly_axis, threshold_series, threshold_table
+from .window_sheet import (P_AXIS_TITLE, axis_top, excel_time, fit_facts, hourly_axis, p_chart_series, p_chart_table,
+                           p_log_axis, p_log_format, threshold_series, threshold_table)
 
 TABLE_ROW = 26          # the hours' table header (the facts above it); the trials' table follows it
 #: The columns the charts stand in, side by side below the tables, on a page of their own: the
@@ -68,20 +69,22 @@ def limits_sheet(rows: list[tuple[str | None, object]], about: list[tuple[str, o
     trial_table = Table(first, 1, TRIAL_HEADER, TRIAL_UNITS, trial_cols,   # every bound true against the threshold
                         [L.cell_format(f, lim0.places) for f in TRIAL_FORMATS])
     tables = [hour_table, trial_table] if trials else [hour_table]
-    p_series = [series_of("P(outside)", s, trial_table, 0, 1, len(trials), "marker", COLOURS["mean_pass"]),
-                series_of("95 % high", s, trial_table, 0, 3, len(trials), "marker", COLOURS["upper"])]
-    x_lim = y_lim = None
-    if trials:   # the threshold line from the first apogee tried to the last, below the trials
-        apogees = [t.apogee_ft for t in trials]
-        x_lim = (0.0, axis_top(apogees))
-        line = threshold_table(first + 2 + len(trials) + 1, 1, x_lim, lim0.threshold, TRIAL_FORMATS[0], lim0.places)
-        tables.append(line)
-        p_series.append(threshold_series(s, line, lim0.threshold))
-        y_lim = (0.0, min(1.0, axis_top([t.ci_high for t in trials], 1.2 * lim0.threshold)))
+    p_chart = {}
+    if trials:   # below the trials: the threshold line across the axis, and the points on the log axis
+        x_lim = (0.0, axis_top([t.apogee_ft for t in trials]))
+        foot, top = p_log_axis(lim0.threshold, [t.ci_high for t in trials])
+        row = first + 2 + len(trials) + 1
+        line = threshold_table(row, 1, x_lim, lim0.threshold, TRIAL_FORMATS[0], lim0.places)
+        # beside the trials, row for row (below them they added as many rows again to the print)
+        points = p_chart_table(first, trial_table.col + len(TRIAL_HEADER) + 1, trial_cols[1], trial_cols[3], foot,
+                               lim0.places)
+        tables += [line, points]
+        p_chart = dict(series=p_chart_series(s, trial_table, 0, points, "marker") + [threshold_series(s, line,
+                                                                                                        lim0.threshold)],
+                       x_lim=x_lim, y_lim=(foot, top), y_log=True, y_format=p_log_format(foot))
     below = max(t.first_data_row + max(t.nrows, 1) for t in tables) + 2   # the charts' row, a page of their own
     at = [f"{L.ref(below, c)}" for c in CHART_COLS]
-    charts = [Chart(s, at[0], "P(outside) against apogee", "Apogee (ft AGL)", "P(outside)", p_series,
-                    x_lim=x_lim, y_lim=y_lim, y_format="0.0%")] if trials else []
+    charts = [Chart(s, at[0], "P(outside) against apogee", "Apogee (ft AGL)", P_AXIS_TITLE, **p_chart)] if trials else []
     if len(rows) > 1 and all(t for t, _ in rows):
         x_lim, step, x_fmt = hourly_axis([t for t, _ in rows])
         limits = [lim.limit_ft for _, lim in rows if lim.limit_ft is not None]
@@ -91,7 +94,7 @@ def limits_sheet(rows: list[tuple[str | None, object]], about: list[tuple[str, o
                             x_major=step))
     # widened to the headings as written, and no wider: the tables print one page wide at a readable size
     # (column A to 'Limit at the best pad', which printed cut at 18)
-    widths = {1: 19, 2: 12, 3: 11, 4: 15, 5: 12, 6: 13, 7: 18, 8: 22}
+    widths = {1: 19, 2: 12, 3: 11, 4: 15, 5: 12, 6: 13, 7: 18, 8: 22, 9: 12, 10: 12}
     return Sheet(s, cells, tables=tables, charts=charts, widths=widths, freeze_rows=0,
                  print_setup=L.PrintSetup(True, 1, 0, breaks_after=(below - 2,) if charts else ()))
 

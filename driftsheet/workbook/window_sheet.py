@@ -3,11 +3,12 @@ and why, and native charts of P(outside) and of the touchdown range against time
 from __future__ import annotations
 
 import datetime as _dt
+import math
 
 import numpy as np
 
 from ..model.window import NOMINAL_DESCENT, Window, p_descent
-from ..outputs.style import COLOURS
+from ..outputs.style import COLOURS, P_LOG_FLOOR_SHARE
 from ..utc import UTC, parse_utc
 from . import layout as L
 from .cells import Cell, Chart, Series, Sheet, Table, series_of
@@ -58,6 +59,8 @@ def axis_top(values, floor: float = 0.0) -> float:
     return float(next(m * power for m in (1, 2, 2.5, 5, 10) if m * power >= top))
 
 
+#: A P(outside) chart's value axis (logarithmic: :func:`p_log_axis`).
+P_AXIS_TITLE = "P(outside), log scale"
 #: The heading of the two-row table a P(outside) chart's threshold line is drawn from.
 THRESHOLD_HEADER = ["Threshold line", "P(outside) threshold"]
 
@@ -75,6 +78,50 @@ def threshold_table(row: int, col: int, x_lim: tuple[float, float], threshold: f
 def threshold_series(sheet: str, table: Table, threshold: float) -> Series:
     from ..model.wording import level_pct
     return series_of(f"Threshold {level_pct(threshold)}", sheet, table, 0, 1, 2, "line", COLOURS["threshold"])
+
+
+def p_log_axis(threshold: float, highs) -> tuple[float, float]:
+    """(foot, top) of a P(outside) chart's logarithmic axis, powers of ten: the foot
+    :data:`~driftsheet.outputs.style.P_LOG_FLOOR_SHARE` of the threshold (0.1 % for 1 %), so
+    the threshold's line stands a decade above it, clear of the baseline it lay on in a 0 to
+    100 % linear axis; the top the decade above the highest of ``highs`` and 1.2 times the
+    threshold, at most 1 (100 %)."""
+    foot = 10.0 ** math.floor(math.log10(threshold * P_LOG_FLOOR_SHARE) + 1e-9)
+    most = max([float(v) for v in highs if v is not None and np.isfinite(v)] + [1.2 * threshold])
+    return foot, min(1.0, 10.0 ** math.ceil(math.log10(most) - 1e-9))
+
+
+def p_log_format(foot: float) -> str:
+    """The tick labels of a P(outside) log axis from ``foot`` (a power of ten): each decade
+    to its own digits, 0.1 %, 1 %, 10 % (one format's "0.0%" read 0.01 % as "0.0%")."""
+    k = round(math.log10(foot))
+    digits = -k - 2    # the foot's decimals as a per cent
+    fmt = lambda n: "0" + ("." + "0" * n if n > 0 else "") + "%"
+    if digits <= 0:
+        return fmt(0)
+    bound = lambda j: f"{10.0 ** j:.{max(0, -j)}f}"
+    return f"[<{bound(k + 1)}]{fmt(digits)};[<{bound(k + 2)}]{fmt(digits - 1)};{fmt(max(digits - 2, 0))}"
+
+
+def p_chart_table(row: int, col: int, p: np.ndarray, high: np.ndarray, foot: float, places: int) -> Table:
+    """The points a P(outside) chart draws on its log axis, as a table of two columns at
+    (``row``, ``col``), row for row beside the table of their x values: each P(outside) and
+    95 % upper bound, one under the axis's ``foot`` (0 among them) drawn at the foot, where a
+    log axis cannot reach; the table beside holds every value as it is."""
+    from ..model.wording import level_pct
+    at_foot = lambda v: np.where(np.isnan(v), np.nan, np.maximum(v, foot))
+    fmt = L.cell_format(L.P_OUTSIDE, places)
+    charted = f"charted (under {level_pct(foot)}: at {level_pct(foot)}, the log axis's foot)"
+    return Table(row, col, ["P(outside)", "95 % high"], [charted, charted],
+                 [at_foot(np.asarray(p, dtype=float)), at_foot(np.asarray(high, dtype=float))], [fmt, fmt])
+
+
+def p_chart_series(sheet: str, x_table: Table, x_i: int, points: Table, high_style: str) -> list[Series]:
+    """A P(outside) chart's P(outside) and 95 % high (``high_style``) series: the x values from
+    column ``x_i`` of ``x_table``, the y from :func:`p_chart_table`'s ``points`` on the same rows."""
+    first, last = points.first_data_row, points.first_data_row + max(points.nrows, 1) - 1
+    return [Series("P(outside)", sheet, x_table.col + x_i, points.col, first, last, "marker", COLOURS["mean_pass"]),
+            Series("95 % high", sheet, x_table.col + x_i, points.col + 1, first, last, high_style, COLOURS["upper"])]
 
 
 def fit_facts(rows: list[tuple[str, object]], room: int) -> list[tuple[str, object]]:
@@ -124,23 +171,27 @@ def window_sheet(win: Window, about: list[tuple[str, object]]) -> Sheet:
     x_lim, step, x_fmt = hourly_axis([h.valid_time for h in win.hours])
     ran = [h for h in win.hours if h.ok]
     threshold = ran[0].result.inputs.outside_threshold_pct / 100.0 if ran else None
-    # P(outside) zoomed to its own highest interval, the threshold always in view
     highs = [h.risk.ci_high for h in win.hours if h.risk is not None]
-    y_top = min(1.0, axis_top(highs, 1.2 * threshold)) if highs and threshold else None
     at = L.window_chart_anchors(n)
     p_series = [series_of("P(outside)", s, table, 0, 6, n, "marker", COLOURS["mean_pass"]),
                 series_of("95 % high", s, table, 0, 8, n, "line", COLOURS["upper"])]
     tables = [table]
+    p_axis: dict = dict(y_format="0.0%")
     if threshold is not None and x_lim and highs:   # below the charts, on their page
-        line = threshold_table(L.rc(at[0])[0] + L.rows_of_cm(Chart.size_cm[1]) + 1, 1, x_lim, threshold,
-                               FORMATS[0], places)
-        tables.append(line)
-        p_series.append(threshold_series(s, line, threshold))
+        # a log axis from a tenth of the threshold, the points under it at its foot
+        foot, top = p_log_axis(threshold, highs)
+        below = L.rc(at[0])[0] + L.rows_of_cm(Chart.size_cm[1]) + 1
+        line = threshold_table(below, 1, x_lim, threshold, FORMATS[0], places)
+        # the points' x and y in columns wide enough for their headings (a wider one shrank the print)
+        hours = Table(below, 4, [HEADER[0]], [units(win)[0]], [arrays[0]], [FORMATS[0]])
+        points = p_chart_table(below, 6, arrays[6], arrays[8], foot, places)
+        tables += [line, hours, points]
+        p_series = p_chart_series(s, hours, 0, points, "line") + [threshold_series(s, line, threshold)]
+        p_axis = dict(y_lim=(foot, top), y_log=True, y_format=p_log_format(foot))
     ranges = [v for h in ran for v in (h.touchdown_range_m, h.radius_997_m)]
     charts = [
-        Chart(s, at[0], "P(landing outside the range) by hour", "Valid time (UTC)", "P(outside)", p_series,
-              x_lim=x_lim, y_lim=(0.0, y_top) if y_top else None, x_format=x_fmt, y_format="0.0%", x_major=step,
-              text_pt=CHART_PT),
+        Chart(s, at[0], "P(landing outside the range) by hour", "Valid time (UTC)", P_AXIS_TITLE, p_series,
+              x_lim=x_lim, x_format=x_fmt, x_major=step, text_pt=CHART_PT, **p_axis),
         Chart(s, at[1], "Touchdown range from the pad by hour", "Valid time (UTC)", "Range (m)",
               [series_of("Mean-pass touchdown", s, table, 0, 3, n, "marker", COLOURS["points"]),
                series_of("99.7 % radius", s, table, 0, 5, n, "line", COLOURS["radius"])], x_lim=x_lim,

@@ -89,3 +89,45 @@ def test_every_p_outside_chart_draws_its_threshold(book):
         assert values(wb, yr) == [pct / 100] * 2
         assert values(wb, xr) == pytest.approx([float(x_axis["min"]), float(x_axis["max"])], abs=1e-9)
         assert float(y_axis["max"]) > pct / 100          # the line is in view
+
+
+def test_the_threshold_line_reads_clear_of_the_baseline(book):
+    """Issue 39, item 3: on a 0 to 100 % linear axis the 1 % threshold lay on the baseline. The
+    P(outside) charts' axis is logarithmic from a tenth of the threshold (0.1 %) to the decade
+    above the highest 95 % bound: the line stands a third of the way up or more, its ticks
+    read 0.1 %, 1 %, 10 %, 100 %. Each point drawn is its cell's value, one under the axis's
+    foot (a P(outside) of 0) drawn at the foot, where the log axis can reach it."""
+    import math
+
+    from driftsheet.workbook import layout as L
+    from driftsheet.workbook.window_sheet import HEADER
+    wb = openpyxl.load_workbook(book)
+    foot, pct = 0.001, 0.01
+    with zipfile.ZipFile(book) as z:
+        xmls = [z.read(n).decode() for n in z.namelist() if re.match(r"xl/charts/chart\d+\.xml$", n)]
+    p_charts = [c for c in charts_of(book) if c[0].startswith("P(")]
+    assert len(p_charts) == 2
+    ws = wb[L.WINDOW_SHEET]
+    hours = {}    # the window's table: each hour's P(outside) and 95 % high, as the cells hold them
+    for row in ws.iter_rows(min_row=L.WINDOW_TABLE_ROW + 2, max_row=L.WINDOW_TABLE_ROW + 13, values_only=True):
+        from openpyxl.utils.datetime import to_excel
+        hours[round(to_excel(row[0]), 6)] = (row[HEADER.index("P(outside) (model)")], row[HEADER.index("95 % high")])
+    for title, series, (_, y_axis) in p_charts:
+        xml = next(x for x in xmls if f"<a:t>{title}</a:t>" in x)
+        scaling = re.findall(r"<c:scaling>(.*?)</c:scaling>", xml)[1]
+        assert '<c:logBase val="10"/>' in scaling, title
+        lo, hi = float(y_axis["min"]), float(y_axis["max"])
+        assert lo == pytest.approx(foot) and hi == 1.0, (title, lo, hi)    # the sample's hours reach 98 %
+        assert (math.log10(pct) - math.log10(lo)) / (math.log10(hi) - math.log10(lo)) >= 1 / 3 - 1e-9
+        drawn = {name: (values(wb, xr), values(wb, yr), yr) for name, xr, yr in series}
+        assert max(drawn["95 % high"][1]) > 0.5 and min(drawn["P(outside)"][1]) >= foot
+        for name, col in (("P(outside)", 0), ("95 % high", 1)):
+            xs, ys, yr = drawn[name]
+            if title.endswith("by hour"):
+                typed = [hours[round(x, 6)][col] for x in xs]
+            else:   # the trials' table, row for row: P(outside) in B, the 95 % high in D
+                rows = yr.split("!")[1].replace("$", "")
+                typed = values(wb, f"Limits!{rows.replace('I', 'B').replace('J', 'D')}")
+            assert ys == pytest.approx([max(v, foot) for v in typed], abs=1e-12), (title, name)
+            if name == "P(outside)" and not title.endswith("by hour"):    # the low apogees' 0 drawn at the foot
+                assert any(v < foot for v in typed), title
