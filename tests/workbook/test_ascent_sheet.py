@@ -53,9 +53,10 @@ def test_import_stores_the_simulation_s_tables_and_conditions(tmp_path, capsys):
 def test_a_rolling_rocket_s_import_and_its_run_say_that_the_ascent_flies_no_roll(tmp_path, capsys):
     """Simulation_scripting.ork's canted fins roll it at up to 6.5 rad/s, and OpenRocket's rolling
     flight puts its apogee 14° off its wind's line (51 m across a 213 m offset), which the ascent
-    never does: the import says so, and so does every run that flies the ascent from that sheet."""
-    from driftsheet.commands.run import run_book
-    from helpers import set_cell
+    never does: the import says so, and so does every run flying the ascent from that sheet (its
+    warnings, model/ascent_run.ascent_warnings, of an ascent that left the rod at 5°)."""
+    from driftsheet.model.ascent import Apogee, Rod
+    from driftsheet.model.ascent_run import BookAscent, ascent_warnings
     book = new_book(tmp_path)
     rc, _out, err = cli("import", DESIGNS / "openrocket--Simulation_scripting.ork", book, "--simulation",
                         "No controlling", capsys=capsys)
@@ -63,9 +64,11 @@ def test_a_rolling_rocket_s_import_and_its_run_say_that_the_ascent_flies_no_roll
     said = ("simulation 'No controlling', data branch 'Primary stage' rolls at up to 6.5 rad/s, and driftsheet flies no roll: OpenRocket's rolling "
             "flight put its apogee 14° off its wind's line (51 m across a 213 m offset)")
     assert said in err
-    set_cell(book, "ascent", "yes")
-    warnings = run_book(book, points=200, write=False).result.warnings
-    assert any(said in w for w in warnings), warnings
+    one = lambda x: np.array([x])
+    flown = Apogee(one(2400.0), one(220.0), one(0.0), one(22.0), one(1.0), one(15.4), rod_exit_aoa_deg=one(5.0))
+    warnings = ascent_warnings(BookAscent(stored(book), None, Rod(2.5), None, flown))  # type: ignore[arg-type]
+    assert warnings == [f"The ascent: the rocket of openrocket--Simulation_scripting.ork: {said}, where the ascent's "
+                        f"lies on it (as RocketPy's rolling flights do; docs/MODEL.md \"The ascent\")"]
 
 
 def test_a_real_motor_file_is_stored_and_read_back(tmp_path, capsys):
