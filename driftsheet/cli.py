@@ -309,9 +309,8 @@ def summary(result, output) -> str:
     sw, limit = result.surface, result.inputs.surface_wind_limit_mph
     wind = (f"surface wind {sw.describe(limit)}; limit {limit:g} mph" if sw.known else
             f"surface wind not known ({sw.source}): the {limit:g} mph limit was not checked")
-    energy = rso.energy
     lines.append(f"For the RSO {wind}")
-    lines.append(f"            landing energy {energy.keep_clear(rso.radii[0.997])}")
+    lines.append(f"            landing energy {rso.energy_advice}")
     nominal = result.modes[0]
     if result.combined and nominal.outside:   # the lines above are the nominal descent's: its own chance and risk
         n = nominal.outside

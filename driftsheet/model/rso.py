@@ -253,6 +253,11 @@ def containment_radii(east: np.ndarray, north: np.ndarray, probs=CONTAINMENT) ->
     return dict(zip(probs, quantiles(np.hypot(east, north), probs).tolist()))
 
 
+#: The share of the landings inside the circle round the pad that people keep outside of
+#: while a rocket above the energy threshold descends.
+KEEP_CLEAR_LEVEL = 0.997
+
+
 @dataclass(frozen=True)
 class LandingEnergy:
     """The mean-pass landing energy ½ m v² (J) against the threshold (J)."""
@@ -284,12 +289,21 @@ class LandingEnergy:
 
     def keep_clear(self, radius_m: float) -> str:
         """What a flier can act on: the energy beside the radius round the pad to keep people
-        outside while it descends (the 99.7 % circle). A larger chute is no advice: 20 J at
-        15 kg needs 1.63 m/s, a 284 in main."""
+        outside while it descends (:attr:`RsoResult.keep_clear_m`, the 99.7 % circle). A larger
+        chute is no advice: 20 J at 15 kg needs 1.63 m/s, a 284 in main."""
         if not self.above:
             return f"{self.text} J, {self.side} the {self.threshold_j:g} J threshold"
         return (f"{self.text} J, above the {self.threshold_j:g} J threshold: keep people outside "
-                f"{radius_m:,.0f} m of the pad (the 99.7 % circle) until it lands")
+                f"{radius_m:,.0f} m of the pad (the {level_pct(KEEP_CLEAR_LEVEL)} circle) until it lands")
+
+    def brief(self, radius_m: float | None) -> str:
+        """:meth:`keep_clear` in a table's cell: '139 J > 20 J: keep 2,877 m clear', or where
+        no landings were flown (a failure mode of no chance) no radius to keep, and said so;
+        '12 J (below 20 J)'."""
+        if not self.above:
+            return f"{self.text} J ({self.side} {self.threshold_j:g} J)"
+        keep = f"keep {radius_m:,.0f} m clear" if radius_m is not None else "no landings flown: no radius to keep"
+        return f"{self.text} J > {self.threshold_j:g} J: {keep}"
 
     def to_dict(self) -> dict:
         e = self.mean_pass_j
@@ -312,6 +326,18 @@ class RsoResult:
     outside: Outside | None
     radii: dict[float, float]
     energy: LandingEnergy
+
+    @property
+    def keep_clear_m(self) -> float:
+        """The radius round the pad (m) to keep people outside while it descends, where the
+        landing energy is above the threshold: the circle holding :data:`KEEP_CLEAR_LEVEL` of
+        the landings, the one "how far" figure the advice uses."""
+        return self.radii[KEEP_CLEAR_LEVEL]
+
+    @property
+    def energy_advice(self) -> str:
+        """The landing energy against its threshold, and above it the radius to keep clear."""
+        return self.energy.keep_clear(self.keep_clear_m)
 
     @property
     def touchdown_range_m(self) -> float:

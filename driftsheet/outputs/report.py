@@ -182,8 +182,7 @@ def report(result, run_at: str, book: str = "") -> Report:
                                              else "nearly round")),
         Fact("Descent time", f"{td.descent_time_s:,.0f} s"),
         Fact("Landing speed", f"{td.landing_speed_ms:.1f} m/s"),
-        Fact("Landing energy", f"{rso.energy.text} J > {rso.energy.threshold_j:g} J: keep {radii[0.997]:,.0f} m clear"
-             if rso.energy.above else f"{rso.energy.text} J ({rso.energy.side} {rso.energy.threshold_j:g} J)"),
+        Fact("Landing energy", rso.energy.brief(rso.keep_clear_m)),
     ]
     banner, head = headline(result)
     same = None

@@ -506,7 +506,7 @@ RSO_LINES = (
     ResultLine("result_radius_95_m", "  holding 95 %", "m", lambda r, run: r.rso.radii[0.95]),
     ResultLine("result_radius_99_m", "  holding 99 %", "m", lambda r, run: r.rso.radii[0.99]),
     ResultLine("result_radius_997_m", "  holding 99.7 %", "m", lambda r, run: r.rso.radii[0.997]),
-    ResultLine("result_energy_verdict", "Landing energy", "", lambda r, run: r.rso.energy.verdict, "@"),
+    ResultLine("result_energy_verdict", "Landing energy", "", lambda r, run: r.rso.energy_advice, "@"),
     ResultLine("result_surface_wind_mph", "Surface wind at the launch site", "mph", lambda r, run: r.surface_wind_mph,
                _wind_format),
     ResultLine("result_surface_wind_source", "  taken from", "", lambda r, run: r.surface.source, "@"),

@@ -183,7 +183,7 @@ def mode_values(result: Result, key: str) -> dict[str, Any]:
                                pad_range_m=o.pad_range_m,
                                pad_bearing_deg=o.pad_bearing_deg, descent_time_s=td.descent_time_s,
                                landing_speed_ms=td.landing_speed_ms, landing_energy_j=td.landing_energy_j,
-                               energy_verdict=f"{o.energy.side} {o.energy.threshold_j:g} J")
+                               energy_verdict=o.energy.brief(o.rso.keep_clear_m if o.rso else None))
     out["deployment"] = td.deployment if o.key == key else f"same descent as {o.mode.label.lower()}: {td.deployment}"
     if not o.flown:
         out["p_outside"] = "not flown: probability 0" if o.mode.given else "not flown: chance not given"

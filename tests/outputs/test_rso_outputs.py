@@ -210,7 +210,16 @@ def test_the_failure_mode_table_holds_each_modes_numbers(tmp_path, capsys):
             assert got == (pytest.approx(w, rel=1e-12) if isinstance(w, float) else w), (key, stem)
     o = next(m for m in r.modes if m.key == "nothing_opens")
     assert named_value(wb, "result_nothing_opens_landing_energy_j") == pytest.approx(o.energy.mean_pass_j)
-    assert named_value(wb, "result_nothing_opens_energy_verdict") == "ABOVE 20 J"
+    # above the threshold, what to do (issue 39, item 2: it said only "ABOVE 20 J"): the radius
+    # round the pad holding 99.7 % of that mode's landings, numpy's own quantile of their ranges
+    keep = np.quantile(np.hypot(o.rso.pad_east_m, o.rso.pad_north_m), 0.997)
+    assert named_value(wb, "result_nothing_opens_energy_verdict") == (
+        f"{o.energy.text} J > 20 J: keep {keep:,.0f} m clear")
+    nominal = named_value(wb, "result_energy_verdict")      # the Results' line: the nominal descent's
+    assert r.rso.energy.above and nominal == (
+        f"{r.rso.energy.text} J, above the 20 J threshold: keep people outside "
+        f"{np.quantile(np.hypot(r.rso.pad_east_m, r.rso.pad_north_m), 0.997):,.0f} m of the pad "
+        "(the 99.7 % circle) until it lands")
     assert named_value(wb, "result_combined_p_outside") == pytest.approx(r.combined.p, rel=1e-12, abs=1e-15)
     assert named_value(wb, "result_combined_p_outside_ci_high") == pytest.approx(r.combined.ci_high, rel=1e-12)
     # the RSO lines above the table (radii, touchdown, P(outside)) say they are the nominal descent's
