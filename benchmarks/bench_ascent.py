@@ -38,7 +38,7 @@ def main():
     d = paper_example()
     d.update(ascent_cd=0.5, range_radius_m=3000.0, seed=1)
     inp = Inputs.from_dict(d)
-    from driftsheet.ascent_command import design_sources
+    from driftsheet.commands.ascent import design_sources
     design = design_sources(DESIGN, first=True)[0]
     r = driftsheet.simulate(inp.replace(ascent=True), points=1000, ascent=source)
     rd = driftsheet.simulate(inp.replace(ascent=True), points=1000, ascent=design)

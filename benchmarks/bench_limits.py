@@ -20,8 +20,8 @@ import tempfile
 from pathlib import Path
 
 import driftsheet
-from driftsheet.limits_command import run_limits
-from driftsheet.window_command import run_window
+from driftsheet.commands.limits import run_limits
+from driftsheet.commands.window import run_window
 
 ROOT = Path(__file__).resolve().parent.parent
 SAMPLE = ROOT / "samples" / "launch-window.xlsx"

@@ -21,14 +21,14 @@ from pathlib import Path
 
 import driftsheet
 from driftsheet.model.inputs import Inputs, paper_example
-from driftsheet.wind_command import fetch_winds
-from driftsheet.window_command import hours_asked, plan_hours, run_window
+from driftsheet.commands.wind import fetch_winds
+from driftsheet.commands.window import hours_asked, plan_hours, run_window
 from driftsheet.workbook import layout as L
 from driftsheet.workbook.forecast_sheets import read_stored
 from driftsheet.workbook.template import template_bytes
 
 ROOT = Path(__file__).resolve().parent.parent
-from driftsheet.examples import EXAMPLES, window_winds_csv  # noqa: E402
+from driftsheet.commands.examples import EXAMPLES, window_winds_csv  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from timing import best  # noqa: E402
 

@@ -73,7 +73,7 @@ def _new_book(a, site: dict) -> int:
     from .workbook.template import template_bytes
     suffix = a.path.suffix.lower()
     if a.example:
-        from .examples import write_example
+        from .commands.examples import write_example
         write_example(a.example, a.path)
         if not a.quiet:
             print(f"Wrote the '{a.example}' example {a.path}: run `driftsheet {a.path}`"
@@ -93,7 +93,7 @@ def _new_book(a, site: dict) -> int:
         raise DriftsheetError("option --simulation chooses the design's simulation: give it with --from DESIGN")
     if a.design is not None:
         _design_exists(a.design)
-        from .import_command import import_into
+        from .commands.import_design import import_into
         pkg, imp = import_into(a.design, data, a.path, a.simulation)
         save_atomic(pkg.write, a.path)
         for n in imp.notes:
@@ -430,7 +430,7 @@ def _flight(argv: list[str]) -> int:
         a = p.parse_args(argv)
     except SystemExit as e:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
-    from .flight_command import read_tracks, summary
+    from .commands.flight import read_tracks, summary
     from .model.tracks import TOP_FT
     from .workbook.flights import flights_template_bytes
     from .workbook.safe_io import save_atomic
@@ -472,7 +472,7 @@ def _verify(argv: list[str]) -> int:
 
 
 def _design_exists(design: Path) -> None:
-    from .import_command import DESIGN
+    from .commands.import_design import DESIGN
     from .input_files import check_input
     check_input(design, DESIGN + (", or a RASP .eng motor file" if design.suffix.lower() == ".eng" else ""))
 
@@ -496,7 +496,7 @@ def _import(argv: list[str]) -> int:
         a = p.parse_args(argv)
     except SystemExit as e:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
-    from .import_command import PLACES, import_design
+    from .commands.import_design import PLACES, import_design
     from .workbook.targets import Target, book_targets, check_targets
     if a.book.suffix.lower() in (".ork", ".rkt") and a.design.suffix.lower() in (".xlsx", ".xlsm"):
         raise DriftsheetError(f"{a.book.name} is the design and {a.design.name} the book: give the design first, "
@@ -504,7 +504,7 @@ def _import(argv: list[str]) -> int:
     check_targets([Target("the design", a.design, written=False)] + book_targets(a.book, a.output), a.force)
     _design_exists(a.design)
     if a.design.suffix.lower() == ".eng":
-        from .import_command import import_motor
+        from .commands.import_design import import_motor
         m, notes = import_motor(a.design, a.book, a.output)
         for n in notes:
             print(f"driftsheet: warning: {n}", file=sys.stderr)
@@ -548,7 +548,7 @@ def _ascent(argv: list[str]) -> int:
         a = p.parse_args(argv)
     except SystemExit as e:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
-    from .ascent_command import DESIGN_SUFFIXES, book_apogee, comparison_lines, comparisons, summary_line
+    from .commands.ascent import DESIGN_SUFFIXES, book_apogee, comparison_lines, comparisons, summary_line
     from .workbook.targets import Target, check_targets
     check_targets([Target("the book" if a.path.suffix.lower() not in DESIGN_SUFFIXES else "the design", a.path,
                           written=False)])
@@ -590,7 +590,7 @@ def _tilt(argv: list[str]) -> int:
         a = p.parse_args(argv)
     except SystemExit as e:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
-    from .tilt_command import tilt_book
+    from .commands.tilt import tilt_book
     from .workbook.tilt_sheet import lines
     from .workbook.targets import check_targets
     check_targets(_book_or_nothing(a), a.force)
@@ -629,7 +629,7 @@ def _limits(argv: list[str]) -> int:
     except SystemExit as e:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
     from .errors import InputError
-    from .limits_command import run_limits
+    from .commands.limits import run_limits
     from .workbook.targets import check_targets, outputs, written_stamp
     check_targets(_book_or_nothing(a) + outputs(a.book, kml=a.kml, geojson=a.geojson, report=a.report), a.force)
     from .model.rules import between
@@ -721,7 +721,7 @@ def _wind(argv: list[str]) -> int:
         a = p.parse_args(argv)
     except SystemExit as e:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
-    from .wind_command import atmosphere_words, fetch_winds
+    from .commands.wind import atmosphere_words, fetch_winds
     from .workbook.targets import Target, book_targets, check_targets
     reads = [Target(f"--{k}", v, written=False) for k, v in (("sounding", a.sounding), ("csv", a.csv)) if v]
     check_targets(book_targets(a.book, a.output) + reads, a.force)
@@ -755,7 +755,7 @@ def _window(argv: list[str]) -> int:
         a = p.parse_args(argv)
     except SystemExit as e:
         return int(e.code) if isinstance(e.code, int) else USAGE_EXIT
-    from .window_command import run_window
+    from .commands.window import run_window
     from .workbook.safe_io import save_atomic
     from .workbook.targets import check_targets, outputs, written_stamp
     check_targets(_book_or_nothing(a) + outputs(a.book, report=a.report), a.force)
@@ -780,7 +780,7 @@ def window_summary(o) -> str:
     from .workbook.layout import WINDOW_SHEET
     from .model.wording import passes_words
     from .model.window import JUDGED_LABELS
-    from .window_command import flown_passes
+    from .commands.window import flown_passes
     from .model.window import NOMINAL_DESCENT, p_descent
     combined = o.window.combined
     lines = [f"driftsheet {__version__}: launch window of {counted(len(o.window.hours), 'hour')}, "

@@ -8,14 +8,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from driftsheet.examples import EXAMPLES, SAMPLE_FILES, WINDOW_WINDS, write_example
+from driftsheet.commands.examples import EXAMPLES, SAMPLE_FILES, WINDOW_WINDS, write_example
 from driftsheet.model.inputs import Inputs, paper_example
 from driftsheet.workbook import layout as L
 from driftsheet.workbook.safe_io import save_atomic
 from driftsheet.workbook.template import template_bytes
 
 HERE = Path(__file__).resolve().parent
-#: The samples, from the package's declarations (driftsheet/examples.py).
+#: The samples, from the package's declarations (driftsheet/commands/examples.py).
 SAMPLES = {SAMPLE_FILES[k]: v for k, v in EXAMPLES.items() if k != "launch-window"}
 WINDOW_SAMPLE = SAMPLE_FILES["launch-window"]
 
@@ -166,13 +166,13 @@ def readme_pictures() -> None:
         plt.close(fig)
         print("wrote", HERE / name)
     from driftsheet.outputs.window_page import window_figure
-    from driftsheet.window_command import run_window
+    from driftsheet.commands.window import run_window
     o = run_window(HERE / WINDOW_SAMPLE, points=5000, write=False)
     fig = window_figure(o.window, o.about, WINDOW_SAMPLE)
     fig.savefig(HERE / "launch-window.png", format="png", dpi=80)
     plt.close(fig)
     print("wrote", HERE / "launch-window.png")
-    from driftsheet.limits_command import run_limits
+    from driftsheet.commands.limits import run_limits
     from driftsheet.outputs.limits_page import limits_figure
     o = run_limits(HERE / WINDOW_SAMPLE, hours=True, area_radius_m=500.0, write=False)
     fig = limits_figure(o, o.about, WINDOW_SAMPLE)

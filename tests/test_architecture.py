@@ -36,10 +36,8 @@ def test_the_layers_contract_names_every_layer_in_order():
     import tomllib
     cfg = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]
     layers = next(c for c in cfg["contracts"] if c["type"] == "layers")["layers"]
-    assert layers == ["driftsheet.cli", "driftsheet.limits_command", "driftsheet.window_command | driftsheet.examples | driftsheet.ascent_command | driftsheet.tilt_command",
-                      "driftsheet.wind_command | driftsheet.flight_command | driftsheet.import_command",
-                      "driftsheet.commands", "driftsheet.excel",
-                      "driftsheet.workbook", "driftsheet.outputs | driftsheet.winds", "driftsheet.model"]
+    assert layers == ["driftsheet.cli", "driftsheet.commands", "driftsheet.excel", "driftsheet.workbook",
+                      "driftsheet.outputs | driftsheet.winds", "driftsheet.model"]
 
 
 def _resolve(path: Path, node: ast.ImportFrom) -> str:

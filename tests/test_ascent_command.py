@@ -9,7 +9,7 @@ import re
 
 import pytest
 
-from driftsheet.ascent_command import design_sources, docs_table
+from driftsheet.commands.ascent import design_sources, docs_table
 from driftsheet.model.ascent_check import as_simulated
 from helpers import ROOT, cli, new_book, set_cell
 

@@ -514,7 +514,7 @@ def test_a_zip_is_bounded_by_what_it_unpacks_not_by_its_header(tmp_path, capsys)
     unpacked in one piece (2.1 GB of memory before the CRC failed). Now it is unpacked a
     megabyte at a time, and refused in one line when it holds more than its header says."""
     import tracemalloc
-    import driftsheet.import_command as ic
+    import driftsheet.commands.import_design as ic
     data = understated_zip(40_000_000, 1_000_000)
     path = tmp_path / "design.ork"
     tracemalloc.start()

@@ -355,7 +355,7 @@ def test_the_launch_window_example_is_made_whole_then_saved_once(tmp_path, capsy
     """Its winds are fetched into a copy of the template elsewhere: a failure there leaves the
     path as it was (a bare template was left in its place before), and its wind table beside
     the book is made with O_EXCL, never through a link planted under its name."""
-    from driftsheet import wind_command
+    from driftsheet.commands import wind as wind_command
     from driftsheet.errors import ForecastProblem
     book = user_book(tmp_path)
     before = digest(book)
@@ -456,7 +456,7 @@ def test_limits_maps_without_a_launch_area_are_refused_before_the_search(tmp_pat
     the Limits sheet into the book, and only then said the map needs a launch area: it is
     said before the search now, and nothing is written."""
     import shutil
-    from driftsheet import limits_command
+    from driftsheet.commands import limits as limits_command
     book = tmp_path / "lw.xlsx"
     shutil.copy(ROOT / "samples" / "launch-window.xlsx", book)
     before = digest(book)

@@ -192,11 +192,11 @@ def test_every_command_line_the_readme_shows_takes_the_options_it_is_shown_with(
 
 def test_the_bundled_books_are_what_their_declarations_write():
     """The README's pictures are drawn from the bundled books (samples/make_samples.py reads
-    them), and each book is what driftsheet/examples.py declares, byte for byte: a book holds
+    them), and each book is what driftsheet/commands/examples.py declares, byte for byte: a book holds
     its own value of every default, so a book left behind by a change of defaults ran 10.71 %
     where the declaration, and the README's text, gave 11.96 % (issue 39). Regenerate them with
     `python3 samples/make_samples.py` where this fails."""
-    from driftsheet.examples import EXAMPLES, SAMPLE_FILES, example_inputs
+    from driftsheet.commands.examples import EXAMPLES, SAMPLE_FILES, example_inputs
     from driftsheet.workbook.template import template_bytes
     for key in EXAMPLES:
         if key == "launch-window":   # its winds come from its table: checked by the window's own tests

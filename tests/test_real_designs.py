@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from driftsheet.errors import DriftsheetError, InputError
-from driftsheet.import_command import parse_design
+from driftsheet.commands.import_design import parse_design
 from driftsheet.model.design import descent_check, design_inputs
 from driftsheet.model.inputs import Inputs, paper_example
 from driftsheet.units import FT, INCH

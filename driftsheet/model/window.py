@@ -36,7 +36,7 @@ def p_descent(combined: bool) -> str:
 
 
 #: The labels of the facts a window's or the limits' verdicts are judged against, in their
-#: order (driftsheet.window_command.judged_facts gives them their values).
+#: order (driftsheet.commands.window.judged_facts gives them their values).
 JUDGED_LABELS = ("Threshold", "Range boundary", "Surface wind limit", "Failure modes")
 
 

@@ -114,7 +114,7 @@ def _map_axes(ax, result, best, area, hour) -> None:
 
 
 def limits_figure(outcome, about: list[tuple[str, object]], book: str = ""):
-    """The page of ``outcome`` (a :class:`driftsheet.limits_command.LimitsOutcome`)."""
+    """The page of ``outcome`` (a :class:`driftsheet.commands.limits.LimitsOutcome`)."""
     rows = outcome.rows
     fig = plt.figure(figsize=A4)
     fig.text(0.05, 0.975, "driftsheet — altitude limits", fontsize=15, fontweight="bold", va="top")

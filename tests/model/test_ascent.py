@@ -134,7 +134,7 @@ def test_a_tilted_rod_in_calm_air_puts_apogee_the_way_the_rod_leans():
 
 def real_source(name: str = "RocketSerializer--rocket_with_elliptical_fins.ork"):
     """The first simulation with thrust of a real OpenRocket design, as driftsheet ascent reads it."""
-    from driftsheet.ascent_command import design_sources
+    from driftsheet.commands.ascent import design_sources
     return design_sources(DESIGNS / name, first=True)[0]
 
 
@@ -211,7 +211,7 @@ def test_the_flight_follows_openrocket_s_recorded_track():
     height within 1 %, and east of the pad (into its easterly wind: the rocket weathercocks)
     within 2 m of OpenRocket's at every moment. The instant turn (zero angle of attack) puts it
     twice as far upwind."""
-    from driftsheet.import_command import design_root
+    from driftsheet.commands.import_design import design_root
     from driftsheet.model.ascent_check import ISA as OR_ISA, recorded_wind
     from driftsheet.model.databranch import ascent_data, branch_rows
     src = real_source()

@@ -29,7 +29,7 @@ WESTERLY = [[0, 270, 0, 8], [1, 270, 0, 12], [2, 260, 0, 16], [5, 250, 0, 25], [
 @pytest.fixture(scope="module")
 def source():
     from defusedxml import ElementTree as DET
-    from driftsheet.import_command import design_xml
+    from driftsheet.commands.import_design import design_xml
     name = "RocketSerializer--rocket_with_elliptical_fins.ork"
     el = next(DET.fromstring(design_xml(DESIGNS / name)).iter("simulation"))
     return AscentSource(SIMULATION, name, table=ascent_table(el, name), conditions=flown_conditions(el))

@@ -17,7 +17,7 @@ DESIGNS = Path(__file__).resolve().parents[2].parent / "shared" / "designs"
 
 
 def source(name: str):
-    from driftsheet.ascent_command import design_sources
+    from driftsheet.commands.ascent import design_sources
     return design_sources(DESIGNS / name, first=True)[0]
 
 
@@ -49,7 +49,7 @@ def test_sparse_rows_fly_the_impulse_the_rows_show():
     _times, _thrust, refined = coarse_thrust(t)
     assert refined == 3
     linear = dataclasses.replace(data, time_s=t.time_s, thrust_n=t.thrust_n, mass_kg=t.mass_kg)
-    from driftsheet.import_command import design_root
+    from driftsheet.commands.import_design import design_root
     from driftsheet.model.databranch import branch_rows
     sim = [s for s in design_root(DESIGNS / "openrocket--asimple.ork").iter("simulation")
            if s.findtext("name") == "Simulation 1"][0]

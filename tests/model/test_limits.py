@@ -672,7 +672,7 @@ def test_the_banner_is_judged_at_the_books_own_apogee():
 def test_the_error_model_fact_names_the_hour_its_sigma_is_of():
     """Issue 36: "σ deep 2.20 m/s" beside the 10Z forecast age was 11Z's (10Z, ruled out, was
     never flown): the fact names the hour whose σ it is."""
-    from driftsheet.limits_command import _model_fact
+    from driftsheet.commands.limits import _model_fact
     rows = [("2027-06-12T10:00Z", _limit({}, stopped="wind")), ("2027-06-12T11:00Z", _limit({100.0: "go"}))]
     fact = _model_fact([("2027-06-12T11:00Z", "forecast", "forecast error (RMS vector σ deep 2.20 m/s)")], rows,
                        True, False)
@@ -683,7 +683,7 @@ def test_the_error_model_fact_names_the_hour_its_sigma_is_of():
 def test_limits_by_hour_report_progress_and_name_the_best_pads_apogee(tmp_path):
     """A progress bar's updates after each hour and the best pad (the command line shows them
     on a terminal only); the best pad names its apogee, the book's, and its hour."""
-    from driftsheet.limits_command import run_limits
+    from driftsheet.commands.limits import run_limits
     from helpers import ROOT
     seen = []
     o = run_limits(ROOT / "samples" / "launch-window.xlsx", start="2027-06-12T11:00Z", end="2027-06-12T12:00Z",

@@ -193,7 +193,7 @@ def logger_style(path, name="R3330518.csv", pad_s=1200.0, rest_s=3600.0, seed=3)
 
 def test_a_logger_track_lands_where_it_comes_to_rest_not_at_its_last_fix(tmp_path, capsys):
     """Failing first: the hour on the ground was part of the 'descent' (refused as unsteady)."""
-    from driftsheet.flight_command import read_tracks
+    from driftsheet.commands.flight import read_tracks
     logger, tr = logger_style(tmp_path / "logger.csv")
     plain = _plain_csv(tmp_path / "plain.csv", tr.t_s, tr.lat, tr.lon, tr.alt_m)
     got = read_tracks([logger, plain])
@@ -254,7 +254,7 @@ def test_a_sparse_ascent_gives_deeper_layers_not_no_winds():
 
 @pytest.fixture(scope="module")
 def shared_read(tmp_path_factory):
-    from driftsheet.flight_command import read_tracks
+    from driftsheet.commands.flight import read_tracks
     return read_tracks(shared_tracks(tmp_path_factory.mktemp("tracks")))
 
 

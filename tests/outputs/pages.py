@@ -88,7 +88,7 @@ def window(model: str):
     import tempfile
     from pathlib import Path
 
-    from driftsheet.window_command import run_window
+    from driftsheet.commands.window import run_window
     from helpers import set_cell
     with tempfile.TemporaryDirectory() as d:
         book = Path(d) / "lw.xlsx"
@@ -111,7 +111,7 @@ def window_pages(model: str) -> tuple:
 def limits(hours: bool, area: bool = True):
     """The launch-window example's limits (by hour, or of the book's winds), in a 500 m
     launch area or none, 500 passes a trial (doubled until it decides)."""
-    from driftsheet.limits_command import run_limits
+    from driftsheet.commands.limits import run_limits
     return run_limits(ROOT / "samples" / "launch-window.xlsx", points=500, seed=1,
                       area_radius_m=500.0 if area else None, hours=hours, write=False)
 

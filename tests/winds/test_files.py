@@ -402,7 +402,7 @@ def test_a_book_made_with_40_rows_gets_what_its_area_holds_and_says_what_it_lost
     rc, out, err = cli(book, "--points", 300, "--no-save", capsys=capsys)
     assert rc == 0 and "differ from what the 'Forecast' sheet holds" not in err and "F214, typed" not in out
     # and the window and the limits fly the book's own hour on the rows it holds
-    from driftsheet.window_command import plan_hours
+    from driftsheet.commands.window import plan_hours
     stored = read_stored(book, book.read_bytes(), L.FORECAST_SHEET)
     hour, = plan_hours(inp, stored, None, stored.times, got.locator.room("f214_input"))
     assert hour.inputs.f214_input == inp.f214_input

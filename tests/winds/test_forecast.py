@@ -187,7 +187,7 @@ def test_atmosphere_sets_the_density_model_and_says_so(tmp_path, capsys, open_me
 
 
 def test_the_default_time_is_the_next_whole_hour():
-    from driftsheet.wind_command import parse_time
+    from driftsheet.commands.wind import parse_time
     now = _dt.datetime(2026, 12, 14, 9, 41, 7, tzinfo=_dt.timezone.utc)
     assert parse_time(None, now) == _dt.datetime(2026, 12, 14, 10, 0, tzinfo=_dt.timezone.utc)
     assert parse_time("2026-12-15T06:00", now).hour == 6 and parse_time("2026-12-15 06:00+01:00", now).hour == 5
@@ -331,7 +331,7 @@ def test_a_sounding_says_where_its_station_is_and_how_far_from_the_launch_site(t
     rc, out, err = cli(path, "--points", 200, "--seed", 1, "--no-save", capsys=capsys)
     assert "sounding of 03354 Nottingham Watnall (less than 0.1 km from the launch site), valid" in out
     # without a launch site the distance is said to be unknown; without station information nothing is guessed
-    from driftsheet.wind_command import station_words
+    from driftsheet.commands.wind import station_words
     meta = dict(station="03354 X", station_latitude=53.0, station_longitude=-1.25)
     assert station_words(meta, None, None) == ([("Station (lat, lon, m AMSL)", "53.00000, -1.25000"),
                                                 ("Station from the launch site", "not known: the book has no launch "
@@ -339,7 +339,7 @@ def test_a_sounding_says_where_its_station_is_and_how_far_from_the_launch_site(t
                                                "of 03354 X (how far from the launch site is not known: the book has "
                                                "no launch site)")
     assert station_words(dict(station="2963"), 53.0, -1.0) == ([], "of 2963")
-    from driftsheet.wind_command import hours_words
+    from driftsheet.commands.wind import hours_words
     assert hours_words(["2026-12-14T10:00Z"]) == "1: 2026-12-14T10:00Z"      # not "from 10:00Z to 10:00Z"
 
 
@@ -619,7 +619,7 @@ def test_density_values_of_an_earlier_forecasts_hour_are_said_to_be_kept(tmp_pat
     without it (another hour, or a sounding) leave those cells as they are: the command says
     from which hour they are, and the new Forecast sheet carries the fact on, so a later fetch
     says it too. The same hour again, or values typed since, say nothing."""
-    from driftsheet.wind_command import ATMOSPHERE_FACT, KEPT
+    from driftsheet.commands.wind import ATMOSPHERE_FACT, KEPT
     path = book(tmp_path)
     assert cli("wind", path, "--time", TIME, "--atmosphere", "-q", capsys=capsys)[0] == 0
     rc, out, err = cli("wind", path, "--time", TIME, "-q", capsys=capsys)          # the same hour: nothing to say

@@ -10,8 +10,8 @@ import pytest
 from driftsheet import simulate
 from driftsheet.model.inputs import Inputs, paper_example
 from driftsheet.model.profiles import f214_rows
-from driftsheet.wind_command import fetch_winds
-from driftsheet.window_command import run_window
+from driftsheet.commands.wind import fetch_winds
+from driftsheet.commands.window import run_window
 from driftsheet.workbook import layout as L
 from driftsheet.workbook.forecast_sheets import read_stored
 from driftsheet.workbook.template import template_bytes
@@ -324,7 +324,7 @@ def test_an_hour_flies_the_other_error_models_only_where_its_advice_may_follow_t
 
 
 def test_the_judged_facts_name_a_polygon_or_no_boundary():
-    from driftsheet.window_command import judged_facts
+    from driftsheet.commands.window import judged_facts
     d = paper_example()
     d.update(range_radius_m=None, range_polygon=((-500.0, -500.0), (500.0, -500.0), (0.0, 800.0)),
              p_main_fails_pct=2.0)

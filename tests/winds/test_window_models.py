@@ -7,7 +7,7 @@ import pytest
 
 from driftsheet import simulate
 from driftsheet.model.window import Hour, window
-from driftsheet.window_command import plan_hours, run_window
+from driftsheet.commands.window import plan_hours, run_window
 from driftsheet.workbook import layout as L
 from driftsheet.workbook.forecast_sheets import read_stored
 from driftsheet.workbook.xlsx_reader import read_book_inputs
@@ -149,7 +149,7 @@ def test_the_hours_warnings_are_said_once_naming_the_hours_that_give_them():
     from types import SimpleNamespace
 
     from driftsheet.model.window import Hour
-    from driftsheet.window_command import hour_warnings
+    from driftsheet.commands.window import hour_warnings
 
     def hour(t, *warnings):
         return Hour(t, SimpleNamespace(warnings=list(warnings)))
@@ -163,7 +163,7 @@ def test_the_forecast_age_is_said_to_change_nothing_under_a_model_that_has_no_ag
     it; the ensemble's members and the paper's model do not use it, and the fact says so."""
     from driftsheet import Inputs
     from driftsheet.model.inputs import paper_example
-    from driftsheet.window_command import age_at_launch, unused_age
+    from driftsheet.commands.window import age_at_launch, unused_age
     inp = Inputs.from_dict(paper_example())
     assert age_at_launch(inp) + unused_age("forecast") == "6 h at launch (forecast_age_h)"
     assert unused_age("ensemble") == "; only the forecast model's figures use it (the ensemble's members carry the deep error)"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from driftsheet.import_command import design_root
+from driftsheet.commands.import_design import design_root
 from driftsheet.model.ascent_source import MOTOR, NONE, SIMULATION
 from driftsheet.model.databranch import ascent_table, flown_conditions
 from driftsheet.model.motor import read_eng

@@ -14,11 +14,11 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .errors import DriftsheetError, InputError
-from .model.design import DescentCheck, Design, deploy_delays, descent_check, design_inputs, read_design
-from .model.rocksim import read_rocksim
-from .model.inputs import SPEC_BY_KEY, Inputs
-from .workbook.design_sheet import design_sheet
+from ..errors import DriftsheetError, InputError
+from ..model.design import DescentCheck, Design, deploy_delays, descent_check, design_inputs, read_design
+from ..model.rocksim import read_rocksim
+from ..model.inputs import SPEC_BY_KEY, Inputs
+from ..workbook.design_sheet import design_sheet
 
 #: Decimal places of each imported input as the book's cell holds it (a user's precision).
 PLACES = {"apogee_ft": 0, "main_ft": 0, "fin_area_sqin": 2, "apogee_offset_m": 1, "apogee_offset_bearing_deg": 1,
@@ -30,7 +30,7 @@ DESIGN = "an OpenRocket (.ork) or RockSim (.rkt) design"
 
 def design_bytes(path: Path) -> bytes:
     """The design file's bytes, read once (a regular file, at most MAX_XML_BYTES)."""
-    from .input_files import read_input
+    from ..input_files import read_input
     return read_input(path, DESIGN, MAX_XML_BYTES)
 
 
@@ -155,9 +155,9 @@ def kept_words(inp: Inputs, loc, keys: list[str]) -> str:
 def import_design(design: Path, book: Path, out: Path | None = None, simulation: str | None = None) -> Imported:
     """Fill ``book`` (or a copy ``out``) from the design: read under the book's lock, filled
     in memory (:func:`import_into`), saved once, atomically."""
-    from .workbook.safe_io import BookLock, copy_note, read_workbook_bytes, real_target, save_atomic
-    from .workbook.targets import output_target
-    from .workbook.writer import stamp_copy
+    from ..workbook.safe_io import BookLock, copy_note, read_workbook_bytes, real_target, save_atomic
+    from ..workbook.targets import output_target
+    from ..workbook.writer import stamp_copy
     design, book = Path(design), Path(book)
     target, keep_vba = output_target(book, out)
     with BookLock(target):
@@ -176,12 +176,12 @@ def import_into(design: Path, data: bytes, book: Path, simulation: str | None = 
     """The package of the book ``data`` (named ``book``) with the rocket of ``design`` in its
     inputs and its Design and Ascent sheets, made in memory: nothing is written, so a design
     that cannot be imported leaves every file as it was. Returns (the package, :class:`Imported`)."""
-    from .workbook.package import Package
-    from .workbook.safe_io import digest as sha
-    from .workbook.template import write_inputs
-    from .workbook.ascent_sheet import ascent_sheet
-    from .workbook.writer import write_owned_sheets
-    from .workbook.xlsx_reader import read_book_inputs
+    from ..workbook.package import Package
+    from ..workbook.safe_io import digest as sha
+    from ..workbook.template import write_inputs
+    from ..workbook.ascent_sheet import ascent_sheet
+    from ..workbook.writer import write_owned_sheets
+    from ..workbook.xlsx_reader import read_book_inputs
     design, book = Path(design), Path(book)
     raw = design_bytes(design)
     root = design_root(design, raw)
@@ -228,14 +228,14 @@ def import_into(design: Path, data: bytes, book: Path, simulation: str | None = 
             imp.notes.append(f"{book.name} has no cell named {key} ({SPEC_BY_KEY[key].label}), being made before "
                              f"driftsheet had it: the design's {values[key]:g} is not written, and the book flies "
                              f"without it; a template made now by `driftsheet new` has the cell")
-    from .workbook.stale import mark_stale
+    from ..workbook.stale import mark_stale
     imp.notes += mark_stale(pkg, f"the rocket was imported from {design.name}")
     about = dict(file=design.name, digest=sha(raw), creator=d.creator, rocket=d.name,
                  simulation=imp.simulation, check=imp.check)
     imp.notes += write_owned_sheets(pkg, [design_sheet(about, values, sources, imp.notes, PLACES),
                                           ascent_sheet(ascent)], book.name)
     if book.suffix.lower() == ".xlsm" and not keep_vba:
-        from .excel.xlsm import drop_macros
+        from ..excel.xlsm import drop_macros
         drop_macros(pkg)
     return pkg, imp
 
@@ -244,11 +244,11 @@ def design_ascent(root, d: Design, sim, path: Path, raw: bytes):
     """The Ascent sheet's tables from the chosen simulation's data branch, and notes; a sheet
     of no tables (saying why) where the simulation holds no thrust, so that an Ascent sheet of
     an earlier import never stays beside another rocket."""
-    from .model.ascent_check import roll_warning
-    from .model.ascent_source import NONE, SIMULATION, AscentSource
-    from .model.databranch import ascent_table, flown_conditions, has_thrust
-    from .model.design import launch_length_m
-    from .workbook.safe_io import digest as sha
+    from ..model.ascent_check import roll_warning
+    from ..model.ascent_source import NONE, SIMULATION, AscentSource
+    from ..model.databranch import ascent_table, flown_conditions, has_thrust
+    from ..model.design import launch_length_m
+    from ..workbook.safe_io import digest as sha
     digest = sha(raw)
     elements = list(root.iter("simulation")) if root.tag == "openrocket" else []
     el = elements[d.simulations.index(sim)] if sim is not None and len(elements) == len(d.simulations) else None
@@ -275,17 +275,17 @@ MAX_ENG_BYTES = 1_000_000
 def import_motor(motor: Path, book: Path, out: Path | None = None):
     """Write the Ascent sheet of a RASP ``.eng`` motor into ``book`` (or ``out``): the
     ascent flies it with the book's mass and ascent_cd. Returns (the motor, notes)."""
-    from .model.ascent_source import MOTOR, AscentSource
-    from .model.motor import read_eng
-    from .workbook.ascent_sheet import ascent_sheet
-    from .workbook.package import Package
-    from .workbook.safe_io import BookLock, digest as sha, read_workbook_bytes, real_target, save_atomic
-    from .workbook.stale import mark_stale
-    from .workbook.targets import output_target
-    from .workbook.writer import stamp_copy, write_owned_sheets
-    from .workbook.xlsx_reader import read_book_inputs
+    from ..model.ascent_source import MOTOR, AscentSource
+    from ..model.motor import read_eng
+    from ..workbook.ascent_sheet import ascent_sheet
+    from ..workbook.package import Package
+    from ..workbook.safe_io import BookLock, digest as sha, read_workbook_bytes, real_target, save_atomic
+    from ..workbook.stale import mark_stale
+    from ..workbook.targets import output_target
+    from ..workbook.writer import stamp_copy, write_owned_sheets
+    from ..workbook.xlsx_reader import read_book_inputs
     motor, book = Path(motor), Path(book)
-    from .input_files import read_input
+    from ..input_files import read_input
     raw = read_input(motor, "a RASP .eng motor file of a few kB", MAX_ENG_BYTES)
     try:
         m = read_eng(raw.decode("utf-8-sig", errors="replace"))   # a byte-order mark (Windows' Notepad) dropped
@@ -305,7 +305,7 @@ def import_motor(motor: Path, book: Path, out: Path | None = None):
         notes += mark_stale(pkg, f"the motor was imported from {motor.name}")
         notes += write_owned_sheets(pkg, [ascent_sheet(AscentSource(MOTOR, motor.name, sha(raw), motor=m))], book.name)
         if book.suffix.lower() == ".xlsm" and not keep_vba:
-            from .excel.xlsm import drop_macros
+            from ..excel.xlsm import drop_macros
             drop_macros(pkg)
         if out:
             stamp_copy(pkg, book)

@@ -9,8 +9,8 @@ import os
 import tempfile
 from pathlib import Path
 
-from .errors import DriftsheetError
-from .model.inputs import Inputs, paper_example
+from ..errors import DriftsheetError
+from ..model.inputs import Inputs, paper_example
 
 #: Each example's inputs, as changes to the paper's example.
 EXAMPLES: dict[str, dict] = {
@@ -94,13 +94,13 @@ def write_example(name: str, path: Path, winds_dir: Path | None = None) -> None:
     its twelve hours from its wind table, written into ``winds_dir`` (default: beside the book,
     so the file the Forecast sheet cites is there; a temporary folder if a different file of
     that name is there already) under the name the Forecast sheet cites."""
-    from .workbook.safe_io import save_atomic, write_new
-    from .workbook.template import template_bytes
+    from ..workbook.safe_io import save_atomic, write_new
+    from ..workbook.template import template_bytes
     data = template_bytes(example_inputs(name))
     if name != "launch-window":
         save_atomic(data, path)
         return
-    from .wind_command import fetch_winds
+    from .wind import fetch_winds
     real = Path(path).resolve()
     target = Path(os.path.abspath(path))
     table = window_winds_csv()

@@ -13,28 +13,28 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from .errors import DriftsheetError, InputError
-from .model.decision import configured_model
-from .model.failures import any_failure, failure_modes, left_out_words
-from .model.geo import to_east_north
-from .model.inputs import SPEC_BY_KEY, Inputs
-from .model.montecarlo import new_seed
-from .model.profiles import MIN_ROWS, Ensemble, WindSource, f214_rows
-from .model.rso import boundary_from_inputs
-from .model.simulate import simulate
-from .model.window import JUDGED_LABELS, Hour, Window, window
-from .model.wording import passes_words, counted
-from .commands.book import book_ascent, open_run
-from . import utc
-from .utc import hour_text, parse_utc, past_note
-from .wind_command import parse_time
-from .workbook import layout as L
-from .workbook.forecast_sheets import (Stored, edited_words, f214_as_stored, foreign_sheet_notes, read_stored, site_note,
+from ..errors import DriftsheetError, InputError
+from ..model.decision import configured_model
+from ..model.failures import any_failure, failure_modes, left_out_words
+from ..model.geo import to_east_north
+from ..model.inputs import SPEC_BY_KEY, Inputs
+from ..model.montecarlo import new_seed
+from ..model.profiles import MIN_ROWS, Ensemble, WindSource, f214_rows
+from ..model.rso import boundary_from_inputs
+from ..model.simulate import simulate
+from ..model.window import JUDGED_LABELS, Hour, Window, window
+from ..model.wording import passes_words, counted
+from .book import book_ascent, open_run
+from .. import utc
+from ..utc import hour_text, parse_utc, past_note
+from .wind import parse_time
+from ..workbook import layout as L
+from ..workbook.forecast_sheets import (Stored, edited_words, f214_as_stored, foreign_sheet_notes, read_stored, site_note,
                                        stale_note, station_detail)
-from .workbook.window_sheet import window_sheet
-from .workbook.flown import HOURLY_KEYS, flown_inputs
-from .workbook.stale import mark_changed_inputs
-from .workbook.writer import write_owned_sheets
+from ..workbook.window_sheet import window_sheet
+from ..workbook.flown import HOURLY_KEYS, flown_inputs
+from ..workbook.stale import mark_changed_inputs
+from ..workbook.writer import write_owned_sheets
 
 HOUR = _dt.timedelta(hours=1)
 MAX_WINDOW_HOURS = 168

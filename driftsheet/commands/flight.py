@@ -12,10 +12,10 @@ import datetime as _dt
 from dataclasses import dataclass
 from pathlib import Path
 
-from .errors import DriftsheetError, InputError
-from .model.tracks import TOP_FT, RecordedFlight, clean_track, recorded_flight
-from .winds.tracks import read_track
-from .model.wording import counted
+from ..errors import DriftsheetError, InputError
+from ..model.tracks import TOP_FT, RecordedFlight, clean_track, recorded_flight
+from ..winds.tracks import read_track
+from ..model.wording import counted
 
 
 @dataclass(frozen=True)

@@ -12,28 +12,28 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from .errors import DriftsheetError, InputError
-from .model.decision import configured_model
-from .model.geo import to_east_north, to_latlon
-from .model.limits import (BOOK_WINDS, RESOLUTION_FT, STEP_FT, TRIAL_START_POINTS, BestPad, Limit, apogee_limit,
+from ..errors import DriftsheetError, InputError
+from ..model.decision import configured_model
+from ..model.geo import to_east_north, to_latlon
+from ..model.limits import (BOOK_WINDS, RESOLUTION_FT, STEP_FT, TRIAL_START_POINTS, BestPad, Limit, apogee_limit,
                            best_pad, headline, risk_of, sweep_apogees)
-from .model.montecarlo import new_seed
-from .model.rso import Boundary, launch_area_from_inputs
-from .model.simulate import age_warning, check_warnings, simulate
-from .model.sweep import Draws, Sweep, sweepable
-from .model.wind import WindProfile
-from .model.surface import over_limit_wind
-from . import utc
-from .commands.book import open_run
-from .utc import past_note
-from .window_command import (age_at_launch, age_words, hours_asked, judged_facts, plan_hours, said_facts, said_once,
+from ..model.montecarlo import new_seed
+from ..model.rso import Boundary, launch_area_from_inputs
+from ..model.simulate import age_warning, check_warnings, simulate
+from ..model.sweep import Draws, Sweep, sweepable
+from ..model.wind import WindProfile
+from ..model.surface import over_limit_wind
+from .. import utc
+from .book import open_run
+from ..utc import past_note
+from .window import (age_at_launch, age_words, hours_asked, judged_facts, plan_hours, said_facts, said_once,
                              stored_hours, unused_age)
-from .workbook import layout as L
-from .workbook.forecast_sheets import winds_of_book
-from .workbook.limits_sheet import limits_sheet
-from .workbook.flown import HOURLY_KEYS, flown_inputs
-from .workbook.stale import mark_changed_inputs
-from .workbook.writer import write_owned_sheets
+from ..workbook import layout as L
+from ..workbook.forecast_sheets import winds_of_book
+from ..workbook.limits_sheet import limits_sheet
+from ..workbook.flown import HOURLY_KEYS, flown_inputs
+from ..workbook.stale import mark_changed_inputs
+from ..workbook.writer import write_owned_sheets
 
 
 @dataclass

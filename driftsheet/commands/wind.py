@@ -14,31 +14,31 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from .errors import DriftsheetError, ForecastProblem, InputError
-from .excel.xlsm import drop_macros
-from .model.atmosphere import sea_level_from_site
-from .model.geo import distance_words
-from .model.inputs import SPEC_BY_KEY, Inputs
-from .model.profiles import MIN_ROWS, f214_rows
-from .units import FT
-from . import utc
-from .utc import UTC, NotWholeHour, hour_text, parse_hour, parse_utc, past_note
-from .winds import files as wfiles
-from .winds import openmeteo as om
-from .workbook import layout as L
-from .workbook.forecast_sheets import (FLIGHT_TOP_FACT, SITE_ALT_FACT, SITE_FACT, STATION_FACT, Provenance,
+from ..errors import DriftsheetError, ForecastProblem, InputError
+from ..excel.xlsm import drop_macros
+from ..model.atmosphere import sea_level_from_site
+from ..model.geo import distance_words
+from ..model.inputs import SPEC_BY_KEY, Inputs
+from ..model.profiles import MIN_ROWS, f214_rows
+from ..units import FT
+from .. import utc
+from ..utc import UTC, NotWholeHour, hour_text, parse_hour, parse_utc, past_note
+from ..winds import files as wfiles
+from ..winds import openmeteo as om
+from ..workbook import layout as L
+from ..workbook.forecast_sheets import (FLIGHT_TOP_FACT, SITE_ALT_FACT, SITE_FACT, STATION_FACT, Provenance,
                                        forecast_sheet, marked_stale, read_stored, stale_note, station_phrase)
-from .workbook.ownership import owned_sheet_names
-from .workbook.package import Package
-from .workbook.reader import Locator
-from .workbook.targets import output_target
-from .workbook.safe_io import (BookLock, check_writable, copy_note, digest, read_workbook_bytes, real_target,
+from ..workbook.ownership import owned_sheet_names
+from ..workbook.package import Package
+from ..workbook.reader import Locator
+from ..workbook.targets import output_target
+from ..workbook.safe_io import (BookLock, check_writable, copy_note, digest, read_workbook_bytes, real_target,
                                save_atomic)
-from .workbook.stale import mark_stale
-from .workbook.template import write_inputs
-from .workbook.writer import stamp_copy, write_owned_sheets
-from .workbook.xlsx_reader import read_book_inputs
-from .model.wording import counted, were
+from ..workbook.stale import mark_stale
+from ..workbook.template import write_inputs
+from ..workbook.writer import stamp_copy, write_owned_sheets
+from ..workbook.xlsx_reader import read_book_inputs
+from ..model.wording import counted, were
 
 MAX_HOURS = 72
 ENSEMBLE_TITLE = "The ensemble's members: the deep forecast error of error_model forecast or ensemble"
@@ -399,7 +399,7 @@ def older_area(room: int) -> str:
 def lost_drift(values: dict, profile, site_ft: float, made) -> str:
     """How far the mean pass's landing moves for the levels the area could not hold, in words:
     the book flown on these rows against the same book on every level."""
-    from .model.descent import mean_pass
+    from ..model.descent import mean_pass
     full = f214_rows(profile, site_ft, 10 ** 6, made.flight_top_ft).rows
     try:
         a, b = (mean_pass(Inputs.from_dict(dict(values, f214_input=rows))) for rows in (made.rows, full))

@@ -5,26 +5,26 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .errors import DriftsheetError, InputError
-from .model.ascent_source import NONE
-from .model.montecarlo import new_seed
-from .model.simulate import simulate
-from .model.tilt import TiltSearch, search
-from .model.wind import WindProfile
-from .commands.book import open_run
-from .workbook import layout as L
-from .workbook.flown import flown_inputs
-from .workbook.forecast_sheets import winds_of_book
-from .workbook.tilt_sheet import FREE_INPUTS, tilt_sheet
-from .workbook.writer import write_owned_sheets
+from ..errors import DriftsheetError, InputError
+from ..model.ascent_source import NONE
+from ..model.montecarlo import new_seed
+from ..model.simulate import simulate
+from ..model.tilt import TiltSearch, search
+from ..model.wind import WindProfile
+from .book import open_run
+from ..workbook import layout as L
+from ..workbook.flown import flown_inputs
+from ..workbook.forecast_sheets import winds_of_book
+from ..workbook.tilt_sheet import FREE_INPUTS, tilt_sheet
+from ..workbook.writer import write_owned_sheets
 
 
 def tilt_book(path: Path | str, out: Path | str | None = None, *, points=None, seed=None, write: bool = True,
               progress=None) -> tuple[TiltSearch, list[str], Path | None]:
     """Search the rod's tilts for the book ``path`` and write the Tilt sheet (or into ``out``)."""
-    from .model.rso import boundary_from_inputs
-    from .model.geo import to_east_north
-    from .workbook.ascent_sheet import read_ascent
+    from ..model.rso import boundary_from_inputs
+    from ..model.geo import to_east_north
+    from ..workbook.ascent_sheet import read_ascent
     with open_run(path, out, points=points, seed=seed, write=write) as run:
         name = run.path.name
         src = read_ascent(run.path, run.data, run.owned_sheets)

@@ -6,11 +6,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .errors import DriftsheetError, InputError
-from .model.ascent import DYNAMIC, INSTANT
-from .model.ascent_check import ALT_TOL, POS_FLOOR_M, POS_TOL, Comparison, as_simulated
-from .model.ascent_source import SIMULATION, AscentSource
-from .model.wording import pct
+from ..errors import DriftsheetError, InputError
+from ..model.ascent import DYNAMIC, INSTANT
+from ..model.ascent_check import ALT_TOL, POS_FLOOR_M, POS_TOL, Comparison, as_simulated
+from ..model.ascent_source import SIMULATION, AscentSource
+from ..model.wording import pct
 
 DESIGN_SUFFIXES = (".ork",)
 
@@ -18,10 +18,10 @@ DESIGN_SUFFIXES = (".ork",)
 def design_sources(path: Path, simulation: str | None = None, first: bool = False) -> list[AscentSource]:
     """Every simulation of an OpenRocket design whose data branch holds thrust (or the one named;
     or, ``first``, the first)."""
-    from .import_command import design_bytes, design_root
-    from .model.databranch import ascent_table, flown_conditions, has_thrust
-    from .model.design import launch_length_m
-    from .workbook.safe_io import digest
+    from .import_design import design_bytes, design_root
+    from ..model.databranch import ascent_table, flown_conditions, has_thrust
+    from ..model.design import launch_length_m
+    from ..workbook.safe_io import digest
     raw = design_bytes(path)   # read once: a regular file, at most a design's size
     root = design_root(path, raw)
     if root.tag != "openrocket":
@@ -51,8 +51,8 @@ def design_sources(path: Path, simulation: str | None = None, first: bool = Fals
 
 def book_sheet(path: Path) -> tuple:
     """(the book's checked inputs, its Ascent sheet) of a book, read only."""
-    from .commands.book import open_run
-    from .workbook.ascent_sheet import read_ascent
+    from .book import open_run
+    from ..workbook.ascent_sheet import read_ascent
     with open_run(path, write=False) as run:
         src = read_ascent(run.path, run.data, run.owned_sheets)
         if src is None:
@@ -75,8 +75,8 @@ def comparisons(path: Path, simulation: str | None = None, weathercock: str = DY
 def book_apogee(path: Path):
     """The apogee point of a book's ascent in its own winds (its Ascent sheet, its rod), and what
     a run flying it would warn of."""
-    from .model.ascent_run import ascent_warnings, fly_book
-    from .model.wind import WindProfile
+    from ..model.ascent_run import ascent_warnings, fly_book
+    from ..model.wind import WindProfile
     inp, src, run = book_sheet(path)
     try:
         _flown, ascent, point = fly_book(inp, src, WindProfile.from_rows(inp.f214_input))
