@@ -212,6 +212,50 @@ def overlapping_texts(fig, pad_px: float = 0.5) -> list[tuple[str, str]]:
     return out
 
 
+def texts_over_data(fig, starts: tuple[str, ...]) -> list[tuple[str, tuple[float, float]]]:
+    """Every drawn text of an axes that starts with one of ``starts`` and covers a data point:
+    a marker (its radius round its centre) or a point of a line (its half width round the
+    line, drawn between every two finite points, 1 px at a time) of that axes or of an axes
+    sharing its y axis (a twin), inside the axes, as (text, the point in pixels). A line of two
+    points and no marker (an axhline, the line a label names) and a legend's empty proxy are
+    not data."""
+    import numpy as np
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    px = fig.dpi / 72.0
+    out = []
+    for ax in fig.axes:
+        labels = [t for t in ax.texts if t.get_visible() and t.get_text().startswith(starts)]
+        if not labels:
+            continue
+        points = []   # (x, y, pad) in pixels
+        for a in ax.get_shared_y_axes().get_siblings(ax):
+            for line in a.get_lines():
+                xy = np.asarray(line.get_xydata(), dtype=float)
+                marker = line.get_marker() not in (None, "None", "", " ")
+                if len(xy) == 0 or (len(xy) <= 2 and not marker) or not line.get_visible():
+                    continue
+                d = line.get_transform().transform(xy)
+                ok = np.isfinite(d).all(axis=1)
+                if marker:
+                    points += [(x, y, line.get_markersize() / 2 * px) for x, y in d[ok]]
+                if line.get_linestyle() not in ("None", "", " "):
+                    for (x0, y0), (x1, y1), good in zip(d[:-1], d[1:], ok[:-1] & ok[1:]):
+                        if good:
+                            n = int(max(abs(x1 - x0), abs(y1 - y0))) + 1
+                            points += [(x0 + (x1 - x0) * k / n, y0 + (y1 - y0) * k / n, line.get_linewidth() / 2 * px)
+                                       for k in range(n + 1)]
+        box = ax.bbox
+        inside = [(x, y, pad) for x, y, pad in points if box.x0 <= x <= box.x1 and box.y0 <= y <= box.y1]
+        for t in labels:
+            b = t.get_window_extent(r)
+            hit = next(((x, y) for x, y, pad in inside
+                        if b.x0 - pad < x < b.x1 + pad and b.y0 - pad < y < b.y1 + pad), None)
+            if hit is not None:
+                out.append((t.get_text(), (round(hit[0], 1), round(hit[1], 1))))
+    return out
+
+
 def pdf_chars(pdf) -> list[list[tuple[str, float, float, tuple[float, float]]]]:
     """Every character a PDF (a path or its bytes) draws, page by page, as (character, drawn
     size in pt, angle in degrees, origin in pt), read with PDFium (pypdfium2, pdfplumber's

@@ -91,7 +91,8 @@ def wind_axes(ax, result: Result, legend: dict | None = None, size: float = MIN_
     """Wind speed (kt, bottom axis) and direction FROM (deg true, top axis) against altitude,
     from the ground to a little above apogee (the flight's own heights, not the chart's
     24,000 ft); the wind held beyond the table's rows (above its top, below its lowest) drawn
-    dashed and named so, not as data; the ground and apogee labelled above their lines.
+    dashed and named so, not as data; the ground and apogee labelled beside their lines,
+    clear of the winds (:func:`_label_clear`).
     ``legend`` places the legend (matplotlib's keywords; default below the axes)."""
     w, inp = result.wind, result.inputs
     ground, top = inp.launch_alt_ft, inp.top_amsl_ft
@@ -123,23 +124,72 @@ def wind_axes(ax, result: Result, legend: dict | None = None, size: float = MIN_
     ax.set_xlim(0.0, smax)
     if var.any():
         ax.fill_betweenx(h, 0, smax, where=var, color="0.85", label="VRB (variable)")
-    # each label beside its line, never on it: the apogee's above, the ground's below (no wind there)
-    for y, text, colour, ls, up in ((top, f"apogee {top:,.0f} ft AMSL", "k", "--", True),
-                                    (ground, f"ground {ground:,.0f} ft AMSL", "0.35", ":", False)):
-        ax.axhline(y, color=colour, ls=ls, lw=0.8)
-        ax.annotate(text, (0.98, y), xycoords=("axes fraction", "data"), xytext=(0, 2 if up else -2),
-                    textcoords="offset points", ha="right", va="bottom" if up else "top", fontsize=size,
-                    color=colour, bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.85), zorder=4)
     from matplotlib.ticker import MaxNLocator
     ax.set_yticks([t for t in MaxNLocator(6).tick_values(lo, hi) if lo <= t <= hi and t >= 0])   # no height below MSL
     ax.set_ylim(lo, hi)
     ax.grid(alpha=0.3)
     ax.tick_params(labelsize=size)
     ax2.tick_params(labelsize=size)
+    # each label beside its line and clear of the winds (the apogee's above it first, the
+    # ground's below): where no place is clear, the legend names the line
+    for y, what, colour, ls, up in ((top, "apogee", "k", "--", True), (ground, "ground", "0.35", ":", False)):
+        ax.axhline(y, color=colour, ls=ls, lw=0.8)
+        texts = (f"{what} {y:,.0f} ft AMSL", f"{what} {y:,.0f} ft")
+        if not _label_clear(ax, (ax, ax2), y, texts, colour, up, size):
+            ax.plot([], [], color=colour, ls=ls, lw=0.8, label=texts[0])
     lines = ax.get_legend_handles_labels()
     lines2 = ax2.get_legend_handles_labels()
     ax.legend(lines[0] + lines2[0], lines[1] + lines2[1],
               **(legend or dict(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=size, frameon=False)))
+
+
+#: Where a label beside a line may go (axes fraction, alignment), in the order tried: at the
+#: right, at the left, then centred between the winds.
+LABEL_PLACES = ((0.98, "right"), (0.02, "left"), (0.5, "center"), (0.35, "center"), (0.65, "center"))
+
+
+def _label_clear(ax, data_axes, y: float, texts: tuple[str, ...], colour, up: bool, size: float) -> bool:
+    """Label the line at height ``y`` of ``ax`` where the text covers none of the lines and
+    markers of ``data_axes`` (in pixels, each line a point a pixel along it, padded by its
+    half width or a marker's radius): the first of ``texts`` (a shorter one next) that fits
+    on the line's ``up`` side first, then the other, at each of :data:`LABEL_PLACES` in turn.
+    False where none fits (nothing is drawn)."""
+    fig = ax.figure
+    renderer = fig.canvas.get_renderer()
+    px = fig.dpi / 72.0
+    box = ax.bbox
+    points = []
+    for a in data_axes:
+        for line in a.get_lines():
+            xy = np.asarray(line.get_xydata(), dtype=float)
+            if len(xy) == 0:
+                continue
+            d = a.transData.transform(xy)
+            ok = np.isfinite(d).all(axis=1)
+            if line.get_marker() not in (None, "None", "", " "):
+                points.append(np.column_stack([d[ok], np.full(ok.sum(), line.get_markersize() / 2 * px)]))
+            if line.get_linestyle() not in ("None", "", " ") and len(d) > 1:
+                seg = ok[:-1] & ok[1:]
+                for (x0, y0), (x1, y1) in zip(d[:-1][seg], d[1:][seg]):
+                    k = np.linspace(0.0, 1.0, int(max(abs(x1 - x0), abs(y1 - y0))) + 2)
+                    points.append(np.column_stack([x0 + (x1 - x0) * k, y0 + (y1 - y0) * k,
+                                                   np.full(k.size, line.get_linewidth() / 2 * px)]))
+    pts = np.concatenate(points) if points else np.zeros((0, 3))
+    pts = pts[(pts[:, 0] >= box.x0) & (pts[:, 0] <= box.x1) & (pts[:, 1] >= box.y0) & (pts[:, 1] <= box.y1)]
+    for text in texts:
+        for side in (up, not up):
+            for x, ha in LABEL_PLACES:
+                t = ax.annotate(text, (x, y), xycoords=("axes fraction", "data"), xytext=(0, 2 if side else -2),
+                                textcoords="offset points", ha=ha, va="bottom" if side else "top", fontsize=size,
+                                color=colour, zorder=4)
+                b = t.get_window_extent(renderer)
+                pad = pts[:, 2] + px   # a point's clearance from the text
+                inside_axes = box.y0 <= b.y0 and b.y1 <= box.y1
+                if inside_axes and not np.any((pts[:, 0] > b.x0 - pad) & (pts[:, 0] < b.x1 + pad)
+                                              & (pts[:, 1] > b.y0 - pad) & (pts[:, 1] < b.y1 + pad)):
+                    return True
+                t.remove()
+    return False
 
 
 def model_words(result: Result) -> str:

@@ -40,6 +40,22 @@ def test_the_rso_report_has_no_overlapping_text(sample):
         check_shared(fig)
 
 
+@pytest.mark.parametrize("sample", SAMPLES)
+def test_the_wind_profiles_labels_cover_no_wind(sample):
+    """Issue 39, item 4: the ground and apogee are labelled beside their lines and clear of the
+    data: on the CPR example, "ground 1,000 ft AMSL" printed over the direction FROM of the
+    F214's 0 ft row. Each label is where no speed or direction, line or marker, lies under it,
+    or (nowhere clear) named in the legend."""
+    from helpers import texts_over_data
+    fig = pages.report(sample)[0]
+    assert texts_over_data(fig, ("ground ", "apogee ")) == []
+    ax = next(a for a in fig.axes if a.get_ylabel() == "altitude (ft AMSL)")
+    named = [t.get_text() for t in ax.texts] + [t.get_text() for t in ax.get_legend().get_texts()]
+    inp = sample_inputs(sample)
+    for what, ft in (("ground", inp.launch_alt_ft), ("apogee", inp.top_amsl_ft)):
+        assert sum(n.startswith(f"{what} {ft:,.0f} ft") for n in named) == 1, (what, named)
+
+
 @pytest.mark.parametrize("model", ["forecast", "paper", "no-go"])
 def test_the_launch_window_page_has_no_overlapping_text(model):
     """Under the paper's model the page carries the note on a touchdown beyond the 99.7 % radius
