@@ -8,11 +8,11 @@ seconds, latitude, longitude, altitude AMSL):
   receivers report one sonde; a logger writes several fixes a second with jittering
   timestamps); a fix that implies a jump no balloon makes (over :data:`MAX_HORIZONTAL_MS` or
   :data:`MAX_VERTICAL_MS` from both neighbours) is an outlier and dropped;
-* a logger records before the launch and long after the landing: where the track starts or
-  ends at rest (its fixes within :data:`REST_HORIZONTAL_M` across and :data:`REST_VERTICAL_M`
-  up or down over each minute, for at least :data:`REST_S` before the launch and
-  :data:`REST_END_S` after the landing), the launch is the last fix of the first rest and the
-  touchdown the first fix of the last; the fixes before and after are named and dropped. The
+* a logger records before the launch and long after the landing (:func:`rest_ends`): the
+  touchdown is the first fix at rest after the highest (its fixes within
+  :data:`REST_HORIZONTAL_M` across and :data:`REST_VERTICAL_M` up or down over the next
+  minute, each the median of those within :data:`SMOOTH_S`: a GPS's jitter), the launch the
+  last at rest before it; the fixes before and after are named and dropped. The
   touchdown itself lies between the last fix falling and the first at rest: it is put where
   the last minute's rate of fall reaches the ground, never after that first fix at rest.
   A track that does not come to rest (a radiosonde out of reception) lands at its last fix,
@@ -56,6 +56,10 @@ REST_HORIZONTAL_M = 50.0    # a track at rest: its fixes stay this close across 
 REST_VERTICAL_M = 15.0      # and this close up or down (a parachute falls this far in 3-5 s)
 REST_S = 60.0               # for at least this long
 REST_END_S = 10.0           # a track may end its rest this soon (a descent falls 40 m or more in it)
+SMOOTH_S = 5.0              # a fix at rest is judged by the median of the fixes this close in time (GPS jitter)
+REST_PLACE_FIXES = 5        # a rest's place is the median of its first REST_END_S where it holds this many fixes
+ON_GROUND_M = 5.0           # a fix this close above that median is on the ground (a logger's jitter; 1 s of fall)
+BELOW_REST_M = 100.0        # a rest the track falls this far below afterwards is in the air (a stale fix repeated)
 STEADY_SPREAD = 0.35        # (p95 - p5) / median of rate x sqrt(rho / rho0) that is still a steady descent
 RATE_WINDOW_S = 60.0        # the descent rate is taken over this long
 WIND_BIN_FT = 1000.0        # the ascent's winds, one F214 row per this much height
@@ -125,28 +129,75 @@ def _still(e: np.ndarray, n: np.ndarray, alt: np.ndarray, i: int, lo: int, hi: i
                 and np.abs(alt[lo:hi + 1] - alt[i]).max() <= REST_VERTICAL_M)
 
 
-def rest_ends(track: Track) -> tuple[int, int]:
-    """(launch, touchdown): the index of the last fix of the rest the track starts with and
-    of the first fix of the rest it ends with (each at rest for :data:`REST_S` or more: every
-    fix within :data:`REST_HORIZONTAL_M` across and :data:`REST_VERTICAL_M` up or down of those
-    over the next minute, or to the last fix: a track may end :data:`REST_END_S` into its rest).
-    Where it does not start or end at rest, its first and last fix."""
-    t, alt = track.t_s, track.alt_m
+def _median_filtered(t: np.ndarray, *columns: np.ndarray) -> list[np.ndarray]:
+    """Each column as the median of the fixes within :data:`SMOOTH_S` of each fix: a GPS's
+    fix-to-fix jitter at rest (metres, white) taken out, a fall or a walk kept (a median
+    follows a steady trend). A sparse tracker's fixes, further apart, are their own."""
+    lo = np.searchsorted(t, t - SMOOTH_S)
+    hi = np.searchsorted(t, t + SMOOTH_S, side="right")
+    width = int((hi - lo).max())
+    if width == 1:
+        return [np.asarray(c, float) for c in columns]
+    idx = lo[:, None] + np.arange(width)          # each fix's window, padded past its end (merged fixes: a few)
+    inside = idx < hi[:, None]
+    idx = np.minimum(idx, t.size - 1)
+    return [np.nanmedian(np.where(inside, np.asarray(c, float)[idx], np.nan), axis=1) for c in columns]
+
+
+def rest_place(track: Track, i: int) -> tuple[float, float, float]:
+    """(latitude, longitude, altitude m) of fix ``i`` at rest: the median of the fixes in the
+    first :data:`REST_END_S` from it where a logger gives :data:`REST_PLACE_FIXES` or more
+    there (its scatter at rest); a sparse tracker's fix as it is."""
+    end = int(np.searchsorted(track.t_s, track.t_s[i] + REST_END_S, side="right"))
+    cols = (track.lat, track.lon, track.alt_m)
+    if end - i < REST_PLACE_FIXES:
+        return tuple(float(c[i]) for c in cols)                                    # type: ignore[return-value]
+    return tuple(float(np.median(c[i:end])) for c in cols)                         # type: ignore[return-value]
+
+
+def rest_ends(track: Track) -> tuple[int, int, bool]:
+    """(launch, touchdown, moved): the index of the last fix at rest before the track's highest fix
+    and of the first at rest after it. A fix is at rest where the fixes over the minute
+    before it (the launch) or after it (the touchdown; to the last fix, if the track ends at
+    least :data:`REST_END_S` into its rest) all lie within :data:`REST_HORIZONTAL_M` across and
+    :data:`REST_VERTICAL_M` up or down of it, each fix taken as the median of those within
+    :data:`SMOOTH_S` of it (a GPS's jitter at rest). A rest the track later falls more than
+    :data:`BELOW_REST_M` below (or, before the launch, rose from) is a tracker repeating a stale
+    fix in the air, not the ground. Where there is no such rest, the track's first and last
+    fix. What follows the touchdown (an hour on the ground, a walk to the car) is not descent;
+    ``moved`` says the track leaves its rest after it."""
+    t = track.t_s
     e, n = to_east_north(track.lat[0], track.lon[0], track.lat, track.lon)
+    e, n, alt = _median_filtered(t, e, n, track.alt_m)
     last = t.size - 1
+    top = int(np.argmax(track.alt_m))
     ahead = np.minimum(np.searchsorted(t, t + REST_S), last)      # the first fix a minute on (or the last)
     behind = np.maximum(np.searchsorted(t, t - REST_S, side="right") - 1, 0)   # the last a minute before
+    lowest_after = np.minimum.accumulate(alt[::-1])[::-1]
+    lowest_before = np.minimum.accumulate(alt)
+    # a fix can be at rest only where it is as near the fix a minute on (or before): the few to look at
+    near_ahead = (np.abs(alt[ahead] - alt) <= REST_VERTICAL_M) & (np.hypot(e[ahead] - e, n[ahead] - n) <= REST_HORIZONTAL_M)
+    near_behind = (np.abs(alt[behind] - alt) <= REST_VERTICAL_M) & (np.hypot(e[behind] - e, n[behind] - n) <= REST_HORIZONTAL_M)
     down = last
-    while down > 0 and _still(e, n, alt, down - 1, down - 1, ahead[down - 1]):
-        down -= 1
-    if t[last] - t[down] < REST_END_S:
-        down = last
+    for i in np.flatnonzero(near_ahead[top:last]).tolist():
+        i += top
+        if t[last] - t[i] < REST_END_S:
+            break
+        if (_still(e, n, alt, i, i, int(ahead[i])) and lowest_after[i] >= alt[i] - BELOW_REST_M
+                and (t[ahead[i]] - t[i] >= REST_S or ahead[i] == last)):
+            ground = rest_place(track, i)[2]   # judged on the medians, which round the corner: the first fix on it
+            down = next((j for j in range(i, int(ahead[i]) + 1) if track.alt_m[j] <= ground + ON_GROUND_M), i)
+            break
     up = 0
-    while up < down and _still(e, n, alt, up + 1, behind[up + 1], up + 1):
-        up += 1
-    if t[up] - t[0] < REST_S:
-        up = 0
-    return up, down
+    for i in np.flatnonzero(near_behind[1:top])[::-1].tolist():
+        i += 1
+        if t[i] - t[0] < REST_S:
+            break
+        if _still(e, n, alt, i, int(behind[i]), i) and lowest_before[i] >= alt[i] - BELOW_REST_M:
+            up = i
+            break
+    moved = down < last and not _still(e, n, alt, down, down, last)
+    return up, down, moved
 
 
 @dataclass(frozen=True)
@@ -236,9 +287,13 @@ def _minutes(s: float) -> str:
 def recorded_flight(name: str, track: Track, top_ft: float = TOP_FT) -> RecordedFlight:
     """The flight of a cleaned track, or :class:`InputError` naming why it cannot be one."""
     notes = []
-    launch, touchdown = rest_ends(track)
+    launch, touchdown, moved = rest_ends(track)
     rested = touchdown < track.t_s.size - 1
     after_rest = (track.t_s.size - 1 - touchdown, track.t_s[-1] - track.t_s[touchdown])
+    if rested:   # the ground's place: its first seconds at rest, not one fix of a logger's scatter
+        lat, lon, alt = (c.copy() for c in (track.lat, track.lon, track.alt_m))
+        lat[touchdown], lon[touchdown], alt[touchdown] = rest_place(track, touchdown)
+        track = Track(track.t_s, lat, lon, alt, track.merged, track.outliers)
     if launch > 0:
         notes.append(f"the track starts at rest: the {counted(launch, 'fix', 'fixes')} before the launch at "
                      f"{_clock(track.t_s[launch])} ({_minutes(track.t_s[launch] - track.t_s[0])} on the pad) "
@@ -297,7 +352,8 @@ def recorded_flight(name: str, track: Track, top_ft: float = TOP_FT) -> Recorded
                              f"{rate[-1]:.1f} m/s", "a track that follows the descent to the last minute above the "
                              "ground (the touchdown is not guessed across a gap)")
         notes.append(f"the track comes to rest at {ground_m:,.0f} m AMSL, its first fix at rest at {_clock(t[-1])}; "
-                     f"the {counted(after_rest[0], 'fix', 'fixes')} after it ({_minutes(after_rest[1])} at rest) "
+                     f"the {counted(after_rest[0], 'fix', 'fixes')} after it ({_minutes(after_rest[1])}"
+                     f"{': at rest, then moving' if moved else ' at rest'}) "
                      f"{'is' if after_rest[0] == 1 else 'are'} dropped"
                      + (f"; the touchdown is taken at {_clock(touchdown_s)}, where the last minute's fall of "
                         f"{rate[-1]:.1f} m/s reaches the ground from the last fix falling ({_clock(t[-2])}, "

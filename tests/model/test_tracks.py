@@ -9,7 +9,7 @@ import pytest
 from driftsheet import Inputs
 from driftsheet.errors import InputError
 from driftsheet.model.descent import air_density, mean_pass
-from driftsheet.model.geo import to_latlon
+from driftsheet.model.geo import to_east_north, to_latlon
 from driftsheet.model.tracks import clean_track, recorded_flight
 from driftsheet.units import FT, KNOT
 from driftsheet.winds.tracks import read_track
@@ -301,3 +301,53 @@ def test_a_real_tracker_landing_on_the_ground_after_its_last_fall(shared_read):
     assert end < _dt.datetime(2019, 7, 13, 8, 51, 15, tzinfo=mdt).timestamp()
     assert f.record["launch_alt_ft"] == pytest.approx(5299.0, abs=0.01)       # the first fix at rest
     assert (f.record["landed_lat_deg"], f.record["landed_lon_deg"]) == (39.2384, -103.6419666667)
+
+
+def test_a_logger_at_rest_with_metres_of_gps_jitter_then_carried_away_lands_where_it_came_to_rest():
+    """Failing first: a logger's fixes at rest scatter by metres from fix to fix (here 3 m
+    across and 4 m up or down, white), and after its half hour on the ground it is carried
+    away at a walk; the rest was never found (one fix 15 m off its neighbours broke it, and
+    the track did not end at rest), so the hour on the pad and the ground were 'descent',
+    refused as unsteady. The touchdown is the first rest after the top, in the fixes' own
+    scatter; the pad's rest is found the same way."""
+    _, t, lat, lon, alt = read_track(SHARED / "R3330518.csv")
+    tr = clean_track(t, lat, lon, alt)
+    rng = np.random.default_rng(7)
+    pad_alt, m_deg = 376.0, 1 / 111_320.0
+    cos = math.cos(math.radians(tr.lat[-1]))
+    pad_t = tr.t_s[0] - (tr.alt_m[0] - pad_alt) / 5.0 - np.arange(900.0, 0.0, -1.0)    # 15 min on the pad
+    rest_t = tr.t_s[-1] + 1.0 + np.arange(0.0, 1800.0, 1.0)                              # half an hour on the ground
+    walk_t = rest_t[-1] + 1.0 + np.arange(0.0, 600.0, 1.0)                               # then ten minutes' walk north
+    def jittered(tt, la, lo, al):
+        n = tt.size
+        return (tt, la + rng.normal(0, 3.0, n) * m_deg, lo + rng.normal(0, 3.0, n) * m_deg / cos,
+                al + rng.normal(0, 4.0, n))
+    parts = [jittered(pad_t, tr.lat[0], tr.lon[0], pad_alt), (tr.t_s, tr.lat, tr.lon, tr.alt_m),
+             jittered(rest_t, tr.lat[-1], tr.lon[-1], tr.alt_m[-1]),
+             jittered(walk_t, tr.lat[-1] + 1.4 * (walk_t - walk_t[0]) * m_deg, np.full(walk_t.size, tr.lon[-1]),
+                      np.full(walk_t.size, tr.alt_m[-1]))]
+    logger = clean_track(*(np.concatenate([p[i] for p in parts]) for i in range(4)))
+    ref, f = recorded_flight("R", tr), recorded_flight("L", logger)
+    assert f.descent_s == pytest.approx(ref.descent_s, abs=2.0)
+    assert f.top_time_s == ref.top_time_s
+    assert f.record["launch_alt_ft"] == pytest.approx(ref.record["launch_alt_ft"], abs=5.0 / FT)   # the median at rest
+    east, north = (float(x[0]) for x in to_east_north(ref.record["landed_lat_deg"], ref.record["landed_lon_deg"],
+                                                       np.array([f.record["landed_lat_deg"]]),
+                                                       np.array([f.record["landed_lon_deg"]])))
+    assert math.hypot(east, north) < 5.0                        # the rest's own place, not a fix of its scatter
+    assert len(f.f214) == len(ref.f214)
+    assert any(n.startswith("the track starts at rest: the 899 fixes before the launch") for n in f.notes), f.notes
+    after = next(n for n in f.notes if n.startswith("the track comes to rest"))
+    assert "the 2,400 fixes after it (40 min: at rest, then moving) are dropped" in after, after
+
+
+def test_a_tracker_repeating_a_stale_fix_in_the_air_has_not_landed():
+    """A minute and a half of one fix repeated 3 km up (a tracker that lost its lock) is not
+    the first rest after the top, since the track falls on from it far below: the flight is
+    not read as landing 3 km up (it is refused, its descent not steady, as it is not)."""
+    t, lat, lon, alt = synthetic_track(ground_m=100.0, dt=2.0)
+    i = int(np.flatnonzero((t > t[np.argmax(alt)]) & (alt < 3_000.0))[0])
+    stale = slice(i, i + 45)
+    lat[stale], lon[stale], alt[stale] = lat[i], lon[i], alt[i]
+    with pytest.raises(InputError, match="not a steady parachute descent"):
+        recorded_flight("S", clean_track(t, lat, lon, alt), top_ft=24_000.0)
