@@ -284,6 +284,21 @@ def _minutes(s: float) -> str:
     return f"{s / 60:,.0f} min" if s >= 90 else f"{s:,.0f} s"
 
 
+def _landed_in_last_gap(t: np.ndarray, alt: np.ndarray) -> bool:
+    """Whether a track's last fix, after a gap over :data:`MAX_GAP_S`, is on the ground: it lies
+    so little below the fix before that the last minute's rate of fall would have covered it in
+    under half the gap (EOSS-312: 57 m in 450 s after falling 5 m/s). One fix cannot show a
+    rest, but a parachute cannot fall that slowly: the rest of the gap was on the ground."""
+    if t.size < 3 or t[-1] - t[-2] <= MAX_GAP_S:
+        return False
+    j = int(np.searchsorted(t, t[-2] - RATE_WINDOW_S))
+    if t[-2] <= t[j]:
+        return False
+    rate = (alt[j] - alt[-2]) / (t[-2] - t[j])
+    fell = alt[-2] - alt[-1]
+    return bool(rate > 0 and 0 <= fell < rate * (t[-1] - t[-2]) / 2)
+
+
 def recorded_flight(name: str, track: Track, top_ft: float = TOP_FT) -> RecordedFlight:
     """The flight of a cleaned track, or :class:`InputError` naming why it cannot be one."""
     notes = []
@@ -319,6 +334,8 @@ def recorded_flight(name: str, track: Track, top_ft: float = TOP_FT) -> Recorded
     t, alt = track.t_s[start:], track.alt_m[start:]
     if t.size < 10:
         raise InputError("track", "has almost no fixes on the descent", "a track that follows the descent down")
+    landed_in_gap = not rested and _landed_in_last_gap(t, alt)
+    rested = rested or landed_in_gap
     falling = slice(0, t.size - 1 if rested else t.size)   # the fix at rest is not falling
     gaps = np.diff(t[falling])
     if gaps.size and gaps.max() > MAX_GAP_S:
@@ -352,9 +369,12 @@ def recorded_flight(name: str, track: Track, top_ft: float = TOP_FT) -> Recorded
                              f"{rate[-1]:.1f} m/s", "a track that follows the descent to the last minute above the "
                              "ground (the touchdown is not guessed across a gap)")
         notes.append(f"the track comes to rest at {ground_m:,.0f} m AMSL, its first fix at rest at {_clock(t[-1])}; "
-                     f"the {counted(after_rest[0], 'fix', 'fixes')} after it ({_minutes(after_rest[1])}"
-                     f"{': at rest, then moving' if moved else ' at rest'}) "
-                     f"{'is' if after_rest[0] == 1 else 'are'} dropped"
+                     + (f"that last fix comes {t[-1] - t[-2]:,.0f} s after the one before and only {fell:,.0f} m "
+                        f"below it, where the fall would have taken {fell / rate[-1]:,.0f} s: it is on the ground"
+                        if landed_in_gap else
+                        f"the {counted(after_rest[0], 'fix', 'fixes')} after it ({_minutes(after_rest[1])}"
+                        f"{': at rest, then moving' if moved else ' at rest'}) "
+                        f"{'is' if after_rest[0] == 1 else 'are'} dropped")
                      + (f"; the touchdown is taken at {_clock(touchdown_s)}, where the last minute's fall of "
                         f"{rate[-1]:.1f} m/s reaches the ground from the last fix falling ({_clock(t[-2])}, "
                         f"{fell:,.0f} m up)" if t[-1] - touchdown_s >= 1.0 else ""))

@@ -276,7 +276,7 @@ def test_every_shared_recorded_flight_is_kept_or_left_out_as_the_docs_say(shared
     kept = {f.name: f for f in shared_read.flights}
     refused = {Path(n).stem: why for n, why in shared_read.refused}
     assert set(kept) | set(refused) == {n for n, row in docs.items() if row[0] != "no track"}
-    assert len(kept) == 49 and len(docs) == 3 + 50 + 9
+    assert len(kept) == 51 and len(docs) == 3 + 50 + 9
     for name, (outcome, descent, note) in docs.items():
         if outcome == "kept":
             f = kept[name]
@@ -351,3 +351,17 @@ def test_a_tracker_repeating_a_stale_fix_in_the_air_has_not_landed():
     lat[stale], lon[stale], alt[stale] = lat[i], lon[i], alt[i]
     with pytest.raises(InputError, match="not a steady parachute descent"):
         recorded_flight("S", clean_track(t, lat, lon, alt), top_ft=24_000.0)
+
+
+def test_a_last_fix_on_the_ground_after_a_gap_is_the_rest_it_came_to(shared_read):
+    """EOSS-312 (its README): the last fix falling 5,580 ft at 09:04:15 MDT, about 5 m/s, then
+    one fix 7.5 minutes later at 5,392 ft, 0 mph, on the ground. Failing first: left out for
+    the gap. The touchdown is where the last minute's fall meets that ground."""
+    f = next(f for f in shared_read.flights if f.name == "eoss-312")
+    mdt = _dt.timezone(_dt.timedelta(hours=-6))
+    last_falling = _dt.datetime(2021, 8, 1, 9, 4, 15, tzinfo=mdt).timestamp()
+    rate = (6082.0 - 5580.0) * FT / 30.0                     # its last 30 s: 09:03:45 to 09:04:15
+    assert f.top_time_s + f.descent_s == pytest.approx(last_falling + (5580.0 - 5392.0) * FT / rate, abs=1.0)
+    assert f.record["launch_alt_ft"] == pytest.approx(5392.0, abs=0.01)
+    assert (f.record["landed_lat_deg"], f.record["landed_lon_deg"]) == (38.9778333333, -103.6733333333)
+    assert any("only 57 m below it" in n and "it is on the ground" in n for n in f.notes)
