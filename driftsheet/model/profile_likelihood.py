@@ -68,7 +68,10 @@ def minimise(nll: Callable[[np.ndarray], float], params: Sequence[Param],
 
 def profile(nll, params: Sequence[Param], i: int, value: float, starts: Sequence[np.ndarray]) -> tuple[float, np.ndarray]:
     """The profile of parameter ``i`` at ``value``: ``nll`` minimised over the others, from
-    each of ``starts`` (full parameter vectors; their ``i``-th entry is ignored)."""
+    each of ``starts`` (full parameter vectors; their ``i``-th entry is ignored) and from the
+    others' own declared starts. The profile along a ridge can have two minima, one at each
+    end: started only from the maximum's end (a share on its bound 0), the search stays there
+    and puts the profile far too high where the other end fits (tests/model/test_eoss_calibration.py)."""
     others = [p for j, p in enumerate(params) if j != i]
     if not others:
         x = np.array([value], dtype=float)
@@ -78,7 +81,8 @@ def profile(nll, params: Sequence[Param], i: int, value: float, starts: Sequence
         return nll(np.insert(np.asarray(v, dtype=float), i, value))
 
     inner = [np.delete(np.asarray(s, dtype=float), i) for s in starts]
-    v, f = minimise(at, [Param(p.name, p.lo, p.hi, float(inner[0][k])) for k, p in enumerate(others)], inner[1:])
+    own = [p.start for p in others]
+    v, f = minimise(at, [Param(p.name, p.lo, p.hi, float(inner[0][k])) for k, p in enumerate(others)], [*inner[1:], own])
     return f, np.insert(v, i, value)
 
 

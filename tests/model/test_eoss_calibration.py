@@ -71,3 +71,33 @@ def test_the_earlier_gaussian_defaults_core_held_too_many_as_the_docs_say(flight
                   f.observed_east_m, f.observed_north_m) for f in flights]
     c = coverage_of("forecast", "", [judge(models_to_verify(f.inputs)[0][1], f) for f in old])
     assert (c.inside[0.5], c.flights, round(c.binomial_p(0.5), 2)) == (31, 47, 0.04)
+
+
+def test_the_ridge_total_error_interval_is_the_brute_force_profile_on_flights_made_with_no_local_error(flights):
+    """Synthetic landings on these flights' own descents, with a deep error alone (σ_deep 1.5 m/s,
+    σ_local 0): the fit's maximum lies at the other end of the ridge (σ_deep 0, σ_local 3.7), so
+    the total error's profile at a σ_total near the truth must be minimised over the deep share
+    from that end to the truth's. Each end of the 95 % interval is where the profile (brute force
+    over a grid of shares) has risen by 1.92, and the truth, 0.17 above the maximum, is inside.
+    Failing first: the profile started on the share's bound 0 stayed there, and the interval ran
+    from 1.87 m/s, where the brute-force profile is 0.2."""
+    import math
+    import numpy as np
+    from driftsheet.model.forecast_fit import Model, fit_forecast_setting
+    from driftsheet.model.profile_likelihood import RISE_95
+    data = flight_data(flights)
+    sd = np.sqrt(data.t2) * (1.5 + data.growth * data.age_h) / math.sqrt(2.0)     # per component, deep part alone
+    obs = data.predicted + np.random.default_rng(1000).standard_normal((len(flights), 2)) * sd[:, None]
+    synthetic = [Flight(f.name, f.inputs.replace(tail_dof="gaussian"), float(e), float(n))
+                 for f, (e, n) in zip(flights, obs)]
+    res = fit_forecast_setting(synthetic, tails="gaussian", cross_validate=False)
+    assert res.setting.sigma_deep_ms < 0.1 < 3.0 < res.setting.sigma_local_ms     # the far end of the ridge
+    m = Model(res.data, res.current, False, False, ridge=True)
+    shares = np.linspace(0.0, 1.0, 401)
+
+    def brute(total: float) -> float:
+        return min(m.nll([total, f]) for f in shares) - res.nll
+
+    lo, hi = res.ridge.sigma_total.as_tuple()
+    assert brute(lo) == pytest.approx(RISE_95, abs=0.05) and brute(hi) == pytest.approx(RISE_95, abs=0.05)
+    assert brute(1.5) < RISE_95 and lo < 1.5 < hi
