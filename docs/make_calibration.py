@@ -69,10 +69,39 @@ def _row(label, c, levels) -> str:
     return f"| {label} | " + " | ".join(cells) + f" | {c.median_ellipse95_km2:.1f} km² |"
 
 
+#: The defaults before this calibration (Gaussian, growth 0.1 m/s per hour), which issue 38 judged on
+#: 40 flights the project does not have.
+EARLIER = dict(sigma_deep_ms=1.5, sigma_local_ms=2.0, tail_dof="gaussian", sigma_growth_ms_per_h=0.1)
+
+
+def radius_ratios(data, dflt: dict) -> dict[float, tuple[float, float]]:
+    """For each region (50, 95, 99.7 %), the median and the largest over the flights, each at its
+    own age, of the defaults' region radius over the earlier defaults' (:data:`EARLIER`)."""
+    from driftsheet.model.forecast_fit import LocalSums
+    from driftsheet.model.tails import dof_of, region_z2
+    from driftsheet.model.verify import LEVELS
+    s = LocalSums(data)(dflt["local_length_ft"])
+
+    def var(d: dict) -> np.ndarray:
+        deep = d["sigma_deep_ms"] + d["sigma_growth_ms_per_h"] * data.age_h
+        return 0.5 * data.t2 * deep ** 2 + 0.5 * s * d["sigma_local_ms"] ** 2
+
+    out = {}
+    for p in LEVELS:
+        r = np.sqrt(var(dflt) / var(EARLIER) * region_z2(p, dof_of(dflt["tail_dof"])) /
+                    region_z2(p, dof_of(EARLIER["tail_dof"])))
+        out[p] = (float(np.median(r)), float(r.max()))
+    return out
+
+
 def split_test(flights, defaults, rng) -> dict:
-    """Half the flights calibrate, the other half judge: how often a recommended setting predicts
-    the other half worse than the defaults; and how often the defaults' procedure
-    (:func:`default_setting`), fitted on one half, covers the other as nominal (exact binomial, 5 %)."""
+    """Half the flights calibrate, the other half judge. The defaults are remade from the
+    calibrating half alone (:func:`default_setting`, the defaults' own procedure): the shipped
+    defaults were fitted on every flight, the judging half too, and would judge it in sample.
+    Counted: how often `calibrate`'s rule on that half, with those defaults as the book's
+    setting, leaves the book with a setting (the one it recommends, or the defaults) that
+    predicts the other half worse than those defaults; and how often those defaults cover the
+    other half as nominal (exact binomial, 5 %)."""
     from driftsheet.model.forecast_fit import (LocalSums, current_setting, default_setting, fit_forecast_setting,
                                                flight_data)
     from driftsheet.model.verify import LEVELS, coverage_of, judge, models_to_verify
@@ -80,22 +109,22 @@ def split_test(flights, defaults, rng) -> dict:
     n = len(flights)
     worse = recommended = 0
     consistent = {p: 0 for p in LEVELS}
-    base = current_setting(flights[0].inputs)
     for _ in range(SPLITS):
         pick = np.zeros(n, dtype=bool)
         pick[rng.choice(n, n // 2, replace=False)] = True
-        train = [f for f, k in zip(flights, pick) if k]
         test = [f for f, k in zip(flights, pick) if not k]
         tdata = data.subset(~pick)
+        s, _ = default_setting([f for f, k in zip(flights, pick) if k], data=data.subset(pick))
+        own = dict(sigma_deep_ms=s.sigma_deep_ms, sigma_local_ms=s.sigma_local_ms, tail_dof=typed_dof(s.dof))
+        train = with_inputs([f for f, k in zip(flights, pick) if k], **own)
+        base = current_setting(train[0].inputs)
         fit = fit_forecast_setting(train, data=data.subset(pick))
         used = fit.setting if fit.recommended else base
         recommended += fit.recommended
         sums = LocalSums(tdata)
         if used.log_densities(tdata, sums).sum() < base.log_densities(tdata, sums).sum() - 1e-9:
             worse += 1
-        s, _ = default_setting(train, data=data.subset(pick))
-        judged = with_inputs(test, sigma_deep_ms=s.sigma_deep_ms, sigma_local_ms=s.sigma_local_ms,
-                             tail_dof=typed_dof(s.dof))
+        judged = with_inputs(test, **own)
         c = coverage_of("forecast", "", [judge(models_to_verify(f.inputs)[0][1], f) for f in judged])
         for p in LEVELS:
             consistent[p] += c.consistent(p)
@@ -202,12 +231,15 @@ def main() -> None:
     k_lo, k_hi = scale_range(Setting(dflt["sigma_deep_ms"], dflt["sigma_local_ms"], dflt["local_length_ft"],
                                      math.inf if dflt["tail_dof"] == "gaussian" else float(dflt["tail_dof"])),
                              data, LocalSums(data))
-    old = dict(sigma_deep_ms=1.5, sigma_local_ms=2.0, tail_dof="gaussian")
+    old = dict(EARLIER)
     settings = {f"forecast, the defaults (σ deep {dflt['sigma_deep_ms']:g}, σ local {dflt['sigma_local_ms']:g} m/s, "
                 f"ν = {dflt['tail_dof']})": dict(dflt),
                 "the same σ with Gaussian tails": dict(dflt, tail_dof="gaussian"),
-                "forecast, the earlier Gaussian defaults (σ deep 1.5, σ local 2 m/s)": dict(old)}
+                "forecast, the earlier Gaussian defaults (σ deep 1.5 + 0.1 m/s per hour, σ local 2 m/s)": dict(old)}
     rows = coverage_rows(flights, settings)
+    ratios = radius_ratios(data, dflt)
+    from driftsheet.model.verify import verify as _verify
+    earlier = _verify(with_inputs(flights, **EARLIER)).coverage[0]
     fit = fit_forecast(flights)
     fit_l = fit_forecast(flights, fit_length=True)
     fit_g = fit_forecast(flights, tails="gaussian")
@@ -260,9 +292,24 @@ def main() -> None:
         f"{d_setting.sigma_local_ms:.3f} m/s (σ_total {math.hypot(d_setting.sigma_deep_ms, d_setting.sigma_local_ms):.3f}), "
         f"ν = {d_setting.dof:.2f}, {d_info['nll'] - d_info['free_nll']:.2f} below the maximum's log-likelihood (within "
         "the 1.92 of a 95 % interval). Other flights than these have shown misses of up to 4 σ under the earlier defaults "
-        "(issue 38), and a Gaussian holds one such miss in 40 flights at most; the cost is a wider 95 % region. The "
-        f"defaults, rounded: σ_deep = {dflt['sigma_deep_ms']:g} m/s, σ_local = {dflt['sigma_local_ms']:g} m/s, "
-        f"ν = {dflt['tail_dof']}.",
+        "(issue 38), and a Gaussian holds one such miss in 40 flights at most; the cost is a wider 95 % region than the "
+        f"Gaussian's of the same fit. The defaults, rounded: σ_deep = {dflt['sigma_deep_ms']:g} m/s, σ_local = "
+        f"{dflt['sigma_local_ms']:g} m/s, ν = {dflt['tail_dof']}.",
+        "",
+        "**Against the earlier defaults, and the flights that judged them.** The earlier defaults were Gaussian, σ_deep "
+        "1.5 m/s growing 0.1 m/s per hour, σ_local 2 m/s. Each flight at its own age, the defaults' regions have "
+        + ", ".join(f"{ratios[p][0]:.2f} of their radius at {100 * p:g} %" for p in LEVELS)
+        + " (medians over these flights; at most "
+        + ", ".join(f"{ratios[p][1]:.2f}" for p in LEVELS) + "): "
+        + ("narrower for every flight" if ratios[0.5][1] < 1 and ratios[0.95][1] < 1 else "NOT NARROWER FOR EVERY FLIGHT")
+        + " at 50 and 95 %. Issue 38 reports the earlier defaults judged on 40 recorded descents the project does not "
+        "have: their 95 % region held 35 (p = 0.048, too few), their 50 and 99.7 % regions about their shares. Regions "
+        "narrower than theirs hold no more of those flights than theirs did, so on flights like those the defaults' 50 and 95 % regions would likely hold too few. Those flights' errors are larger than these flights': here the earlier "
+        f"defaults held {earlier.inside[0.5]} of {earlier.flights} in their 50 % region (p = {earlier.binomial_p(0.5):.3f}) "
+        f"and {earlier.inside[0.95]} of {earlier.flights} in their 95 %, and the fit at σ_deep 0 gives σ_local "
+        f"{fit.ridge['combinations'][0]['sigma_local_ms']:.2f} m/s where issue 38's fit of 33 other recorded flights gave "
+        "4.59. The defaults stand for flights like these 1–2 h old Colorado soundings; no flight here can say how they do "
+        f"on the others, and the calibration's range of the scale stops at {k_hi:.2f} times them.",
         "",
         f"**The scale's range.** With the defaults' shape held, a factor k on both σ has the 95 % profile interval "
         f"{k_lo:.2f} to {k_hi:.2f}: the runs carry it into P(outside) as the calibration's range "
@@ -347,13 +394,14 @@ def main() -> None:
         "",
         f"## Split tests ({SPLITS} random halves)",
         "",
-        f"Each split calibrates on {split['train']} flights and judges on the other {split['test']}. `calibrate`'s "
-        f"rule recommended a setting in {split['recommended']} of the {SPLITS} splits, and the setting it left the "
-        f"book with (the recommended one, or the defaults) predicted the held-out half worse than the defaults in "
-        f"{split['worse']} of {SPLITS} ({100 * split['worse'] / SPLITS:.0f} %).",
+        f"Each split calibrates on {split['train']} flights and judges on the other {split['test']}. The defaults are "
+        "remade on the calibrating half alone by their own procedure (the heaviest tails the half allows, σ_total "
+        "fitted at the held share): the shipped defaults were fitted on every flight, the judging half too. With them "
+        f"as the book's setting, `calibrate`'s rule recommended a setting in {split['recommended']} of the {SPLITS} "
+        "splits, and the setting it left the book with (the recommended one, or those defaults) predicted the held-out "
+        f"half worse than those defaults in {split['worse']} of {SPLITS} ({100 * split['worse'] / SPLITS:.0f} %).",
         "",
-        "The defaults' own procedure (the heaviest tails the half allows, σ_total fitted at the held share), fitted on "
-        "one half, holds the other "
+        "Those defaults, fitted on one half, hold the other "
         "half's landings in shares consistent with nominal (exact binomial, 5 %) in "
         + ", ".join(f"{split['consistent'][p]} of {SPLITS} splits at {100 * p:g} %" for p in sorted(split['consistent']))
         + ". A correct model passes each test in about 95 % of splits (fewer where the counts are small and the test "

@@ -59,7 +59,7 @@ def test_the_console_leads_with_the_deciding_figure_and_reads_every_distance_fro
     assert lines[2] == (f"Advice      NO-GO: {100 * d.driver.p:.2f} % ({100 * d.driver.ci_low:.2f} % to "
                         f"{100 * d.driver.ci_high:.2f} %) of all descents, weighted by their chances, outside under "
                         f"forecast (the book's error model), threshold 1 %; decided on that Monte-Carlo interval, the "
-                        f"calibration allowing {100 * c.low:.2f} % to {100 * c.high:.2f} % (both σ × 0.84 to 1.2); "
+                        f"calibration allowing {100 * c.low:.2f} % to {100 * c.high:.2f} % (both σ × {c.scale_low:g} to {c.scale_high:g}); "
                         f"advice, not a guarantee")
     # every distance of the RSO's lines is from the pad, and the modes' with the nominal's
     pad = next(x for x in lines if x.startswith("From pad"))

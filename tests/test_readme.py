@@ -231,3 +231,20 @@ def test_the_inputs_pages_defaults_are_the_templates():
                 assert said == have, name
             checked += 1
     assert checked >= 60
+
+
+def test_the_calibration_flights_command_as_the_docs_give_it_takes_the_tracks_alone():
+    """docs/verification.md and docs/CALIBRATION.md give `driftsheet flight <pattern> ...` for
+    the EOSS calibration folder: typed there, the pattern must take its 50 tracks and none of
+    their metadata files (CALIBRATION.md's eoss-*.csv took eoss-291_metadata.csv too, and
+    `flight` stopped at its header: 'the header has no altitude column')."""
+    import fnmatch
+    folder = ROOT.parent / "shared" / "real-descents" / "eoss-calibration"
+    names = sorted(p.name for p in folder.iterdir())
+    tracks = [n for n in names if re.fullmatch(r"eoss-\d{3}\.csv", n)]
+    assert len(tracks) == 50
+    for page in ("verification.md", "CALIBRATION.md"):
+        patterns = re.findall(r"driftsheet flight (eoss-\S+\.csv) ", doc(page))
+        assert patterns, page
+        for pattern in patterns:
+            assert fnmatch.filter(names, pattern) == tracks, (page, pattern)

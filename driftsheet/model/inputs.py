@@ -137,17 +137,17 @@ class Inputs:
     k_variability: float = _spec("k_variability", "Variability scale k_v", "×", 1.0, R.between(0, 100))
     error_model: str = _spec("error_model", "Error model (advice follows it)", "forecast, ensemble or paper",
                              "forecast", R.ERROR_MODEL, 'docs/MODEL.md "The forecast error model"')
-    sigma_deep_ms: float = _spec("sigma_deep_ms", "Forecast error: deep part σ", "m/s RMS vector", 1.22,
+    sigma_deep_ms: float = _spec("sigma_deep_ms", "Forecast error: deep part σ", "m/s RMS vector", 1.21,
                                  R.between(0, 50), "one error for the whole column, each pass")
-    sigma_local_ms: float = _spec("sigma_local_ms", "Forecast error: local part σ", "m/s RMS vector", 1.63,
+    sigma_local_ms: float = _spec("sigma_local_ms", "Forecast error: local part σ", "m/s RMS vector", 1.61,
                                   R.between(0, 50), "varies with height, AR(1) of length L")
     local_length_ft: float = _spec("local_length_ft", "Forecast error: local length L", "ft", 2000.0,
                                    R.between(1, 1_000_000))
     tail_dof: float | str = _spec("tail_dof", "Forecast error: tails ν", "degrees of freedom, or gaussian",
-                                  6.5, R.TAIL_DOF, "the day-to-day scale: Student-t landings; gaussian = none")
+                                  6.3, R.TAIL_DOF, "the day-to-day scale: Student-t landings; gaussian = none")
     sigma_scale_low: float = _spec("sigma_scale_low", "Forecast error: calibration's range, low", "× both σ", 0.84,
                                    R.between(0.01, 100), "P(outside)'s calibration range: both σ times this ...")
-    sigma_scale_high: float = _spec("sigma_scale_high", "Forecast error: calibration's range, high", "× both σ", 1.2,
+    sigma_scale_high: float = _spec("sigma_scale_high", "Forecast error: calibration's range, high", "× both σ", 1.19,
                                     R.between(0.01, 100), "... to both σ times this (the fitted scale's 95 % interval)")
     sigma_growth_ms_per_h: float = _spec("sigma_growth_ms_per_h", "Forecast error: deep σ growth", "m/s per hour",
                                          0.13, R.between(0, 10), "with the forecast's age")

@@ -34,16 +34,16 @@ def test_the_defaults_are_what_the_calibration_flights_give(flights):
     """If `driftsheet flight` comes to read these tracks otherwise, this says the defaults need
     refitting (python3 docs/make_calibration.py, then the defaults in driftsheet/model/inputs.py)."""
     data = flight_data(flights)
+    assert len(flights) == 49                                        # 50 tracks; 316 is not a steady descent
     s, info = default_setting(flights, data)
-    assert s.sigma_deep_ms == pytest.approx(default("sigma_deep_ms"), abs=0.03)
-    assert s.sigma_local_ms == pytest.approx(default("sigma_local_ms"), abs=0.03)
-    assert s.dof == pytest.approx(default("tail_dof"), abs=0.3)
+    # the defaults are the fit, rounded as docs/MODEL.md gives them (σ to 0.01 m/s, ν to 0.1)
+    assert (round(s.sigma_deep_ms, 2), round(s.sigma_local_ms, 2), round(s.dof, 1)) == (
+        default("sigma_deep_ms"), default("sigma_local_ms"), default("tail_dof"))
     from driftsheet.model.profile_likelihood import RISE_95
     assert info["nll"] - info["free_nll"] <= RISE_95 + 1e-6        # the tails are within the flights' 95 % interval
     typed = Setting(default("sigma_deep_ms"), default("sigma_local_ms"), default("local_length_ft"), default("tail_dof"))
     lo, hi = scale_range(typed, data, LocalSums(data))
-    assert (lo, hi) == (pytest.approx(default("sigma_scale_low"), abs=0.02),
-                        pytest.approx(default("sigma_scale_high"), abs=0.02))
+    assert (round(lo, 2), round(hi, 2)) == (default("sigma_scale_low"), default("sigma_scale_high"))
 
 
 def test_the_defaults_regions_hold_the_real_landings_as_nominal_and_are_sharper_than_profile(flights):
@@ -65,12 +65,15 @@ def test_calibrate_on_them_reaches_the_bound_recommends_nothing_worse_and_ignore
 
 
 def test_the_earlier_gaussian_defaults_core_held_too_many_as_the_docs_say(flights):
-    """docs/verification.md and docs/MODEL.md: the earlier Gaussian defaults (σ deep 1.5, σ local 2 m/s) held
-    31 of the 47 real landings in their 50 % region, p = 0.04."""
-    old = [Flight(f.name, f.inputs.replace(sigma_deep_ms=1.5, sigma_local_ms=2.0, tail_dof="gaussian"),
+    """docs/verification.md and docs/MODEL.md: the earlier Gaussian defaults (σ deep 1.5 m/s growing 0.1 m/s
+    per hour, σ local 2 m/s) held 33 of the 49 real landings in their 50 % region, p = 0.02
+    (an independent count with scipy's F quantiles of the same flights gives 33 too)."""
+    old = [Flight(f.name, f.inputs.replace(sigma_deep_ms=1.5, sigma_local_ms=2.0, tail_dof="gaussian",
+                                           sigma_growth_ms_per_h=0.1),
                   f.observed_east_m, f.observed_north_m) for f in flights]
     c = coverage_of("forecast", "", [judge(models_to_verify(f.inputs)[0][1], f) for f in old])
-    assert (c.inside[0.5], c.flights, round(c.binomial_p(0.5), 2)) == (31, 47, 0.04)
+    assert (c.inside[0.5], c.flights, round(c.binomial_p(0.5), 2)) == (33, 49, 0.02)
+
 
 
 def test_the_ridge_total_error_interval_is_the_brute_force_profile_on_flights_made_with_no_local_error(flights):

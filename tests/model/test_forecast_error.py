@@ -8,7 +8,7 @@ from driftsheet import Inputs, simulate
 from driftsheet.model.descent import mean_pass
 from driftsheet.model.forecast_error import (VectorError, component_variance, forecast_moments, forecast_points,
                                              local_sum, vector_error)
-from driftsheet.model.inputs import paper_example
+from driftsheet.model.inputs import SPEC_BY_KEY, paper_example
 from driftsheet.model.montecarlo import correlation_phi
 
 
@@ -72,7 +72,7 @@ def test_the_passes_are_drawn_from_the_closed_form_and_centred_on_the_mean_pass(
     assert abs(r.scatter.mean_north_m - r.mean_pass.landing_north_m) < 4 * se
     assert r.scatter.sd_east_m ** 2 == pytest.approx(var, rel=4 * math.sqrt(2 / r.points))
     deep = r.inputs.sigma_deep_ms + 6 * r.inputs.sigma_growth_ms_per_h
-    assert f"σ deep {deep:.2f} m/s" in r.model and "L 2,000 ft" in r.model and "tails ν = 6.5" in r.model
+    assert f"σ deep {deep:.2f} m/s" in r.model and "L 2,000 ft" in r.model and f"tails ν = {SPEC_BY_KEY['tail_dof'].default:.3g}" in r.model
 
 
 def test_the_deep_error_grows_with_the_forecasts_age():

@@ -11,7 +11,7 @@ from driftsheet import Inputs
 from driftsheet.errors import InputError
 from driftsheet.model.descent import mean_pass
 from driftsheet.model.forecast_error import VectorError, component_variance, forecast_points, vector_error
-from driftsheet.model.inputs import paper_example
+from driftsheet.model.inputs import SPEC_BY_KEY, paper_example
 from driftsheet.model.montecarlo import block_generator, block_size
 from driftsheet.model.stats import binomial_test, ellipses
 from driftsheet.model.tails import GAUSSIAN, log_density, region_z2, survival
@@ -79,7 +79,7 @@ def test_gaussian_passes_are_the_two_normals_a_pass_they_always_were(prof):
 
 def test_the_tails_input_takes_a_number_over_2_or_gaussian():
     base = paper_example()
-    assert vector_error(Inputs.from_dict(base)).dof == 6.5             # the default, calibrated (docs/CALIBRATION.md)
+    assert vector_error(Inputs.from_dict(base)).dof == SPEC_BY_KEY["tail_dof"].default   # calibrated (docs/CALIBRATION.md)
     assert vector_error(Inputs.from_dict(dict(base, tail_dof="Gaussian"))).dof == GAUSSIAN
     assert vector_error(Inputs.from_dict(dict(base, tail_dof="4.5"))).dof == 4.5
     for bad in (2, 1.5, 1001, "heavy"):
