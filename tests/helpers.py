@@ -218,9 +218,8 @@ def texts_over_data(fig, starts: tuple[str, ...]) -> list[tuple[str, tuple[float
     line, drawn between every two finite points, 1 px at a time) of that axes or of an axes
     sharing its y axis (a twin), inside the axes, as (text, the point in pixels). A line of two
     points and no marker (an axhline, the line a label names) and a legend's empty proxy are
-    not data."""
+    not data. (Text extents need a renderer, not a drawing: the axes are placed by hand.)"""
     import numpy as np
-    fig.canvas.draw()
     r = fig.canvas.get_renderer()
     px = fig.dpi / 72.0
     out = []
@@ -228,7 +227,7 @@ def texts_over_data(fig, starts: tuple[str, ...]) -> list[tuple[str, tuple[float
         labels = [t for t in ax.texts if t.get_visible() and t.get_text().startswith(starts)]
         if not labels:
             continue
-        points = []   # (x, y, pad) in pixels
+        points = [np.zeros((0, 3))]   # (x, y, pad) in pixels
         for a in ax.get_shared_y_axes().get_siblings(ax):
             for line in a.get_lines():
                 xy = np.asarray(line.get_xydata(), dtype=float)
@@ -238,21 +237,22 @@ def texts_over_data(fig, starts: tuple[str, ...]) -> list[tuple[str, tuple[float
                 d = line.get_transform().transform(xy)
                 ok = np.isfinite(d).all(axis=1)
                 if marker:
-                    points += [(x, y, line.get_markersize() / 2 * px) for x, y in d[ok]]
-                if line.get_linestyle() not in ("None", "", " "):
-                    for (x0, y0), (x1, y1), good in zip(d[:-1], d[1:], ok[:-1] & ok[1:]):
-                        if good:
-                            n = int(max(abs(x1 - x0), abs(y1 - y0))) + 1
-                            points += [(x0 + (x1 - x0) * k / n, y0 + (y1 - y0) * k / n, line.get_linewidth() / 2 * px)
-                                       for k in range(n + 1)]
+                    points.append(np.column_stack([d[ok], np.full(ok.sum(), line.get_markersize() / 2 * px)]))
+                if line.get_linestyle() not in ("None", "", " ") and len(d) > 1:
+                    good = ok[:-1] & ok[1:]
+                    p0, p1 = d[:-1][good], d[1:][good]
+                    k = np.linspace(0.0, 1.0, int(np.abs(p1 - p0).max(initial=0.0)) + 2)[:, None, None]
+                    along = (p0 + (p1 - p0) * k).reshape(-1, 2)     # every segment, at most a pixel a step
+                    points.append(np.column_stack([along, np.full(len(along), line.get_linewidth() / 2 * px)]))
+        pts = np.concatenate(points)
         box = ax.bbox
-        inside = [(x, y, pad) for x, y, pad in points if box.x0 <= x <= box.x1 and box.y0 <= y <= box.y1]
+        pts = pts[(pts[:, 0] >= box.x0) & (pts[:, 0] <= box.x1) & (pts[:, 1] >= box.y0) & (pts[:, 1] <= box.y1)]
         for t in labels:
             b = t.get_window_extent(r)
-            hit = next(((x, y) for x, y, pad in inside
-                        if b.x0 - pad < x < b.x1 + pad and b.y0 - pad < y < b.y1 + pad), None)
-            if hit is not None:
-                out.append((t.get_text(), (round(hit[0], 1), round(hit[1], 1))))
+            hit = pts[(pts[:, 0] > b.x0 - pts[:, 2]) & (pts[:, 0] < b.x1 + pts[:, 2])
+                      & (pts[:, 1] > b.y0 - pts[:, 2]) & (pts[:, 1] < b.y1 + pts[:, 2])]
+            if len(hit):
+                out.append((t.get_text(), (round(float(hit[0, 0]), 1), round(float(hit[0, 1]), 1))))
     return out
 
 

@@ -210,7 +210,9 @@ def test_every_sheet_of_every_book_prints_whole_at_7_pt_or_more(produced):
     (with Calibri's metrics), no text cut by a neighbour or the page's edge, no '###', every
     text cell of a print area on its sheet's pages (the Limits sheet printed at 5.9 pt with its
     best pad cut; Input & Output cut the advice and the notes; the window's charts and the
-    verification table printed at 6.5 and 6 pt)."""
+    verification table printed at 6.5 and 6 pt). The results books hold every sheet of every
+    bundled sample, each one-line text measured against its room too (printed.cut_by_neighbours:
+    the Verification sheet printed "forecast, Ga", unseen)."""
     from helpers import calibri_metrics
     from printed import printing_problems, read_printed, sheet_of_pages
     assert calibri_metrics(), "Calibri's metrics are needed: apt-get install fonts-crosextra-carlito (.ci/run does)"

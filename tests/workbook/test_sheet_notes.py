@@ -190,12 +190,3 @@ def test_every_shipped_book_marks_its_driftsheet_sheets_with_todays_marker_and_n
             checked += 1
     assert checked >= 1     # the launch-window sample's Forecast sheet at least
 
-
-def test_no_shipped_book_holds_a_text_cut_by_its_neighbour():
-    """Every sheet of every bundled sample and template, as Excel lays its cells out: no
-    one-line text wider than its column and the empty cells beside it (the results books'
-    sheets, printed by LibreOffice: test_libreoffice.py)."""
-    from helpers import calibri_metrics
-    from printed import cut_by_neighbours
-    assert calibri_metrics(), "Calibri's metrics are needed: apt-get install fonts-crosextra-carlito (.ci/run does)"
-    assert {p.name: cut for p in shipped_books() if (cut := cut_by_neighbours(p))} == {}
