@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from driftsheet.errors import DriftsheetError, InputError
-from driftsheet.commands.import_design import parse_design
+from driftsheet.commands.import_design import flown_inputs, parse_design
 from driftsheet.model.design import descent_check, design_inputs
 from driftsheet.model.inputs import Inputs, paper_example
 from driftsheet.units import FT, INCH
@@ -133,8 +133,8 @@ def imported(path: Path):
     except (DriftsheetError, InputError) as e:
         return str(e) if isinstance(e, DriftsheetError) else f"{path.name}: {e.problem}; expected {e.expected}"
     check = None
-    if sim is not None and sim.descent_s:
-        inp = Inputs.from_dict(dict(paper_example(), **{k: round(v, 3) for k, v in values.items()}))
+    if sim is not None and sim.descent_s:   # the book `driftsheet import` writes into a new template, and flies
+        _, inp, _ = flown_inputs(d, sim, values, dict(sources), paper_example(), path.name)
         check = descent_check(inp, sim.descent_s)
     return d, sim, values, sources, notes, check
 

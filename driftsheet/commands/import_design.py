@@ -172,6 +172,28 @@ def import_design(design: Path, book: Path, out: Path | None = None, simulation:
     return imp
 
 
+def flown_inputs(d: Design, sim, values: dict, sources: dict, book_values: dict, name: str):
+    """The design's ``values`` as a book holding ``book_values`` takes them: rounded as a user
+    types them (:data:`PLACES`), over the book's own, and each chute's deploy delay applied on
+    that book's drag and air (:func:`deploy_delays`, its sources added to ``sources``).
+    Returns (the values written, the Inputs the book then flies, notes); the descent check
+    and the docs' table of the real designs are made from these Inputs."""
+    values = {k: round(v, PLACES.get(k, 3)) for k, v in values.items()}   # as a user would type them
+    merged = dict(book_values)
+    merged.update(values)
+    try:
+        inp = Inputs.from_dict(merged)
+        delayed, delay_sources, notes = deploy_delays(inp, d, sim)
+        if delayed:
+            values.update({k: round(v, PLACES.get(k, 3)) for k, v in delayed.items()})
+            sources.update(delay_sources)
+            merged.update(values)
+            inp = Inputs.from_dict(merged)
+    except InputError as e:
+        raise DriftsheetError(f"{name}: the imported {e.key} {e.problem}; expected {e.expected}") from None
+    return values, inp, notes
+
+
 def import_into(design: Path, data: bytes, book: Path, simulation: str | None = None, keep_vba: bool = True):
     """The package of the book ``data`` (named ``book``) with the rocket of ``design`` in its
     inputs and its Design and Ascent sheets, made in memory: nothing is written, so a design
@@ -196,20 +218,8 @@ def import_into(design: Path, data: bytes, book: Path, simulation: str | None = 
     if ascent.conditions is not None:
         values["rod_length_m"] = ascent.conditions.rod_length_m
         sources["rod_length_m"] = f"simulation {sim.name!r}: <launchrodlength>"
-    values = {k: round(v, PLACES.get(k, 3)) for k, v in values.items()}   # as a user would type them
     read = read_book_inputs(book, data)
-    merged = dict(read.values)
-    merged.update(values)
-    try:
-        inp = Inputs.from_dict(merged)
-        delayed, delay_sources, delay_notes = deploy_delays(inp, d, sim)
-        if delayed:
-            values.update({k: round(v, PLACES.get(k, 3)) for k, v in delayed.items()})
-            sources.update(delay_sources)
-            merged.update(values)
-            inp = Inputs.from_dict(merged)
-    except InputError as e:
-        raise DriftsheetError(f"{design.name}: the imported {e.key} {e.problem}; expected {e.expected}") from None
+    values, inp, delay_notes = flown_inputs(d, sim, values, sources, read.values, design.name)
     notes += delay_notes
     imp = Imported(d, sim.name if sim else None, values, sources, notes)
     kept = kept_words(inp, read.locator, [k for k in FROM_SIMULATION if k not in values])

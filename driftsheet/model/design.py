@@ -634,8 +634,21 @@ class DescentCheck:
 
 
 def descent_check(inp, theirs_s: float) -> DescentCheck:
-    """:class:`DescentCheck` of the inputs ``inp`` against a simulation's ``theirs_s``."""
+    """:class:`DescentCheck` of the inputs ``inp`` against a simulation's ``theirs_s``. The
+    descent without the body and fin drag keeps the fall before the first chute opens (a
+    deploy delay: nothing is open, and OpenRocket flies the body's drag there too), and flies
+    the rest without them from the height that chute opens at."""
     from .descent import mean_pass
-    ours = mean_pass(inp).descent_time_s
-    bare = mean_pass(inp.replace(body_length_in=0.1, body_diameter_in=0.1, fin_area_sqin=0.0)).descent_time_s
-    return DescentCheck(float(ours), float(theirs_s), float(bare))
+    mp = mean_pass(inp)
+    bare = inp.replace(body_length_in=0.1, body_diameter_in=0.1, fin_area_sqin=0.0)
+    fall = int((mp.phase == 0).sum())
+    fall_s = float(mp.cum_time_s[fall - 1]) if fall else 0.0
+    opens_ft = float(mp.bottom_agl_ft[fall - 1]) if fall else inp.apogee_ft
+    if fall and opens_ft <= 0.0:    # the delay outlasts the fall: no chute opens before the ground
+        bare_s = fall_s
+    else:
+        if fall:
+            bare = bare.replace(apogee_ft=opens_ft, main_ft=min(inp.main_ft, opens_ft), apogee_deploy_delay_s=0.0,
+                                slice_ft=min(inp.slice_ft, opens_ft))   # a low opening: one slice at most
+        bare_s = fall_s + mean_pass(bare).descent_time_s
+    return DescentCheck(float(mp.descent_time_s), float(theirs_s), float(bare_s))

@@ -136,3 +136,26 @@ def test_the_limits_sweep_flies_each_apogees_own_fall_as_its_mean_pass(apogees, 
                 t = vt / g * math.acosh(math.exp(g * a * FT / vt ** 2))
                 assert fall.all() and mp.descent_time_s == pytest.approx(t, rel=1e-10) and t < DELAY
                 assert mp.landing_speed_ms == pytest.approx(vt * math.tanh(g * t / vt), rel=1e-10)
+
+
+def test_the_descent_check_without_body_drag_keeps_the_fall_before_the_chute_opens():
+    """Failing first: 'without body and fin drag' (what OpenRocket does not add under a chute)
+    also took the body's drag from the fall with nothing open, so the bare rocket fell near
+    freely for the delay (Tube_fin_rocket: 65 s against OpenRocket's 70, where the rocket with
+    its drag takes 75). The fall is the same in both; only the time under the chutes, from the
+    height the first opens at, is flown without the body: here the 24 in drogue alone to the
+    main, then with the main, integrated over the density law's air."""
+    from driftsheet.model.design import descent_check
+    inp = flight(apogee_deploy_delay_s=DELAY)
+    mp = mean_pass(inp)
+    k = int((mp.phase == 0).sum())
+    opens_ft = mp.bottom_agl_ft[k - 1]
+    assert mp.cum_time_s[k - 1] == pytest.approx(DELAY, rel=1e-12)
+    drogue = math.pi / 4 * (24 * INCH) ** 2 * 1.5
+    both = drogue + math.pi / 4 * (inp.main_diameter_in * INCH) ** 2 * inp.main_cd
+    s_per_m = lambda area: lambda h_ft: math.sqrt(rho(inp, inp.launch_alt_ft + h_ft) * area / (2 * inp.mass_kg * inp.gravity))
+    bare = (DELAY + quad(s_per_m(drogue), inp.main_ft, opens_ft, epsabs=0, epsrel=1e-12)[0] * FT
+            + quad(s_per_m(both), 0.0, inp.main_ft, epsabs=0, epsrel=1e-12)[0] * FT)
+    check = descent_check(inp, 100.0)
+    assert check.ours_s == pytest.approx(mp.descent_time_s, rel=1e-12)
+    assert check.bare_s == pytest.approx(bare, rel=2e-5)     # the slices' mid-point air against the integral
