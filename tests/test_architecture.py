@@ -29,7 +29,7 @@ def test_layers_and_no_cycles_hold():
     p = subprocess.run([exe, "--config", str(ROOT / "pyproject.toml")], capture_output=True, text=True, cwd=ROOT,
                        timeout=120)
     assert p.returncode == 0, p.stdout + p.stderr
-    assert "2 kept, 0 broken" in p.stdout
+    assert "3 kept, 0 broken" in p.stdout
 
 
 def test_the_layers_contract_names_every_layer_in_order():
@@ -37,7 +37,7 @@ def test_the_layers_contract_names_every_layer_in_order():
     cfg = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]
     layers = next(c for c in cfg["contracts"] if c["type"] == "layers")["layers"]
     assert layers == ["driftsheet.cli", "driftsheet.commands", "driftsheet.excel", "driftsheet.workbook",
-                      "driftsheet.outputs | driftsheet.winds", "driftsheet.model"]
+                      "driftsheet.outputs | driftsheet.winds", "driftsheet.model | driftsheet.xlsx"]
 
 
 def _resolve(path: Path, node: ast.ImportFrom) -> str:
@@ -48,6 +48,21 @@ def _resolve(path: Path, node: ast.ImportFrom) -> str:
         base = base[:-1]
     base = base[:len(base) - node.level + 1]
     return ".".join(base + ([node.module] if node.module else []))
+
+
+def test_the_xlsx_layer_imports_nothing_else_of_driftsheet():
+    """driftsheet/xlsx/ knows the file format alone: no import of driftsheet outside itself, the
+    top level's modules too (import-linter's forbidden contract names the packages only, since
+    the top level's modules are moving). Each import counted, at a function's top as well."""
+    xlsx = sorted((PACKAGE / "xlsx").glob("*.py"))
+    assert len(xlsx) >= 4
+    inside = []
+    for path in xlsx:
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = ([_resolve(path, node)] if isinstance(node, ast.ImportFrom)
+                     else [a.name for a in node.names] if isinstance(node, ast.Import) else [])
+            inside += [(path.name, n) for n in names if n == "driftsheet" or n.startswith("driftsheet.")]
+    assert inside and not [(f, n) for f, n in inside if not n.startswith("driftsheet.xlsx")], inside
 
 
 def test_no_module_imports_another_modules_private_name():
@@ -201,16 +216,16 @@ quiet = 1  # type: ignore
 '''
 
 
-def test_mypy_finds_nothing_in_the_model_and_each_planted_defect(tmp_path):
-    """The type gate: driftsheet/model/ (pyproject.toml's [tool.mypy] files) under its settings,
-    numpy's own stubs typing the arrays: 0 errors. In the same run (one process, one cache) a
+def test_mypy_finds_nothing_in_the_model_and_the_xlsx_layer_and_each_planted_defect(tmp_path):
+    """The type gate: driftsheet/model/ and driftsheet/xlsx/ (pyproject.toml's [tool.mypy] files)
+    under its settings, numpy's own stubs typing the arrays: 0 errors. In the same run (one process, one cache) a
     planted file shows the gate is not empty: each setting catches its defect (check_untyped_defs
     a bad assignment in an unannotated function, no_implicit_optional a None default, an
     unnarrowed Optional, strict_equality a comparison that is never true, warn_unused_ignores an
     ignore that ignores nothing)."""
     bad = tmp_path / "planted.py"
     bad.write_text(PLANTED_TYPES)
-    p = _mypy("driftsheet/model", str(bad))
+    p = _mypy("driftsheet/model", "driftsheet/xlsx", str(bad))
     errors = [line for line in p.stdout.splitlines() if ": error:" in line]
     assert not [e for e in errors if "planted.py:" not in e], p.stdout + p.stderr
 

@@ -5,6 +5,7 @@ import json
 import openpyxl
 import pytest
 
+from driftsheet.xlsx import a1
 from driftsheet import Inputs, __version__, simulate
 from driftsheet.model.inputs import paper_example
 
@@ -409,7 +410,7 @@ def test_wind_writes_f214_cells_as_a_user_would_type_them(tmp_path, capsys):
     book = new_book(tmp_path)
     assert cli("wind", book, "--csv", src, capsys=capsys)[0] == 0
     ws = openpyxl.load_workbook(book)[L.MAIN_SHEET]
-    r0, c0, r1, c1 = L.span(L.F214_AREA.data_range())
+    r0, c0, r1, c1 = a1.span(L.F214_AREA.data_range())
     cells = [[ws.cell(r, c).value for c in range(c0, c1 + 1)] for r in range(r0, r1 + 1) if ws.cell(r, c0).value]
     assert cells == [[20.0, 110.0, 0, 39.8], [5.0, 100.0, 0, 20.0], [0.984, 90.0, 0, 14.0]]
 

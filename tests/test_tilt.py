@@ -9,6 +9,7 @@ import openpyxl
 import pytest
 
 from driftsheet.workbook import layout as L
+from driftsheet.xlsx import a1
 from helpers import ROOT, cli, new_book, set_cell
 
 MOTOR = ROOT / "tests" / "data" / "motors" / "AeroTech_K400C.eng"
@@ -19,7 +20,7 @@ def westerly_book(tmp_path, capsys, **inputs):
     book = new_book(tmp_path)
     assert cli("import", MOTOR, book, capsys=capsys)[0] == 0
     wb = openpyxl.load_workbook(book)
-    r0, c0 = L.rc(L.F214_AREA.anchor)
+    r0, c0 = a1.rc(L.F214_AREA.anchor)
     ws = wb[L.F214_AREA.sheet]
     for i in range(L.F214_AREA.rows):
         for j in range(4):

@@ -15,6 +15,7 @@ import olefile
 
 from ..errors import DriftsheetError
 from ..workbook import layout as L
+from ..xlsx import a1
 from ..workbook.package import CT, Package
 from ..workbook.cells import Cell, Sheet
 from ..workbook.plan import WritePlan, blank_results
@@ -35,7 +36,7 @@ CONF_ROWS = (("Interpreter_Win", None, "Full path of the python.exe (or pythonw.
 
 def button_vml(cells: str = L.BUTTON_CELLS, caption: str = "Press to Run", macro: str = MACRO) -> bytes:
     """A VML form button over ``cells`` bound to ``macro`` (what Excel writes for one)."""
-    r0, c0, r1, c1 = L.span(cells)
+    r0, c0, r1, c1 = a1.span(cells)
     anchor = f"{c0 - 1}, 0, {r0 - 1}, 2, {c1}, 0, {r1}, 0"
     return (
         '<xml xmlns:v="urn:schemas-microsoft-com:vml" xmlns:o="urn:schemas-microsoft-com:office:office" '

@@ -25,11 +25,12 @@ from ..outputs.figures import chart_figure, plt
 from ..outputs.style import LINE_WIDTH_PT, MARKER_SIZE
 from ..progress import Throttle
 from ..workbook import layout as L
+from ..xlsx import a1
 from ..workbook import reader
 from ..workbook.cells import Cell, Chart
 from ..workbook.plan import WritePlan, build_plan
 from ..workbook.forecast_sheets import winds_of_book
-from ..workbook.names import BadReference, reference
+from ..xlsx.a1 import BadReference, reference
 from ..workbook.writer import print_setup_of
 from ..workbook.xlsx_reader import is_percent_format
 from ..workbook.ownership import (check_sheets, claim_problem, is_ours, main_sheet_names, marked, record_written,
@@ -220,7 +221,7 @@ def write_plan(book, rep: WritePlan, native_charts: bool = False) -> list[str]:
     shifts = shifts_of(record, rep.results_anchor, lambda n: at.get(n.lower()))
     rows = rows_to_read(record, written, shifts)
     look = {(r + dr, c + dc) for r, c in record.claimed(L.MAIN_SHEET) for dr, dc in shifts} | written
-    current = _current(main, {p for p in look if p[0] in rows and 1 <= p[1] <= L.EXCEL_MAX_COLUMNS})
+    current = _current(main, {p for p in look if p[0] in rows and 1 <= p[1] <= a1.MAX_COLUMNS})
     claim = results_claim(record, written, current, set(inputs), shifts)
     problem = claim_problem(claim, current, book.name, lambda p: f"the input '{inputs[p]}'", "press again")
     if problem:
@@ -267,7 +268,7 @@ def write_plan(book, rep: WritePlan, native_charts: bool = False) -> list[str]:
         record.marked.add(sheet.name)
     _drop_named(main, _chart_name(L.SCATTER_TITLE), native_charts)   # driftsheet 0.3's, now on Landing Points
     for name, (sheet, r, c) in rep.names.items():
-        book.names.add(name, f"={L.qualified(sheet, L.ref(r, c))}")
+        book.names.add(name, f"={a1.qualified(sheet, a1.ref(r, c))}")
     _write_record(book, record)
     return list(record.problems) + claim.notes + kept
 
@@ -306,9 +307,9 @@ def _page_setup(ws, setup: "L.PrintSetup | None") -> None:
         ps.FitToPagesWide = setup.fit_width or False
         ps.FitToPagesTall = setup.fit_height or False
     if setup.area:
-        ps.PrintArea = L.absolute(setup.area)
-    ps.PrintTitleRows = L.absolute(setup.title_rows) if setup.title_rows else ""
-    ps.PrintTitleColumns = L.absolute(setup.title_cols) if setup.title_cols else ""
+        ps.PrintArea = a1.absolute(setup.area)
+    ps.PrintTitleRows = a1.absolute(setup.title_rows) if setup.title_rows else ""
+    ps.PrintTitleColumns = a1.absolute(setup.title_cols) if setup.title_cols else ""
     for attr, inches in zip(("LeftMargin", "RightMargin", "TopMargin", "BottomMargin", "HeaderMargin",
                              "FooterMargin"), setup.margins):
         setattr(ps, attr, inches * 72)
@@ -401,7 +402,7 @@ def _show_error(book, ui: _Excel, message: str) -> None:
     """The message in a message box and in the Results area's warnings."""
     ui.alert(message)
     try:
-        cell = book.sheets[L.MAIN_SHEET].range(L.ResultsLayout(L.ref(*results_anchor(book))).warning_cell(0))
+        cell = book.sheets[L.MAIN_SHEET].range(L.ResultsLayout(a1.ref(*results_anchor(book))).warning_cell(0))
         cell.value = f"driftsheet could not run: {message}"
     except (KeyError, ValueError, AttributeError, OSError) as e:  # no main sheet: the message box has said it
         _say(f"could not write the error into the Results area ({type(e).__name__}: {e})")

@@ -11,8 +11,8 @@ import re
 import struct
 
 from ..outputs.style import LINE_WIDTH_PT, MARKER_SIZE
-from . import layout as L
-from .xmltext import NS, XML_DECL, esc, num
+from ..xlsx import a1
+from ..xlsx.xmltext import NS, XML_DECL, esc, num
 
 EMU_PER_CM = 360_000
 EMU_PER_PX = 9525            # at 96 dpi
@@ -38,7 +38,7 @@ def _colour(rgb: str) -> str:
 
 
 def _series(i: int, s) -> str:
-    ref = lambda col: L.qualified(s.sheet, f"{L.ref(s.first_row, col)}:{L.ref(s.last_row, col)}")
+    ref = lambda col: a1.qualified(s.sheet, f"{a1.ref(s.first_row, col)}:{a1.ref(s.last_row, col)}")
     if s.style in ("line", "held"):   # held: the wind held beyond the data, dashed
         dash = '<a:prstDash val="dash"/>' if s.style == "held" else ""
         sp = f'<c:spPr><a:ln w="{int(LINE_WIDTH_PT * EMU_PER_PT)}">{_colour(s.colour)}{dash}</a:ln></c:spPr>'
@@ -119,7 +119,7 @@ def chart_xml(chart) -> bytes:
 
 
 def _from(anchor: str) -> str:
-    r, c = L.rc(anchor)
+    r, c = a1.rc(anchor)
     return (f"<xdr:from><xdr:col>{c - 1}</xdr:col><xdr:colOff>0</xdr:colOff><xdr:row>{r - 1}</xdr:row>"
             f"<xdr:rowOff>0</xdr:rowOff></xdr:from>")
 

@@ -19,6 +19,7 @@ from ..model.inputs import SPEC_BY_KEY, Inputs
 from ..model.parsing import to_number
 from ..model.wording import sentence
 from . import layout as L
+from ..xlsx import a1
 from .package import Package
 from .cells import Cell, Sheet
 from .flown import flights_flown
@@ -118,7 +119,7 @@ def read_flights(path: Path) -> list[Flight]:
         name = str(rec.get("flight") or f"row {r}").strip()
         def where(key: str, r: int = r, name: str = name) -> str:
             if key in keys:
-                return f"{path.name}: {cell_place(L.FLIGHTS_SHEET, L.ref(r, keys.index(key) + 1), f'flight {name!r}, {key}')}"
+                return f"{path.name}: {cell_place(L.FLIGHTS_SHEET, a1.ref(r, keys.index(key) + 1), f'flight {name!r}, {key}')}"
             return (f"{path.name}: flight '{name}', {key} (sheet '{L.FLIGHTS_SHEET}' has no column headed '{key}' "
                     f"in row 2)")
         levels = f214.get(name)
@@ -132,7 +133,7 @@ def read_flights(path: Path) -> list[Flight]:
         except InputError as e:
             if e.key == "f214_input" and e.row is not None:
                 fr = levels[e.row][0] if e.row < len(levels) else levels[-1][0]
-                place = f"{path.name}: {cell_place(L.FLIGHT_F214_SHEET, L.ref(fr, 2 + (e.col or 0)), f'flight {name!r}')}"
+                place = f"{path.name}: {cell_place(L.FLIGHT_F214_SHEET, a1.ref(fr, 2 + (e.col or 0)), f'flight {name!r}')}"
             else:
                 place = where(e.key)
             raise DriftsheetError(f"{place}: {e.problem}" + (f"; expected {e.expected}" if e.expected else "")) from None

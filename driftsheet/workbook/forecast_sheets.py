@@ -22,6 +22,7 @@ from ..model.inputs import Inputs
 from ..model.profiles import TYPED, Ensemble, Level, Profile, WindSource, f214_rows
 from ..units import FT
 from . import layout as L
+from ..xlsx import a1
 from .ownership import owned_sheet_names
 from .package import Package
 from .cells import Cell, Sheet, Table
@@ -84,7 +85,7 @@ class Stored:
 
 def _stored_cell(path: Path, sheet: str, r: int, c: int, v, what: str) -> DriftsheetError:
     text = repr(v) if not isinstance(v, str) or len(v) <= 40 else repr(v[:40] + "...")
-    return DriftsheetError(f"{path.name}: {cell_place(sheet, L.ref(r, c), f'{HEADER[c - 1]}, {UNITS[c - 1]}')}: is "
+    return DriftsheetError(f"{path.name}: {cell_place(sheet, a1.ref(r, c), f'{HEADER[c - 1]}, {UNITS[c - 1]}')}: is "
                            f"{text}; expected {what}, as `driftsheet wind` wrote it (fetch the winds again to rebuild "
                            f"the sheet)")
 

@@ -10,6 +10,7 @@ from ..errors import DriftsheetError
 from ..model.inputs import Spec
 from ..model.rules import Validation
 from . import layout as L
+from ..xlsx import a1
 from .cells import Cell, CellValidation
 
 #: Excel's limits on a data validation's title and error text, and on its input message's
@@ -39,20 +40,20 @@ def _input_validation(spec: Spec, cell: str) -> CellValidation | None:
 def table_cells(area: L.TableArea, defaults: dict[str, Any]) -> tuple[list[Cell], list[CellValidation]]:
     """A table input's title, header and units rows, its rows of ``defaults`` and a data
     validation for each column."""
-    ar, ac = L.rc(area.anchor)
+    ar, ac = a1.rc(area.anchor)
     cells = [Cell(ar, ac, area.title, style="title")]
     validations = []
     for j, (head, unit) in enumerate(zip(area.columns, area.units)):
         cells += [Cell(ar + 1, ac + j, head, style="header"), Cell(ar + 2, ac + j, unit, style="unit", wrap=1)]
-    r0, c0, r1, c1 = L.span(area.data_range())
+    r0, c0, r1, c1 = a1.span(area.data_range())
     rows = table_rows(area, defaults.get(area.key) or ())
     for i in range(area.rows):
         for j in range(c1 - c0 + 1):
             cells.append(Cell(r0 + i, c0 + j, rows[i][j], style="input"))
     rule = area.spec().rule
-    for j, v in enumerate(rule.column_validations([L.ref(r0, c0 + j) for j in range(c1 - c0 + 1)])):
+    for j, v in enumerate(rule.column_validations([a1.ref(r0, c0 + j) for j in range(c1 - c0 + 1)])):
         if v is not None:
-            validations.append(cell_validation(v, f"{L.ref(r0, c0 + j)}:{L.ref(r1, c0 + j)}", area.columns[j],
+            validations.append(cell_validation(v, f"{a1.ref(r0, c0 + j)}:{a1.ref(r1, c0 + j)}", area.columns[j],
                                                f"{area.columns[j]}: {rule.columns[j].expected()}"))
     return cells, validations
 
@@ -60,12 +61,12 @@ def table_cells(area: L.TableArea, defaults: dict[str, Any]) -> tuple[list[Cell]
 def area_cells(area: L.InputArea, defaults: dict[str, Any]) -> tuple[list[Cell], list[CellValidation]]:
     """A block of single inputs: its title, then label, value, unit and note of each (the
     label, unit and note wrapped in their columns)."""
-    ar, ac = L.rc(area.anchor)
+    ar, ac = a1.rc(area.anchor)
     cells = [Cell(ar, ac, area.title, style="title")]
     validations = []
     for spec in area.specs():
         cell = area.cell(spec.key)
-        r, c = L.rc(cell)
+        r, c = a1.rc(cell)
         cells += [Cell(r, c - 1, spec.label, style="label", wrap=1),
                   Cell(r, c, spec.rule.cell_value(defaults.get(spec.key)), style="input"),
                   Cell(r, c + 1, spec.unit, style="unit", wrap=1)]

@@ -15,13 +15,11 @@ from typing import TYPE_CHECKING, Any, Callable
 
 import datetime as _dt
 import math
-import re
-from functools import lru_cache
 
 from ..model.failures import MODE_SPECS
 from ..model.wording import percent_format
-from .names import column_letters, column_number
 from ..model.inputs import DESCENT_INPUT_KEYS, DESCENT_KEYS, ROCKET_DATA_KEYS, SPEC_BY_KEY, Spec
+from ..xlsx import a1
 
 if TYPE_CHECKING:
     from ..model.simulate import Result
@@ -67,7 +65,7 @@ def window_chart_anchors(hours: int) -> tuple[str, str]:
     """Where the window's charts go: two rows below the table of ``hours`` hours (its header
     and units rows above them)."""
     row = WINDOW_TABLE_ROW + 2 + hours + 2
-    return tuple(f"{column_letters(c)}{row}" for c in WINDOW_CHART_COLS)
+    return tuple(f"{a1.column_letters(c)}{row}" for c in WINDOW_CHART_COLS)
 
 #: Every sheet driftsheet may own in a book, and so write whole. A sheet of one of these
 #: names counts as driftsheet's only where the record lists it and carries driftsheet's marker.
@@ -86,8 +84,8 @@ DESCENT_CHARTS = ("Q2", "Q24")                         # descent time, velocity 
 POINTS_TABLE_COL = 1           # Landing Points: every pass from A, then the chart's data, the markers, the note
 POINTS_TABLE_COLUMNS = ("Pass", "East", "North", "Range", "Bearing", "East of pad", "North of pad")
 #: Where Landing Points lists the passes, in words ("columns A to G").
-POINTS_TABLE_WORDS = (f"columns {column_letters(POINTS_TABLE_COL)} to "
-                      f"{column_letters(POINTS_TABLE_COL + len(POINTS_TABLE_COLUMNS) - 1)}")
+POINTS_TABLE_WORDS = (f"columns {a1.column_letters(POINTS_TABLE_COL)} to "
+                      f"{a1.column_letters(POINTS_TABLE_COL + len(POINTS_TABLE_COLUMNS) - 1)}")
 POINTS_MARKS_COLUMNS = ("Marker", "East", "North")
 POINTS_MARKS = ("Sub-apogee point", "Mean-pass touchdown", "Scatter mean", "Pad")
 #: Room for the F214 table (blank rows are ignored): every level of a real sounding up to the
@@ -104,50 +102,10 @@ def rows_of_cm(height_cm: float) -> int:
 
 #: Rows the scatter chart covers.
 CHART_ROWS = rows_of_cm(CHART_SIZE_CM[1])
-EXCEL_MAX_ROWS = 1_048_576
-EXCEL_MAX_COLUMNS = 16_384   # XFD
 POINTS_HEADER_ROWS = 2       # Landing Points: header and units rows
 POINTS_COLUMN_WIDTH = 12     # Landing Points: every column's width (characters)
 RESULTS_NAME = "results"     # defined name of the Results area's top-left cell
 BUTTON_CELLS = "Q1:S2"       # the .xlsm's "Press to Run" button covers these cells
-
-
-_CELL = re.compile(r"^([A-Za-z]{1,3})(\d+)$")
-
-
-@lru_cache(maxsize=4096)
-def rc(ref: str) -> tuple[int, int]:
-    """'C5' -> (5, 3), 1-based row and column (cached: every result cell is placed from its
-    area's anchor)."""
-    m = _CELL.match(ref.replace("$", "").strip())
-    if not m or int(m.group(2)) < 1:
-        raise ValueError(f"{ref!r} is not a cell reference")
-    return int(m.group(2)), column_number(m.group(1))
-
-
-def ref(row: int, col: int, absolute: bool = False) -> str:
-    """(5, 3) -> 'C5' (or '$C$5')."""
-    c = column_letters(col)
-    return f"${c}${row}" if absolute else f"{c}{row}"
-
-
-def span(cell_or_range: str) -> tuple[int, int, int, int]:
-    """'B6:E25' -> (6, 2, 25, 5): first row, first column, last row, last column (1-based;
-    a single cell spans itself). The geometry of every defined-name table."""
-    parts = cell_or_range.replace("$", "").split(":")
-    (r0, c0), (r1, c1) = rc(parts[0]), rc(parts[-1])
-    return min(r0, r1), min(c0, c1), max(r0, r1), max(c0, c1)
-
-
-def absolute(span: str) -> str:
-    """A cell, a range, whole rows ("20:21") or whole columns ("A:A") as an absolute
-    reference: $C$5, $A$1:$M$54, $20:$21, $A:$A."""
-    return ":".join(ref(*rc(p), absolute=True) if _CELL.match(p) else f"${p}" for p in span.split(":"))
-
-
-def qualified(sheet: str, span: str) -> str:
-    """A reference with its sheet, for a defined name: 'Input & Output'!$C$5, 'Flights'!$1:$2."""
-    return "'" + sheet.replace("'", "''") + "'!" + absolute(span)
 
 
 #: The paper every sheet prints on: A4 (the file's paperSize, Excel's XlPaperSize).
@@ -187,8 +145,8 @@ class InputArea:
     sheet: str = MAIN_SHEET
 
     def cell(self, key: str) -> str:
-        row, col = rc(self.anchor)
-        return ref(row + 1 + self.keys.index(key), col + 1)
+        row, col = a1.rc(self.anchor)
+        return a1.ref(row + 1 + self.keys.index(key), col + 1)
 
     @property
     def height(self) -> int:
@@ -212,8 +170,8 @@ class TableArea:
     sheet: str = MAIN_SHEET
 
     def data_range(self) -> str:
-        row, col = rc(self.anchor)
-        return f"{ref(row + 3, col)}:{ref(row + 2 + self.rows, col + len(self.columns) - 1)}"
+        row, col = a1.rc(self.anchor)
+        return f"{a1.ref(row + 3, col)}:{a1.ref(row + 2 + self.rows, col + len(self.columns) - 1)}"
 
     def spec(self) -> Spec:
         return SPEC_BY_KEY[self.key]
@@ -287,7 +245,7 @@ AREAS_OF_SHEET = {name: tuple(a for a in (F214_AREA, *INPUT_AREAS, RANGE_AREA, L
 
 def last_row(area: "InputArea | TableArea") -> int:
     """The last row an input area takes."""
-    return rc(area.anchor)[0] + area.height - 1
+    return a1.rc(area.anchor)[0] + area.height - 1
 
 
 #: The last row of the main sheet's input areas.
@@ -338,14 +296,14 @@ class PointsLayout:
     @property
     def chart_anchor(self) -> str:
         """The scatter chart's top-left cell: below the markers, one row clear."""
-        return ref(2 + len(POINTS_MARKS) + 2, self.marks_col)
+        return a1.ref(2 + len(POINTS_MARKS) + 2, self.marks_col)
 
     def print_setup(self, note_chars: int = 0) -> PrintSetup:
         """The markers, the note (whole: columns of 12 characters enough for ``note_chars``)
         and the chart: never the million rows, nor the chart's data."""
-        rows = rc(self.chart_anchor)[0] + CHART_ROWS
+        rows = a1.rc(self.chart_anchor)[0] + CHART_ROWS
         right = self.note[1] + max(8, math.ceil(note_chars / POINTS_COLUMN_WIDTH))
-        return PrintSetup(True, 1, 1, f"{ref(1, self.marks_col)}:{ref(rows, right)}")
+        return PrintSetup(True, 1, 1, f"{a1.ref(1, self.marks_col)}:{a1.ref(rows, right)}")
 
 
 def input_cell(key: str) -> str:
@@ -383,7 +341,7 @@ def run_info(points: int, now: _dt.datetime | None = None, failures: bool = Fals
     from .. import utc
     now = now or utc.now()
     shown = min(points, CHART_MAX_POINTS)
-    listed = min(points, EXCEL_MAX_ROWS - POINTS_HEADER_ROWS)
+    listed = min(points, a1.MAX_ROWS - POINTS_HEADER_ROWS)
     which = "nominal " if failures else ""
     note = (f"all {points:,} {which}landings plotted" if shown == points else
             f"{shown:,} of {points:,} {which}landings plotted ({POINTS_TABLE_WORDS} list every {which}landing)")
@@ -571,7 +529,7 @@ class ResultsLayout:
     anchor: str = "H3"
 
     def _at(self, dr: int, dc: int) -> tuple[int, int]:
-        r, c = rc(self.anchor)
+        r, c = a1.rc(self.anchor)
         return r + dr, c + dc
 
     # row offsets of each section (each starts with its title or header row); the scatter's
@@ -648,13 +606,13 @@ class ResultsLayout:
 
 RESULTS = ResultsLayout()
 #: The last row of the Results area at the layout's place.
-RESULTS_LAST_ROW = rc(RESULTS.anchor)[0] + ResultsLayout.HEIGHT - 1
+RESULTS_LAST_ROW = a1.rc(RESULTS.anchor)[0] + ResultsLayout.HEIGHT - 1
 #: The main sheet prints its inputs and the Results area (columns A to the Results' last)
 #: landscape one page wide, on as many pages as its rows take, the title row on each: Calibri
 #: 11 at 7 pt or more (tests/workbook/test_workbook.py works the scale out as Excel and
 #: LibreOffice do). A long text wraps in its cell (merged across the area where it is a
 #: line's value) and its row grows to hold it: nothing is cut at the page's edge.
-PRINT[MAIN_SHEET] = PrintSetup(True, 1, 0, f"A1:{ref(1, rc(RESULTS.anchor)[1] + ResultsLayout.WIDTH - 1)[:-1]}"
+PRINT[MAIN_SHEET] = PrintSetup(True, 1, 0, f"A1:{a1.column_letters(a1.rc(RESULTS.anchor)[1] + ResultsLayout.WIDTH - 1)}"
                                            f"{max(INPUTS_LAST_ROW, RESULTS_LAST_ROW)}", "1:1", NARROW_MARGINS)
 #: Column widths (characters) of the main sheet: the Results columns I to M hold every header
 #: of the Results area whole (the failure modes' short names among them, J and K) and a run's
@@ -667,7 +625,7 @@ MAIN_WIDTHS = {1: 1, 2: 29, 3: 11, 4: 20, 5: 26, 6: 1, 7: 1, 8: 32, 9: 13, 10: 1
 
 def results_width(offset: int) -> float:
     """The width of the Results area's column ``offset`` from its first (as the template has it)."""
-    return MAIN_WIDTHS[rc(RESULTS.anchor)[1] + offset]
+    return MAIN_WIDTHS[a1.rc(RESULTS.anchor)[1] + offset]
 
 
 #: Rows and columns the Results area takes from its top-left cell.

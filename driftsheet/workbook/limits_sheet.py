@@ -10,6 +10,7 @@ from ..model.limits import bands_words, book_verdict
 from ..model.window import UNCHECKED_GO_WORDS
 from ..outputs.style import COLOURS
 from . import layout as L
+from ..xlsx import a1
 from .cells import Cell, Chart, Sheet, Table, series_of
 from .window_sheet import (P_AXIS_TITLE, axis_top, excel_time, fit_facts, hourly_axis, p_chart_series, p_chart_table,
                            p_log_axis, p_log_format, threshold_series, threshold_table)
@@ -83,7 +84,7 @@ def limits_sheet(rows: list[tuple[str | None, object]], about: list[tuple[str, o
                                                                                                         lim0.threshold)],
                        x_lim=x_lim, y_lim=(foot, top), y_log=True, y_format=p_log_format(foot))
     below = max(t.first_data_row + max(t.nrows, 1) for t in tables) + 2   # the charts' row, a page of their own
-    at = [f"{L.ref(below, c)}" for c in CHART_COLS]
+    at = [f"{a1.ref(below, c)}" for c in CHART_COLS]
     charts = [Chart(s, at[0], "P(outside) against apogee", "Apogee (ft AGL)", P_AXIS_TITLE, **p_chart)] if trials else []
     if len(rows) > 1 and all(t for t, _ in rows):
         x_lim, step, x_fmt = hourly_axis([t for t, _ in rows])

@@ -25,8 +25,9 @@ from typing import Callable, Iterable
 from ..errors import DriftsheetError
 from ..model.inputs import LEGACY_KEYS, SPECS
 from . import layout as L
+from ..xlsx import a1
 from .cells import Cell, Sheet
-from .names import BadReference, reference
+from ..xlsx.a1 import BadReference, reference
 from .package import Package
 from .record import TITLE, Record, declared_results_cells, fingerprint, first_row, read_record, signature_matches
 from ..model.wording import counted
@@ -74,13 +75,13 @@ def is_ours(name: str, record: Record, first: tuple) -> bool:
 def owns_sheet(pkg: Package, name: str, record: Record | None = None) -> bool:
     """Is the sheet ``name`` driftsheet's own (in the record and marked)? Reads that sheet's
     first row only: never a million-row Landing Points sheet for another's sake."""
-    record = record or read_record(pkg, L.rc(L.RESULTS.anchor))
+    record = record or read_record(pkg, a1.rc(L.RESULTS.anchor))
     return pkg.sheet_part(name) is not None and is_ours(name, record, first_row(pkg, name))
 
 
 def owned_sheet_names(pkg: Package) -> set[str]:
     """The sheets of the book that are driftsheet's own: in the record and marked."""
-    record = read_record(pkg, L.rc(L.RESULTS.anchor))
+    record = read_record(pkg, a1.rc(L.RESULTS.anchor))
     return {s.name for s in pkg.sheets() if is_ours(s.name, record, first_row(pkg, s.name))}
 
 
@@ -115,7 +116,7 @@ def shifts_of(record: Record, anchor: Pos, name_at: Callable[[str], Pos | None])
     moves of its result names (Excel moves a name with its cell), most common first."""
     old = record.results_anchor()
     counts: dict[Pos, int] = {(0, 0): 1 << 30, (anchor[0] - old[0], anchor[1] - old[1]): 1 << 29}
-    for name, (r, c) in L.ResultsLayout(L.ref(*old)).names().items():
+    for name, (r, c) in L.ResultsLayout(a1.ref(*old)).names().items():
         now = name_at(name)
         if now is not None:
             s = (now[0] - r, now[1] - c)
@@ -137,7 +138,7 @@ def main_sheet_names(names: Iterable[tuple[str, str]]) -> tuple[dict[str, Pos], 
             continue
         if sheet != L.MAIN_SHEET:
             continue
-        r0, c0, r1, c1 = L.span(rng)
+        r0, c0, r1, c1 = a1.span(rng)
         at[name.lower()] = (r0, c0)
         if name.lower() in keys:  # a table is at most the F214's 40 rows and 4 columns, and some room
             inputs.update({(r, c): name for r in range(r0, min(r1, r0 + 1000) + 1)
@@ -150,7 +151,7 @@ def rows_to_read(record: Record, writes: Iterable[Pos], shifts: list[Pos]) -> se
     rows = {r for r, _ in writes}
     for r, _ in record.claimed(L.MAIN_SHEET):
         rows.update(r + dr for dr, _ in shifts)
-    return {r for r in rows if 1 <= r <= L.EXCEL_MAX_ROWS}
+    return {r for r in rows if 1 <= r <= a1.MAX_ROWS}
 
 
 def _blank(v) -> bool:
@@ -173,7 +174,7 @@ def results_claim(record: Record, writes: Iterable[Pos], current: dict[Pos, obje
             continue
         for dr, dc in shifts:
             q = (p[0] + dr, p[1] + dc)
-            if not (1 <= q[0] <= L.EXCEL_MAX_ROWS and 1 <= q[1] <= L.EXCEL_MAX_COLUMNS):
+            if not (1 <= q[0] <= a1.MAX_ROWS and 1 <= q[1] <= a1.MAX_COLUMNS):
                 continue
             if q in inputs:
                 if (dr, dc) == (0, 0):
@@ -190,11 +191,11 @@ def results_claim(record: Record, writes: Iterable[Pos], current: dict[Pos, obje
     out.on_inputs = sorted(q for q in writes if q in inputs)
     if outside:
         out.notes.append(f"the record of what driftsheet owns claims {counted(len(outside), 'cell')} of '{L.MAIN_SHEET}' "
-                         f"outside driftsheet's Results area (such as {', '.join(L.ref(*p) for p in outside[:3])}); "
+                         f"outside driftsheet's Results area (such as {', '.join(a1.ref(*p) for p in outside[:3])}); "
                          f"the claim was ignored and those cells left as they are")
     if on_inputs:
         out.notes.append(f"the record of what driftsheet owns claims {counted(len(on_inputs), 'input cell')} (such as "
-                         f"{', '.join(L.ref(*p) for p in on_inputs[:3])}); driftsheet never clears an input, so they "
+                         f"{', '.join(a1.ref(*p) for p in on_inputs[:3])}); driftsheet never clears an input, so they "
                          f"were left as they are")
     return out
 
@@ -205,14 +206,14 @@ def claim_problem(claim: ResultsClaim, current: dict[Pos, object], book: str, in
     if claim.on_inputs:
         r, c = claim.on_inputs[0]
         return (f"{book}: the Results area, from its defined name '{L.RESULTS_NAME}', would cover the input cell "
-                f"'{L.MAIN_SHEET}'!{L.ref(r, c)} ({input_name((r, c))}); point '{L.RESULTS_NAME}' at a free cell "
+                f"'{L.MAIN_SHEET}'!{a1.ref(r, c)} ({input_name((r, c))}); point '{L.RESULTS_NAME}' at a free cell "
                 f"(Formulas > Name Manager) and {again}; nothing was changed")
     if claim.taken:
         r, c = claim.taken[0]
         more = f" (and {counted(len(claim.taken) - 1, 'more cell')} near it)" if len(claim.taken) > 1 else ""
         value = current[(r, c)]
         text = repr(value if not isinstance(value, str) or len(value) <= 60 else value[:60] + "...")
-        return (f"{book}: cell '{L.MAIN_SHEET}'!{L.ref(r, c)} holds {text}{more}, which is not what driftsheet "
+        return (f"{book}: cell '{L.MAIN_SHEET}'!{a1.ref(r, c)} holds {text}{more}, which is not what driftsheet "
                 f"wrote there, and the Results area is written over it. Move your entry to another cell and "
                 f"{again}; nothing was changed")
     return None

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable
 
-from .ooxml import FIXED_DATE, Body, Part, read_parts, write_zip
-from .xmltext import NS, attrs, element_span, esc, parse, unesc
+from ..xlsx.ooxml import FIXED_DATE, Body, Part, read_parts, write_zip
+from ..xlsx.xmltext import NS, attrs, element_span, esc, parse, unesc
 
 CT_PART = "[Content_Types].xml"
 REL = "http://schemas.openxmlformats.org/officeDocument/2006/relationships"

@@ -22,6 +22,7 @@ from ..model.stats import range_bearing
 from ..outputs.style import COLOURS, DIRECTION_LIMITS, altitude_axis
 from ..units import KNOT
 from . import layout as L
+from ..xlsx import a1
 from .cells import Cell, Chart, Series, Sheet, Table, series_of
 from .flown import flown_inputs
 from .report_sheet import report_sheet
@@ -58,7 +59,7 @@ def build_plan(result: Result, results_anchor: tuple[int, int] | None = None,
     ``results_anchor`` (row, col; default the layout's). ``report`` adds the one-page RSO
     report, as cells and a native chart, on the Report sheet."""
     run = L.run_info(result.points, now, result.failures_flown)
-    layout = L.ResultsLayout(L.ref(*results_anchor)) if results_anchor else L.RESULTS
+    layout = L.ResultsLayout(a1.ref(*results_anchor)) if results_anchor else L.RESULTS
     cells, names = _results_cells(layout, result, run)
     points_sheet = _points_sheet(result, run)
     sheets = [_wind_sheet(result), _descent_sheet(result), points_sheet]

@@ -12,6 +12,7 @@ from typing import Any, Callable, Protocol
 from ..errors import DriftsheetError, InputError, cell_place
 from ..model.inputs import SPEC_BY_KEY, SPECS, Inputs
 from . import layout as L
+from ..xlsx import a1
 
 
 class FormulaWithoutValue(Exception):
@@ -63,9 +64,9 @@ class Locator:
             area = L.TABLE_AREAS[key]
             title = area.title.split(" (")[0]
             if row is None:   # the table as a whole: its first cell, and its name
-                return str(Place(sheet, L.ref(r0, c0), f"{title}, the table from here"))
+                return str(Place(sheet, a1.ref(r0, c0), f"{title}, the table from here"))
             heading = f", {area.columns[col]}" if col is not None else ""   # a whole row: its first cell
-            return str(Place(sheet, L.ref(r0 + row, c0 + (col or 0)), f"{title} row {row + 1}{heading}"))
+            return str(Place(sheet, a1.ref(r0 + row, c0 + (col or 0)), f"{title} row {row + 1}{heading}"))
         if key in self.cells:
             return str(self.cells[key])
         return f"defined name '{key}'"
@@ -104,22 +105,22 @@ def results_anchor(src: CellSource, book: str = "the workbook") -> tuple[int, in
                               f"right of it. Point it at a free cell in Formulas > Name Manager, or delete the name "
                               f"to put the area back at {L.RESULTS.anchor}")
     dest = src.destination(L.RESULTS_NAME)
-    anchor = L.span(dest[1])[:2] if dest and dest[0] == L.MAIN_SHEET else L.rc(L.RESULTS.anchor)
+    anchor = a1.span(dest[1])[:2] if dest and dest[0] == L.MAIN_SHEET else a1.rc(L.RESULTS.anchor)
     rows, cols = L.RESULTS_EXTENT
-    if anchor[0] + rows - 1 > L.EXCEL_MAX_ROWS or anchor[1] + cols - 1 > L.EXCEL_MAX_COLUMNS:
-        raise DriftsheetError(f"{book}: the defined name '{L.RESULTS_NAME}' points at {L.ref(*anchor)}, where the "
+    if anchor[0] + rows - 1 > a1.MAX_ROWS or anchor[1] + cols - 1 > a1.MAX_COLUMNS:
+        raise DriftsheetError(f"{book}: the defined name '{L.RESULTS_NAME}' points at {a1.ref(*anchor)}, where the "
                               f"Results area ({rows} rows by {cols} columns) does not fit on the sheet; "
-                              f"expected a cell with room for it, up to {L.ref(L.EXCEL_MAX_ROWS - rows + 1, 1)[1:]} "
-                              f"rows down and column {L.ref(1, L.EXCEL_MAX_COLUMNS - cols + 1)[:-1]}")
+                              f"expected a cell with room for it, up to {a1.MAX_ROWS - rows + 1} "
+                              f"rows down and column {a1.column_letters(a1.MAX_COLUMNS - cols + 1)}")
     return anchor
 
 
 def missing_name(book: str, key: str, label: str, problem: str | None = None) -> DriftsheetError:
     if problem:
-        what = (f"a block of cells such as {L.qualified(L.input_sheet(key), L.TABLE_AREAS[key].data_range())}"
+        what = (f"a block of cells such as {a1.qualified(L.input_sheet(key), L.TABLE_AREAS[key].data_range())}"
                 if key in L.TABLE_AREAS else
-                f"a single cell such as {L.qualified(L.input_sheet(key), L.input_cell(key))}" if key in L.AREA_OF_KEY
-                else f"a single cell such as {L.qualified(L.MAIN_SHEET, L.input_cell('mass_kg'))}")
+                f"a single cell such as {a1.qualified(L.input_sheet(key), L.input_cell(key))}" if key in L.AREA_OF_KEY
+                else f"a single cell such as {a1.qualified(L.MAIN_SHEET, L.input_cell('mass_kg'))}")
         spec = SPEC_BY_KEY.get(key)
         default = spec.default if spec is not None else None
         optional = spec is not None and not spec.required and key != L.F214_AREA.key
@@ -160,19 +161,19 @@ def read_inputs(src: CellSource, book: str = "the workbook") -> tuple[dict[str, 
                 raise missing_name(book, spec.key, spec.label, problem)
             continue  # an optional input: its default applies
         sheet, rng = dest
-        r0, c0, r1, _ = L.span(rng)
-        first = L.ref(r0, c0)
+        r0, c0, r1, _ = a1.span(rng)
+        first = a1.ref(r0, c0)
         if spec.key in L.TABLE_AREAS:
             area = L.TABLE_AREAS[spec.key]
             width = len(area.columns)
             loc.tables[spec.key] = (sheet, r0, c0)
             loc.rows[spec.key] = r1 - r0 + 1
-            rows = [[get(sheet, L.ref(r, c0 + j)) for j in range(width)] for r in range(r0, r1 + 1)]
+            rows = [[get(sheet, a1.ref(r, c0 + j)) for j in range(width)] for r in range(r0, r1 + 1)]
             if rows and isinstance(rows[0][0], str) and rows[0][0].strip() == area.columns[0]:
                 rows[0] = [None] * width  # a header row inside the named range
             values[spec.key] = rows
             continue
-        label = src.value(sheet, L.ref(r0, c0 - 1)) if c0 > 1 else None
+        label = src.value(sheet, a1.ref(r0, c0 - 1)) if c0 > 1 else None
         label = label[:60] if isinstance(label, str) and label.strip() else spec.label
         loc.cells[spec.key] = Place(sheet, first, label)
         v = get(sheet, first)

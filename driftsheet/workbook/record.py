@@ -22,7 +22,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from . import layout as L
-from .names import BadReference, cell_block
+from ..xlsx import a1
+from ..xlsx.a1 import BadReference, cell_block
 from .package import Package
 from .plan import Cell, Sheet, blank_results
 from .xlsx_reader import first_row_values, part_values
@@ -149,7 +150,7 @@ class Record:
         cells = self.claimed(L.MAIN_SHEET)
         if cells:
             return min(r for r, _ in cells), min(c for _, c in cells)
-        return L.rc(L.RESULTS.anchor)
+        return a1.rc(L.RESULTS.anchor)
 
     def to_sheet(self) -> Sheet:
         """The very hidden sheet that holds the record."""
@@ -160,7 +161,7 @@ class Record:
         r = 4
         if self.anchor is not None:
             cells += [Cell(r, 1, "results at", "@", "label"), Cell(r, 2, L.MAIN_SHEET, "@", "label"),
-                      Cell(r, 3, L.ref(*self.anchor), "@", "label")]
+                      Cell(r, 3, a1.ref(*self.anchor), "@", "label")]
             r += 1
         if self.source:
             cells += [Cell(r, 1, WRITTEN_FROM, "@", "label"), Cell(r, 2, self.source, "@", "label")]
@@ -182,9 +183,9 @@ class Record:
                               Cell(r, 3, runs, "@", "label"), Cell(r, 4, prints, "@", "label")]
                     r += 1
         for name, w in sorted(self.written.items()):
-            rows = [(BLOCK, L.ref(r0, c0) + ":" + L.ref(r1, c1), " ".join(sorted(allowed)))
+            rows = [(BLOCK, a1.ref(r0, c0) + ":" + a1.ref(r1, c1), " ".join(sorted(allowed)))
                     for (r0, c0, r1, c1), allowed in w.blocks]
-            rows += [(NOTES_AT, L.ref(*w.notes_at), "")] if w.notes_at else []
+            rows += [(NOTES_AT, a1.ref(*w.notes_at), "")] if w.notes_at else []
             rows += [(PART, w.digest, "")] if w.digest else []
             for kind, third, fourth in rows:
                 cells += [Cell(r, 1, kind, "@", "label"), Cell(r, 2, name, "@", "label"),
@@ -206,7 +207,7 @@ def compress(cells) -> str:
             if c is not None and c == prev + 1:
                 prev = c
                 continue
-            out.append(L.ref(r, start) if start == prev else f"{L.ref(r, start)}:{L.ref(r, prev)}")
+            out.append(a1.ref(r, start) if start == prev else f"{a1.ref(r, start)}:{a1.ref(r, prev)}")
             if c is not None:
                 start = prev = c
     return " ".join(out)
@@ -259,7 +260,7 @@ EARLIER_RESULTS_SIZE = (98, 8)
 
 def results_cells(anchor: tuple[int, int]) -> set[tuple[int, int]]:
     """Every cell of the layout's Results area (labels, values, warnings) from ``anchor``."""
-    lay = L.ResultsLayout(L.ref(*anchor))
+    lay = L.ResultsLayout(a1.ref(*anchor))
     cells, _ = blank_results(lay)
     return {(c.row, c.col) for c in cells} | {lay.warning_cell(i) for i in range(L.WARNING_ROWS)}
 
@@ -443,7 +444,7 @@ def written_from(path) -> str | None:
     from .safe_io import read_workbook_bytes
     try:
         pkg = Package.from_bytes(read_workbook_bytes(path))
-        return read_record(pkg, L.rc(L.RESULTS.anchor)).source or None
+        return read_record(pkg, a1.rc(L.RESULTS.anchor)).source or None
     except (DriftsheetError, ValueError, KeyError, OSError):
         return None
 

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from ..model.simulate import Result
 from ..outputs.report import FactTable, report
 from . import layout as L
+from ..xlsx import a1
 from .cells import Cell, Sheet
 from .scatter import scatter_chart
 from .wrap import column_px, lines_of
@@ -61,7 +62,7 @@ class ReportLayout:
         return self.chart_row + self.CHART_ROWS + 1
 
     def print_area(self, last_row: int) -> str:
-        return f"A1:{L.ref(last_row, self.LAST_COL)}"
+        return f"A1:{a1.ref(last_row, self.LAST_COL)}"
 
 
 LAYOUT = ReportLayout()
@@ -139,7 +140,7 @@ def report_sheet(result: Result, run_at: str, book: str = "") -> Sheet:
             r += 1
     shown = min(result.points, L.CHART_MAX_POINTS)
     chart_tab, marks, chart = scatter_chart(result, shown, L.REPORT_SHEET, lay.DATA_COL, L.REPORT_SHEET,
-                                            L.ref(lay.chart_row, 1), "Where it lands, around the pad", True,
+                                            a1.ref(lay.chart_row, 1), "Where it lands, around the pad", True,
                                             lay.CHART_SIZE_CM, legend="r")
     widths = dict(WIDTHS)
     # two pages, as the PDF's: the decision, its facts and the map; then the tables, the

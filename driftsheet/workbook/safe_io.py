@@ -273,7 +273,7 @@ def cut_short(head: bytes, tail: bytes) -> bool:
 
 
 def _check_well_formed(path: Path, name: str, data: bytes) -> None:
-    from .xmltext import parse
+    from ..xlsx.xmltext import parse
     if len(data) > MAX_STRUCTURAL:
         raise FileProblem(f"{path}: its part {name} is {len(data) / 1e6:,.0f} MB, far larger than Excel writes "
                           f"one; refusing to open it")
@@ -287,7 +287,7 @@ def _check_well_formed(path: Path, name: str, data: bytes) -> None:
 def _owned_parts(zf: zipfile.ZipFile, path: Path) -> set[str]:
     """Zip parts of driftsheet's own output sheets (replaced on a run, so never parsed)."""
     from . import layout as L
-    from .ooxml import sheet_parts
+    from ..xlsx.ooxml import sheet_parts
     try:
         parts = sheet_parts(zf)
     except Exception as e:  # noqa: BLE001  a damaged part, or defusedxml refusing entity tricks

@@ -31,7 +31,7 @@ import re
 from dataclasses import dataclass, field, replace
 from typing import Any, Iterable
 
-from . import layout as L
+from ..xlsx import a1
 from .cells import Cell, Sheet
 from .record import ANY_TEXT, NUMBER, Written, fingerprint, is_number
 
@@ -60,7 +60,7 @@ def notes_column(sheet: Sheet) -> int:
     _, last = print_extent(sheet)
     area = sheet.print_setup.area if sheet.print_setup else None
     if area:
-        last = max(last, L.span(area)[3])
+        last = max(last, a1.span(area)[3])
     return last + 2
 
 
@@ -142,7 +142,7 @@ class Found:
         cells = ", ".join(self.moved[:6]) + (f" and {n - 6:,} more" if n > 6 else "")
         return (f"the '{sheet}' sheet held {n:,} entr{'y' if n == 1 else 'ies'} of yours outside its Notes column "
                 f"({cells}): driftsheet rewrites that sheet whole, so {'it was' if n == 1 else 'they were'} moved "
-                f"to its Notes column {L.column_letters(col)}, which it keeps")
+                f"to its Notes column {a1.column_letters(col)}, which it keeps")
 
 
 def found_in(values: dict[Pos, Any], written: Written, formulas: dict[Pos, str] | None = None,
@@ -157,7 +157,7 @@ def found_in(values: dict[Pos, Any], written: Written, formulas: dict[Pos, str] 
         v = values[p]
         if written.in_notes(p) or (_blank(v) and p not in formulas) or (p not in formulas and written.holds(p, v)):
             continue
-        ref = L.ref(*p)
+        ref = a1.ref(*p)
         shown = f"={formulas[p]} (a formula, whose last result was {_text(v)})" if p in formulas else _text(v)
         out.notes.append(f"{ref}: {shown}")
         out.moved.append(ref)
@@ -196,7 +196,7 @@ def found_on(pkg, name: str, written: Written | None) -> Found:
     if written.digest and written.digest == digest(xml) and not comments:   # only the notes it carried
         if written.notes_at is None:
             return Found()
-        letters = L.column_letters(written.notes_at[1]).encode()
+        letters = a1.column_letters(written.notes_at[1]).encode()
         starts = {m.start() for m in re.finditer(rb'<c r="' + letters + rb'[0-9]', xml)}
         return found_in(_decoded(pkg, xml, starts)[0], written)
     if len(xml) > LARGE and b"<sheetData" in xml:
@@ -219,7 +219,7 @@ def _scanned(pkg, xml: bytes, written: Written) -> tuple[dict, dict]:
     cell of a table's column that lies outside that column's tables (a number over a
     heading, or beside a longer table). Only a number inside a table's rows is not looked
     at: the table's column holds any number (:meth:`Written.holds`)."""
-    from .names import column_number
+    from ..xlsx.a1 import column_number
     cover: dict[int, list[tuple[int, int]]] = {}
     for (r0, c0, r1, c1), _ in written.blocks:
         for c in range(c0, c1 + 1):
@@ -238,7 +238,7 @@ def _scanned(pkg, xml: bytes, written: Written) -> tuple[dict, dict]:
             starts.add(j)
         pos = i + 2
     # every cell of a column no table fills whole: kept unless inside one of its column's tables
-    letters = {L.column_letters(c).encode() for c in full}
+    letters = {a1.column_letters(c).encode() for c in full}
     other = re.compile(rb'<c r="(?!(?:' + b"|".join(sorted(letters, key=len, reverse=True)) + rb')[0-9])'
                        rb'([A-Z]{1,3})([0-9]{1,7})"' if letters else rb'<c r="([A-Z]{1,3})([0-9]{1,7})"')
     for m in other.finditer(xml):
@@ -267,7 +267,7 @@ def _spans_all(spans: list[tuple[int, int]], first: int, last: int) -> bool:
 def _decoded(pkg, xml: bytes, starts: set[int]) -> tuple[dict, dict]:
     """The values and formulas of the cells whose ``<c`` starts at ``starts`` in ``xml``,
     each parsed alone."""
-    from .names import column_number
+    from ..xlsx.a1 import column_number
     values, formulas = {}, {}
     book = None
     for s in sorted(starts):
@@ -291,7 +291,7 @@ def _book(pkg):
 
 
 def _decode(book, cell_xml: bytes):
-    from .xmltext import NS, parse
+    from ..xlsx.xmltext import NS, parse
     root = parse(b'<row xmlns="' + NS["m"].encode() + b'">' + cell_xml + b"</row>")
     return next((c for c in (book.decode(el, False) for el in root)), None)
 
@@ -301,7 +301,7 @@ REL_COMMENTS = "http://schemas.openxmlformats.org/officeDocument/2006/relationsh
 
 def sheet_comments(pkg, part: str) -> list[tuple[str, str, str]]:
     """(cell, author, text) of each comment (a "note" in Excel 365) on the sheet ``part``."""
-    from .xmltext import local, parse
+    from ..xlsx.xmltext import local, parse
     out = []
     for rel in pkg.rels(part):
         if rel.type != REL_COMMENTS or rel.external or rel.target not in pkg:

@@ -17,9 +17,10 @@ from typing import Callable, Iterable, Iterator
 import numpy as np
 
 from . import layout as L
+from ..xlsx import a1
 from .fastrows import fits, numeric_rows, whole_numbers
 from .wrap import merges
-from .xmltext import XML_DECL, esc, num
+from ..xlsx.xmltext import XML_DECL, esc, num
 
 StyleOf = Callable[..., int]     # (tag, number format[, alignment]) -> the cell format's index
 MAIN_NS = "http://schemas.openxmlformats.org/spreadsheetml/2006/main"
@@ -27,10 +28,6 @@ R_NS = "http://schemas.openxmlformats.org/officeDocument/2006/relationships"
 #: Significant digits of the numbers on driftsheet's data sheets (relative error < 5e-10);
 #: the Results area is exact.
 DATA_DIGITS = 10
-
-
-def col_letter(col: int) -> str:
-    return L.ref(1, col)[:-1]
 
 
 def cell_xml(ref: str, value, style: int, exact: bool = True, fmt: str = "General") -> str:
@@ -110,21 +107,21 @@ def check_cells(sheet) -> None:
         for (s0, d0, s1, d1, g) in boxes[:i]:
             if r0 <= s1 and s0 <= r1 and c0 <= d1 and d0 <= c1:
                 raise ValueError(f"sheet '{sheet.name}': the tables headed {h[0]!r} and {g[0]!r} overlap "
-                                 f"({col_letter(max(c0, d0))}{max(r0, s0)})")
+                                 f"({a1.column_letters(max(c0, d0))}{max(r0, s0)})")
     covered = {(r, c): (r, c0) for r, c0, c1 in merges(sheet.cells) for c in range(c0 + 1, c1 + 1)}
     for c in sheet.cells:
         if (c.row, c.col) in covered and c.value is not None:
-            raise ValueError(f"sheet '{sheet.name}': cell {col_letter(c.col)}{c.row} lies under the merged cell "
-                             f"{L.ref(*covered[(c.row, c.col)])}")
+            raise ValueError(f"sheet '{sheet.name}': cell {a1.column_letters(c.col)}{c.row} lies under the merged cell "
+                             f"{a1.ref(*covered[(c.row, c.col)])}")
     seen: set[tuple[int, int]] = set()
     for c in sheet.cells:
         at = (c.row, c.col)
         if at in seen:
-            raise ValueError(f"sheet '{sheet.name}': cell {col_letter(c.col)}{c.row} is written twice")
+            raise ValueError(f"sheet '{sheet.name}': cell {a1.column_letters(c.col)}{c.row} is written twice")
         seen.add(at)
         for r0, c0, r1, c1, h in boxes:
             if r0 <= c.row <= r1 and c0 <= c.col <= c1:
-                raise ValueError(f"sheet '{sheet.name}': cell {col_letter(c.col)}{c.row} lies on the table headed "
+                raise ValueError(f"sheet '{sheet.name}': cell {a1.column_letters(c.col)}{c.row} lies on the table headed "
                                  f"{h[0]!r}")
 
 
@@ -165,7 +162,7 @@ def rows_xml(sheet, style_of: StyleOf) -> Iterator[bytes]:
         for j, (values, fmt) in enumerate(zip(t.columns, t.formats)):
             fast = fits(values) and not _is_date(fmt)
             vals, text, ok = (values, False, True) if fast else _column(values, fmt)
-            columns.append(_Col(t.first_data_row, t.col + j, col_letter(t.col + j), style_of("value", fmt), vals,
+            columns.append(_Col(t.first_data_row, t.col + j, a1.column_letters(t.col + j), style_of("value", fmt), vals,
                                 text, _number_spec(values, fmt), ok, values if fast else None))
     last = max([c.first + len(c.values) - 1 for c in columns] + list(loose) + [0])
     cuts = {1, last + 1}
@@ -219,7 +216,7 @@ def _one_row(r: int, cols: list[_Col], loose, height: float | None = None) -> st
         if 0 <= i < len(c.values) and c.values[i] is not None:
             parts.append((c.col, _template(c.letter, c.style, c.text, c.spec) % (r, c.values[i])))
     for col, value, st in loose:
-        parts.append((col, cell_xml(f"{col_letter(col)}{r}", value, st)))
+        parts.append((col, cell_xml(f"{a1.column_letters(col)}{r}", value, st)))
     if not parts:
         return ""
     parts.sort(key=lambda p: p[0])
@@ -251,7 +248,7 @@ def print_extent(sheet) -> tuple[int, int]:
     shapes = [(ch.anchor, ch.size_cm[0] / 2.54 * 96, ch.size_cm[1] / 2.54 * 96) for ch in sheet.charts]
     shapes += [(anchor, *png_size(png)) for anchor, png in sheet.images]
     for anchor, w_px, h_px in shapes:
-        r0, c0 = L.rc(anchor)
+        r0, c0 = a1.rc(anchor)
         col, px = c0, 0.0
         while px < w_px:
             px += 7 * widths.get(col, DEFAULT_WIDTH)
@@ -282,7 +279,7 @@ def page_setup_xml(setup) -> tuple[str, str]:
 
 def merges_xml(cells) -> str:
     """The ``<mergeCells>`` of the wrapped cells that span columns (none: nothing)."""
-    spans = [f'<mergeCell ref="{L.ref(r, c0)}:{L.ref(r, c1)}"/>' for r, c0, c1 in merges(cells)]
+    spans = [f'<mergeCell ref="{a1.ref(r, c0)}:{a1.ref(r, c1)}"/>' for r, c0, c1 in merges(cells)]
     return f'<mergeCells count="{len(spans)}">' + "".join(spans) + "</mergeCells>" if spans else ""
 
 
@@ -322,7 +319,7 @@ def worksheet_xml(sheet, style_of: StyleOf, drawing_rid: str | None = None,
     view = f'<sheetViews><sheetView workbookViewId="0">{freeze}</sheetView></sheetViews>'
     cols = "".join(f'<col min="{c}" max="{c}" width="{w:g}" customWidth="1"/>' for c, w in sorted(sheet.column_widths().items()))
     head = (f'{XML_DECL.decode()}<worksheet xmlns="{MAIN_NS}" xmlns:r="{R_NS}">{pr}'
-            f'<dimension ref="A1:{col_letter(last_col)}{last_row}"/>{view}<sheetFormatPr defaultRowHeight="15"/>'
+            f'<dimension ref="A1:{a1.column_letters(last_col)}{last_row}"/>{view}<sheetFormatPr defaultRowHeight="15"/>'
             + (f"<cols>{cols}</cols>" if cols else "") + "<sheetData>")
     yield head.encode()
     yield from rows_xml(sheet, style_of)
@@ -340,13 +337,6 @@ _CELL = re.compile(rb"<((?:[\w.-]+:)?)c\b([^>]*?)(?:/>|>.*?</(?:[\w.-]+:)?c>)", 
 _R = re.compile(rb'\br="([A-Z]+)(\d+)"')
 
 
-def _col_index(letters: bytes) -> int:
-    n = 0
-    for ch in letters:
-        n = n * 26 + ch - 64
-    return n
-
-
 def read_cells(xml: bytes, rows: set[int] | None = None) -> dict[tuple[int, int], bytes]:
     """The ``<c>`` elements of a sheet (of ``rows`` only, if given) by (row, column)."""
     out = {}
@@ -360,7 +350,7 @@ def read_cells(xml: bytes, rows: set[int] | None = None) -> dict[tuple[int, int]
         col = 0
         for c in _CELL.finditer(m.group(4) or b""):
             cm = _R.search(c.group(2))
-            col = _col_index(cm.group(1)) if cm else col + 1
+            col = a1.column_number(cm.group(1).decode()) if cm else col + 1
             out[(r, col)] = c.group(0)
     return out
 
@@ -445,7 +435,7 @@ def _patched_row(m: re.Match, changes: dict[int, str | None], prefix: bytes, hei
     col = 0
     for c in _CELL.finditer(m.group(4) or b""):
         cm = _R.search(c.group(2))
-        col = _col_index(cm.group(1)) if cm else col + 1
+        col = a1.column_number(cm.group(1).decode()) if cm else col + 1
         cells.append((col, c.group(0)))
     existing = dict(cells)
     for c, x in changes.items():
@@ -465,11 +455,11 @@ def _grow_dimension(xml: bytes, writes) -> bytes:
     m = re.search(rb'<(?:[\w.-]+:)?dimension\b[^>]*\bref="([A-Z]+)(\d+)(?::([A-Z]+)(\d+))?"', xml)
     if not m or not writes:
         return xml
-    r0, c0 = int(m.group(2)), _col_index(m.group(1))
-    r1, c1 = (int(m.group(4)), _col_index(m.group(3))) if m.group(3) else (r0, c0)
+    r0, c0 = int(m.group(2)), a1.column_number(m.group(1).decode())
+    r1, c1 = (int(m.group(4)), a1.column_number(m.group(3).decode())) if m.group(3) else (r0, c0)
     rs = [r for r, _ in writes] + [r0, r1]
     cs = [c for _, c in writes] + [c0, c1]
-    ref = f"{col_letter(min(cs))}{min(rs)}:{col_letter(max(cs))}{max(rs)}".encode()
+    ref = f"{a1.column_letters(min(cs))}{min(rs)}:{a1.column_letters(max(cs))}{max(rs)}".encode()
     return xml[:m.start(1)] + ref + xml[m.end(4) if m.group(3) else m.end(2):]
 
 
@@ -484,7 +474,7 @@ def column_widths(xml: bytes, default: float) -> tuple[dict[int, float], float]:
     for m in _COL.finditer(xml):
         attrs = dict(re.findall(rb'\b(min|max|width)="([^"]*)"', m.group(1)))
         if b"min" in attrs and b"max" in attrs and b"width" in attrs:
-            lo, hi = int(attrs[b"min"]), min(int(attrs[b"max"]), L.EXCEL_MAX_COLUMNS)
+            lo, hi = int(attrs[b"min"]), min(int(attrs[b"max"]), a1.MAX_COLUMNS)
             if hi - lo < 1000:      # a block of the whole sheet's columns: the default, in effect
                 out.update({c: float(attrs[b"width"]) for c in range(lo, hi + 1)})
     d = _DEFAULT_COL.search(xml)
@@ -528,13 +518,13 @@ def patch_merges(xml: bytes, ours: Iterable[tuple[int, int]], add: Iterable[tupl
     kept = []
     if m:
         kept = [x.group(0) for x in _MERGE.finditer(m.group(2) or b"")
-                if (int(x.group(2)), _col_index(x.group(1))) not in ours]
+                if (int(x.group(2)), a1.column_number(x.group(1).decode())) not in ours]
         if len(kept) == len(_MERGE.findall(m.group(2) or b"")) and not add:
             return xml
     elif not add:
         return xml
     p = m.group(1) if m else (re.search(rb"<([\w.-]+:)?worksheet\b", xml).group(1) or b"")
-    kept += [b"<" + p + f'mergeCell ref="{L.ref(r, c0)}:{L.ref(r, c1)}"/>'.encode() for r, c0, c1 in add]
+    kept += [b"<" + p + f'mergeCell ref="{a1.ref(r, c0)}:{a1.ref(r, c1)}"/>'.encode() for r, c0, c1 in add]
     block = (b"<" + p + f'mergeCells count="{len(kept)}">'.encode() + b"".join(kept) + b"</" + p + b"mergeCells>"
              if kept else b"")
     if m:

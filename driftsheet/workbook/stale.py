@@ -20,7 +20,8 @@ from __future__ import annotations
 import json
 
 from . import layout as L
-from .names import BadReference, cell_block, reference
+from ..xlsx import a1
+from ..xlsx.a1 import BadReference, cell_block, reference
 from .ownership import owns_sheet
 from .package import Package
 from .flown import changed_flights, flown_inputs
@@ -112,7 +113,7 @@ def _mark_results(pkg: Package, why: str, styles: StylesPart, unless_stale: bool
     for (r, c), text in {title_at: title, advice_at: f"{STALE} (see the title): {advice}"}.items():
         if claimed.get((r, c)) != fingerprint(values.get((r, c))):
             continue    # the user's now: left as it is
-        writes[(r, c)] = cell_xml(L.ref(r, c), text, styles.xf("warning", "@"))
+        writes[(r, c)] = cell_xml(a1.ref(r, c), text, styles.xf("warning", "@"))
         record.cells[L.MAIN_SHEET][(r, c)] = fingerprint(text)
     if not writes:
         return None
@@ -133,7 +134,7 @@ def _mark_sheet(pkg: Package, name: str, what: str, command: str, why: str, styl
     driftsheet wrote there (or an earlier mark): the record learns what it holds now. A first
     cell the user typed over is left as it is: returns the note that says so."""
     part = pkg.sheet_part(name)
-    record = read_record(pkg, L.rc(L.RESULTS.anchor))
+    record = read_record(pkg, a1.rc(L.RESULTS.anchor))
     written = record.written.get(name)
     old = (first_row(pkg, name) or (None,))[0]
     if written is not None and not written.holds((1, 1), old):
@@ -154,7 +155,7 @@ def mark_stale(pkg: Package, why: str) -> list[str]:
     """Mark what ``pkg`` holds of its earlier inputs stale because of ``why`` ("the F214 rows
     were fetched again ..."): the Results area and the Report of a run, a launch window, the
     limits. Returns a note for the user of each."""
-    record = read_record(pkg, L.rc(L.RESULTS.anchor))
+    record = read_record(pkg, a1.rc(L.RESULTS.anchor))
     styles = StylesPart(pkg)
     notes = []
     run_at = _mark_run(pkg, why, styles, record, notes)
@@ -235,7 +236,7 @@ def mark_changed_inputs(pkg: Package, inp, saved: bool = True) -> list[str]:
     limits made, before an input was edited by hand), naming the inputs that changed.
     Results already marked stale keep their mark. Returns a note for the user of each
     (``saved``: the marks will be saved; with --no-save they are only said)."""
-    record = read_record(pkg, L.rc(L.RESULTS.anchor))
+    record = read_record(pkg, a1.rc(L.RESULTS.anchor))
     changed = changed_sheets(record, inp)
     if not changed:
         return []
@@ -270,7 +271,7 @@ def mark_changed_flights(pkg: Package, flights: str, written: str) -> list[str]:
     text, :func:`~driftsheet.workbook.flown.flights_flown`): mark the flights book's other
     sheet stale where it was made from other flights (a row edited, added or taken out
     since), naming them. Returns a note for the user of each."""
-    record = read_record(pkg, L.rc(L.RESULTS.anchor))
+    record = read_record(pkg, a1.rc(L.RESULTS.anchor))
     styles = StylesPart(pkg)
     notes = []
     for name, what, command in FLIGHT_SHEETS:

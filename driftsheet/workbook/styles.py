@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass
 
 from ..outputs.style import VERDICT_COLOURS
-from .xmltext import XML_DECL, element_span, esc, parse, root_prefix, signature
+from ..xlsx.xmltext import XML_DECL, element_span, esc, parse, root_prefix, signature
 
 #: Excel's built-in number formats that driftsheet uses, by format code.
 BUILTIN_FORMATS = {"General": 0, "0": 1, "0.00": 2, "#,##0": 3, "#,##0.00": 4, "0%": 9, "0.00%": 10,

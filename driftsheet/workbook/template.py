@@ -16,7 +16,8 @@ from typing import Any
 from .. import __version__
 from ..model.inputs import LEGACY_KEYS, SPEC_BY_KEY, Inputs, paper_example
 from . import layout as L
-from .names import check_defined_names
+from ..xlsx import a1
+from ..xlsx.names import check_defined_names
 from .package import DefinedName, Package, new_package
 from .cells import Cell, Sheet
 from .input_cells import area_cells, table_cells, table_rows
@@ -45,7 +46,7 @@ def input_sheet(name: str, defaults: dict[str, Any]) -> tuple[Sheet, dict[str, s
     """The input sheet ``name`` (one of :data:`~driftsheet.workbook.layout.INPUT_SHEETS`)
     with ``defaults`` in its input cells, and the defined names of its inputs (name -> cell
     or range). The main sheet has the book's title and how to run it above its areas."""
-    r, c = L.rc(L.TITLE_CELL)
+    r, c = a1.rc(L.TITLE_CELL)
     title = f"driftsheet {__version__} — "
     cells = ([Cell(r, c, title + "where a high-power rocket lands after apogee", style="title"),
               Cell(r + 1, c, INSTRUCTIONS, style="note")] if name == L.MAIN_SHEET else
@@ -83,7 +84,7 @@ def book_with_sheets(sheets: list[Sheet], names: dict[str, tuple[str, str]], cod
         write_sheet(pkg, sheet, styles)
         defined.update(print_names(pkg, sheet))
     for name, (sheet, rng) in names.items():
-        defined[(name, None)] = DefinedName(name, None, L.qualified(sheet, rng))
+        defined[(name, None)] = DefinedName(name, None, a1.qualified(sheet, rng))
     pkg.set_defined_names(defined)
     styles.save()
     return pkg
@@ -141,15 +142,15 @@ def write_inputs(pkg: Package, values: dict[str, Any]) -> list[str]:
             continue
         sheet, rng = text.rsplit("!", 1)
         part = pkg.sheet_part(sheet.strip("'").replace("''", "'"))
-        r0, c0, r1, c1 = L.span(rng)
+        r0, c0, r1, c1 = a1.span(rng)
         writes = by_part.setdefault(part, {})
         if key in L.TABLE_AREAS:
             rows = table_rows(L.TABLE_AREAS[key], value, room=r1 - r0 + 1)
             for i, row in enumerate(rows):
                 for j, v in enumerate(row):
-                    writes[(r0 + i, c0 + j)] = cell_xml(L.ref(r0 + i, c0 + j), v, st)
+                    writes[(r0 + i, c0 + j)] = cell_xml(a1.ref(r0 + i, c0 + j), v, st)
         else:
-            writes[(r0, c0)] = cell_xml(L.ref(r0, c0), SPEC_BY_KEY[key].rule.cell_value(value), st)
+            writes[(r0, c0)] = cell_xml(a1.ref(r0, c0), SPEC_BY_KEY[key].rule.cell_value(value), st)
     for part, writes in by_part.items():
         patch_sheet(pkg, part, writes)
     styles.save()

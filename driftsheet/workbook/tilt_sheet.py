@@ -13,6 +13,7 @@ import numpy as np
 from ..model.tilt import TiltAnswer, TiltSearch, TiltTrial
 from ..model.wording import pct_band
 from . import layout as L
+from ..xlsx import a1
 from .cells import Cell, Sheet, Table
 from .package import Package
 
@@ -104,7 +105,7 @@ def read_tilt(pkg: Package, inp) -> TiltAnswer | None:
     part = pkg.sheet_part(L.TILT_SHEET)
     if part is None:
         return None
-    record = read_record(pkg, L.rc(L.RESULTS.anchor))
+    record = read_record(pkg, a1.rc(L.RESULTS.anchor))
     if not owns_sheet(pkg, L.TILT_SHEET, record):
         return None
     values = sheet_values(pkg, part)

@@ -9,6 +9,7 @@ from ..model.verify import LEVELS, Verification
 from ..model.wording import level_pct, pct_interval, sentence, counted
 from ..outputs.style import IDEAL_COLOUR, MODEL_COLOURS
 from . import layout as L
+from ..xlsx import a1
 from .cells import Cell, Chart, Series, Sheet
 from .flights import save_flights_sheet
 
@@ -74,7 +75,7 @@ def verification_sheet(res: Verification) -> Sheet:
                   for j, (x, f) in enumerate(zip(row, fmts), start=1)]
     # the chart below the tables, on a page of its own (across a page break it printed in halves)
     chart_row = r + 3
-    chart = Chart(L.VERIFICATION_SHEET, L.ref(chart_row, 1), "Real landings inside each ellipse", "Ellipse level",
+    chart = Chart(L.VERIFICATION_SHEET, a1.ref(chart_row, 1), "Real landings inside each ellipse", "Ellipse level",
                   "Share of real landings", series, (0.0, 1.0), (0.0, 1.0), x_format="0%", y_format="0%")
     # the headings wrapped in their columns, the models' words in the last: the sheet prints one
     # landscape page wide at 8 pt or more (at 15 characters a column and the words run on, 6 pt)

@@ -11,6 +11,7 @@ from ..model.window import NOMINAL_DESCENT, Window, p_descent
 from ..outputs.style import COLOURS, P_LOG_FLOOR_SHARE
 from ..utc import UTC, parse_utc
 from . import layout as L
+from ..xlsx import a1
 from .cells import Cell, Chart, Series, Sheet, Table, series_of
 from .sheetxml import as_written
 
@@ -180,7 +181,7 @@ def window_sheet(win: Window, about: list[tuple[str, object]]) -> Sheet:
     if threshold is not None and x_lim and highs:   # below the charts, on their page
         # a log axis from a tenth of the threshold, the points under it at its foot
         foot, top = p_log_axis(threshold, highs)
-        below = L.rc(at[0])[0] + L.rows_of_cm(Chart.size_cm[1]) + 1
+        below = a1.rc(at[0])[0] + L.rows_of_cm(Chart.size_cm[1]) + 1
         line = threshold_table(below, 1, x_lim, threshold, FORMATS[0], places)
         # the points' x and y in columns wide enough for their headings (a wider one shrank the print)
         hours = Table(below, 4, [HEADER[0]], [units(win)[0]], [arrays[0]], [FORMATS[0]])
@@ -203,4 +204,4 @@ def window_sheet(win: Window, about: list[tuple[str, object]]) -> Sheet:
     # header repeated over them), the blank row above them with them: a chart's place is
     # reckoned from rows of the default height, and the title row is taller
     return Sheet(s, cells, tables, charts, widths, freeze_rows=0,
-                 print_setup=L.PrintSetup(True, 1, 0, breaks_after=(L.rc(at[0])[0] - 2,)))
+                 print_setup=L.PrintSetup(True, 1, 0, breaks_after=(a1.rc(at[0])[0] - 2,)))

@@ -17,6 +17,7 @@ from dataclasses import replace
 
 from ..errors import DriftsheetError
 from . import layout as L
+from ..xlsx import a1
 from .drawing import (OUR_NAME, anchor_name, anchor_rids, anchors, chart_anchor, chart_xml, drawing_xml,
                       picture_anchor, replace_anchors)
 from .package import CT, REL_CHART, REL_DRAWING, REL_IMAGE, DefinedName, Package
@@ -142,7 +143,7 @@ def print_setup_of(sheet: Sheet) -> L.PrintSetup | None:
     Flights, keeps none: rows added there print too)."""
     ps = sheet.print_setup
     if ps and not ps.area and sheet.name in L.OWNED_SHEETS:
-        ps = replace(ps, area=f"A1:{L.ref(*print_extent(sheet))}")
+        ps = replace(ps, area=f"A1:{a1.ref(*print_extent(sheet))}")
     return ps
 
 
@@ -151,9 +152,9 @@ def print_names(pkg: Package, sheet: Sheet) -> dict:
     names = [s.name for s in pkg.sheets()]
     idx = names.index(sheet.name)
     ps = print_setup_of(sheet)
-    area = L.qualified(sheet.name, ps.area) if ps and ps.area else None
+    area = a1.qualified(sheet.name, ps.area) if ps and ps.area else None
     # Excel writes the columns first: 'Sheet'!$A:$A,'Sheet'!$1:$2
-    titles = ",".join(L.qualified(sheet.name, t) for t in (ps.title_cols, ps.title_rows) if t) if ps else ""
+    titles = ",".join(a1.qualified(sheet.name, t) for t in (ps.title_cols, ps.title_rows) if t) if ps else ""
     titles = titles or None
     return {("_xlnm.Print_Area", idx): DefinedName("_xlnm.Print_Area", idx, area) if area else None,
             ("_xlnm.Print_Titles", idx): DefinedName("_xlnm.Print_Titles", idx, titles) if titles else None}
@@ -198,7 +199,7 @@ def write_owned_sheets(pkg: Package, sheets: list[Sheet], book: str = "the workb
     book, never over a sheet of the user's, and record them as driftsheet's (with ``flown``,
     the inputs a sheet was made from, :func:`driftsheet.workbook.stale.flown_inputs`).
     Returns notes on the record's claims that were ignored."""
-    record = read_record(pkg, L.rc(L.RESULTS.anchor))
+    record = read_record(pkg, a1.rc(L.RESULTS.anchor))
     check_ownership(pkg, [s.name for s in sheets], record, book)
     styles = StylesPart(pkg)
     names: dict = {}
@@ -268,7 +269,7 @@ def write_plan(pkg: Package, plan: WritePlan, book: str = "the workbook", extra_
     heights = main_row_heights(plan.results_cells, pkg.get(main_part))
     writes = {}
     for c in plan.results_cells:
-        writes[(c.row, c.col)] = cell_xml(L.ref(c.row, c.col), c.value,
+        writes[(c.row, c.col)] = cell_xml(a1.ref(c.row, c.col), c.value,
                                           styles.xf(c.style, c.fmt, align_of(c, heights)))
     had = bool(record.claimed(L.MAIN_SHEET))
     patch_sheet(pkg, main_part, writes, claim.clear, heights, merges(plan.results_cells))
@@ -277,7 +278,7 @@ def write_plan(pkg: Package, plan: WritePlan, book: str = "the workbook", extra_
         remove_main_charts(pkg, main_part)
 
     for name, (sheet, r, c) in plan.names.items():
-        names[(name, None)] = DefinedName(name, None, L.qualified(sheet, L.ref(r, c)))
+        names[(name, None)] = DefinedName(name, None, a1.qualified(sheet, a1.ref(r, c)))
     names.update(extra_names or {})
     write_record(pkg, record, styles)
     pkg.set_defined_names(names)
@@ -327,7 +328,7 @@ def stamp_copy(pkg: Package, source) -> None:
     """Record in ``pkg``, a copy about to be saved as -o, the book it is written from
     (:func:`~driftsheet.workbook.record.source_key`), so that writing it again from that
     book needs no --force (:func:`driftsheet.workbook.targets.check_targets`)."""
-    record = read_record(pkg, L.rc(L.RESULTS.anchor))
+    record = read_record(pkg, a1.rc(L.RESULTS.anchor))
     record.source = source_key(source)
     styles = StylesPart(pkg)
     write_record(pkg, record, styles)

@@ -24,12 +24,13 @@ from typing import Any, Iterator
 from ..errors import DriftsheetError, FileProblem, cell_place
 from ..model.inputs import LEGACY_KEYS
 from . import layout as L
+from ..xlsx import a1
 from . import reader
-from .names import BadReference, column_number, reference
-from .ooxml import NS
+from ..xlsx.a1 import BadReference, column_number, reference
+from ..xlsx.ooxml import NS
 from .package import Package
 from .reader import FormulaWithoutValue, Locator
-from .xmltext import first_inside, local
+from ..xlsx.xmltext import first_inside, local
 
 M = "{" + NS["m"] + "}"
 #: Excel's built-in number formats that are dates or times (ECMA-376 Part 1, 18.8.30).
@@ -291,7 +292,7 @@ class BookSource:
         return self._problems.get(name)
 
     def value(self, sheet: str, cell: str) -> Any:
-        c = self.book[sheet].cells.get(L.rc(cell))
+        c = self.book[sheet].cells.get(a1.rc(cell))
         if c is None:
             return None
         v = c.value
@@ -302,7 +303,7 @@ class BookSource:
         return v
 
     def shows_percent(self, sheet: str, cell: str) -> bool:
-        c = self.book[sheet].cells.get(L.rc(cell))
+        c = self.book[sheet].cells.get(a1.rc(cell))
         return c is not None and c.percent
 
 

@@ -16,6 +16,7 @@ import openpyxl
 import pytest
 
 from driftsheet.workbook import layout as L
+from driftsheet.xlsx import a1
 from driftsheet import simulate
 from driftsheet.model.inputs import BOOK_SPECS as SPECS, paper_example
 from driftsheet.excel.xlsm import xlsm_template_bytes
@@ -103,7 +104,7 @@ def payload(path: Path, changes: dict | None = None) -> dict:
              book=dict(name=path.name, active_sheet_index=0, selection="A1"), names=names, sheets=sheets)
     for key, value in (changes or {}).items():
         n = next(n for n in names if n["name"] == key)
-        r, c = L.rc(n["address"])
+        r, c = a1.rc(n["address"])
         sheets[n["sheet_index"]]["values"][r - 1][c - 1] = value
     return p
 
@@ -153,7 +154,7 @@ def test_results_go_to_the_named_cells(tmp_path):
         checks[line.name] = line.value(r, None)
     for name, want in checks.items():
         m = re.fullmatch(r"='Input & Output'!\$([A-Z]+)\$(\d+)", names[name])
-        r, c = L.rc(m.group(1) + m.group(2))
+        r, c = a1.rc(m.group(1) + m.group(2))
         got = grid_value(actions, 0, r, c)
         assert got == (pytest.approx(want, rel=1e-12) if isinstance(want, float) else want), name
 

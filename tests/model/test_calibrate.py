@@ -5,6 +5,7 @@ import json
 import numpy as np
 import pytest
 
+from driftsheet.xlsx import a1
 from driftsheet import Inputs
 from driftsheet.model.calibrate import Flight, fit
 from driftsheet.model.descent import mean_pass
@@ -133,11 +134,10 @@ def one_flight_book(tmp_path, capsys, changes=None, drop_column=None):
 
 
 def test_new_flights_layout_and_a_bad_cell_is_named(tmp_path, capsys):
-    from driftsheet.workbook import layout as L
     from helpers import cli
     book, keys = one_flight_book(tmp_path, capsys, {"mass_kg": "heavy"})
     rc, out, err = cli("calibrate", book, capsys=capsys)
-    col = L.ref(3, keys.index("mass_kg") + 1)
+    col = a1.ref(3, keys.index("mass_kg") + 1)
     assert rc == 1 and f"cell {col} (flight 'A', mass_kg)" in err and "'heavy'" in err
 
 

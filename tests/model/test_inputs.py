@@ -3,6 +3,7 @@ import json
 
 import pytest
 
+from driftsheet.xlsx import a1
 from driftsheet import InputError, Inputs, simulate
 from driftsheet.model.inputs import SPECS, paper_example
 
@@ -152,9 +153,9 @@ def test_a_polygon_with_two_corners_swapped_is_refused_naming_the_crossing_edges
     from driftsheet.workbook import layout as L
     from driftsheet.workbook.reader import Locator
     loc = Locator()
-    r0, c0 = L.rc(L.RANGE_AREA.data_range().split(":")[0])
+    r0, c0 = a1.rc(L.RANGE_AREA.data_range().split(":")[0])
     loc.tables["range_polygon"] = (L.MAIN_SHEET, r0, c0)
-    assert loc.place(e.key, e.row, e.col) == (f"sheet '{L.MAIN_SHEET}' cell {L.ref(r0 + 4, c0)} "
+    assert loc.place(e.key, e.row, e.col) == (f"sheet '{L.MAIN_SHEET}' cell {a1.ref(r0 + 4, c0)} "
                                               f"(Range boundary polygon row 5)")
     # the same corners in order, and a concave outline, are kept
     assert len(Inputs.from_dict(dict(paper_example(), range_polygon=SQUARE)).range_polygon) == 4

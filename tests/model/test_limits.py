@@ -2,6 +2,7 @@
 import numpy as np
 import pytest
 
+from driftsheet.xlsx import a1
 from driftsheet import Inputs, simulate
 from driftsheet.model.limits import apogee_limit, at_apogee, best_pad, pad_risk, risk_of
 from driftsheet.model.rso import Boundary
@@ -157,10 +158,10 @@ def test_the_maps_draw_the_launch_area_and_the_best_pad(tmp_path, capsys):
     assert f"{100 * best['here_p']:.2f} % at today's pad" in ws.cell(facts["  P(outside)"], 2).value
     assert all(len(ws.cell(r, 2).value) < 200 for r in rows)
     merged = {str(m) for m in ws.merged_cells.ranges}
-    room = sum(ws.column_dimensions[L.ref(1, c)[:-1]].width for c in range(2, 2 + FACT_SPAN))
+    room = sum(ws.column_dimensions[a1.column_letters(c)].width for c in range(2, 2 + FACT_SPAN))
     for r in facts.values():   # Calibri's characters average under 0.9 of a digit's width
         value = str(ws.cell(r, 2).value)
-        assert ws.cell(r, 2).alignment.wrap_text and f"B{r}:{L.ref(r, 1 + FACT_SPAN)}" in merged, (r, value)
+        assert ws.cell(r, 2).alignment.wrap_text and f"B{r}:{a1.ref(r, 1 + FACT_SPAN)}" in merged, (r, value)
         assert (ws.row_dimensions[r].height or 15.0) >= 15.0 * -(-0.9 * len(value) // room), (r, value)
     # the same file twice is refused before anything runs
     rc, out, err = cli("limits", ROOT / "samples" / "launch-window.xlsx", "-o", tmp_path / "m.xlsx", "--kml",
@@ -439,10 +440,10 @@ def test_limits_without_a_range_boundary_name_the_cells_to_type(tmp_path, capsys
     before = digest(path)
     rc, out, err = cli("limits", path, capsys=capsys)
     radius = L.input_cell("range_radius_m")
-    table = L.span(L.RANGE_AREA.data_range())
+    table = a1.span(L.RANGE_AREA.data_range())
     assert rc == 1 and len(err.strip().splitlines()) == 1, err
     assert (f"cell {radius} (Range radius around the pad) is blank and so is the sheet '{L.RANGE_SHEET}' cell "
-            f"{L.ref(table[0], table[1])} (Range boundary polygon, the table from here)") in err
+            f"{a1.ref(table[0], table[1])} (Range boundary polygon, the table from here)") in err
     assert err.rstrip().endswith("Nothing was written") and digest(path) == before
 
 

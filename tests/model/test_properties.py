@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 from driftsheet import InputError, simulate
 from driftsheet.workbook import layout as L
+from driftsheet.xlsx import a1
 from driftsheet.model.inputs import BOOK_SPECS as SPECS, paper_example
 
 from helpers import cli, new_book
@@ -77,7 +78,7 @@ def test_fuzzing_every_input_cell_ends_in_0_or_1_never_a_traceback(tmp_path_fact
     for spec in SPECS:
         if spec.key in L.TABLE_AREAS:  # a few random cells of the table
             area = L.TABLE_AREAS[spec.key]
-            r0, c0 = L.rc(area.data_range().split(":")[0])
+            r0, c0 = a1.rc(area.data_range().split(":")[0])
             for _ in range(4):
                 ws.cell(r0 + int(rng.integers(area.rows)), c0 + int(rng.integers(len(area.columns)))).value = next(it)
         else:

@@ -13,6 +13,7 @@ from driftsheet.model.profiles import Ensemble, Level, Profile
 from driftsheet.model.rso import wilson_interval
 from driftsheet.model.stats import Z95
 from driftsheet.workbook import layout as L
+from driftsheet.xlsx import a1
 from driftsheet.workbook.forecast_sheets import read_stored
 
 from helpers import cli, digest, set_cell
@@ -192,7 +193,7 @@ def test_a_forecast_hour_without_members_is_an_error_not_another_hours_members(t
     assert cli(path, "--points", 300, "-q", capsys=capsys)[0] == 0
     import openpyxl
     wb = openpyxl.load_workbook(path)
-    r0, c0 = L.span(L.F214_AREA.data_range())[:2]
+    r0, c0 = a1.span(L.F214_AREA.data_range())[:2]
     wb[L.MAIN_SHEET].cell(r0, c0 + 3, 33.0)
     wb.save(path)
     rc, out, err = cli(path, "--points", 300, "-q", capsys=capsys)
@@ -206,7 +207,7 @@ def test_wind_notes_go_into_the_json_and_the_results_area(tmp_path, capsys, open
     path = book(tmp_path)
     assert cli("wind", path, "--time", TIME, capsys=capsys)[0] == 0
     wb = openpyxl.load_workbook(path)
-    r0, c0 = L.span(L.F214_AREA.data_range())[:2]
+    r0, c0 = a1.span(L.F214_AREA.data_range())[:2]
     wb[L.MAIN_SHEET].cell(r0, c0 + 3, 44.0)
     wb.save(path)
     rc, out, err = cli(path, "--points", 300, "--json", capsys=capsys)

@@ -11,6 +11,7 @@ from driftsheet.model.inputs import Inputs
 from driftsheet.units import FT
 from driftsheet.winds.files import parse_wyoming
 from driftsheet.workbook import layout as L
+from driftsheet.xlsx import a1
 from driftsheet.workbook.forecast_sheets import read_stored
 from driftsheet.workbook.xlsx_reader import read_book_inputs
 
@@ -254,7 +255,7 @@ def test_an_edited_vrb_flag_is_an_edit(tmp_path, capsys):
     assert cli(book, "--points", 300, "-q", capsys=capsys)[0] == 0
     assert named_value(read_book(book), "result_wind_source").startswith("CSV table")
     wb = openpyxl.load_workbook(book)
-    r0, c0 = L.span(L.F214_AREA.data_range())[:2]
+    r0, c0 = a1.span(L.F214_AREA.data_range())[:2]
     wb[L.MAIN_SHEET].cell(r0 + 2, c0 + 2, 1)     # a row marked variable, nothing else changed
     wb.save(book)
     rc, out, err = cli(book, "--points", 300, "-q", capsys=capsys)

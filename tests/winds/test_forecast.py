@@ -16,6 +16,7 @@ from driftsheet.model.inputs import Inputs
 from driftsheet.units import FT
 from driftsheet.winds import openmeteo as om
 from driftsheet.workbook import layout as L
+from driftsheet.xlsx import a1
 from driftsheet.workbook.forecast_sheets import read_stored
 from driftsheet.workbook.template import template_bytes
 from driftsheet.workbook.xlsx_reader import read_book_inputs
@@ -154,14 +155,14 @@ def test_a_book_typed_by_hand_says_so_and_an_edited_forecast_too(tmp_path, capsy
     assert named_value(read_book(path), "result_wind_source") == (
         "F214, the template's example (the paper's Figure 7)")
     wb = openpyxl.load_workbook(path)
-    r0 = L.span(L.F214_AREA.data_range())[0]
+    r0 = a1.span(L.F214_AREA.data_range())[0]
     wb[L.MAIN_SHEET].cell(r0, 5, 7)       # a surface speed typed from today's chart
     wb.save(path)
     rc, out, err = cli(path, "--points", 200, "--seed", 1, "-q", capsys=capsys)
     assert named_value(read_book(path), "result_wind_source") == "F214, typed"
     assert cli("wind", path, "--time", TIME, capsys=capsys)[0] == 0
     wb = openpyxl.load_workbook(path)
-    r0 = L.span(L.F214_AREA.data_range())[0]
+    r0 = a1.span(L.F214_AREA.data_range())[0]
     wb[L.MAIN_SHEET].cell(r0, 5, 99)      # the user edits a speed
     wb.save(path)
     rc, out, err = cli(path, "--points", 200, "--seed", 1, "-q", capsys=capsys)
@@ -561,7 +562,7 @@ def test_winds_fetched_a_day_ahead_make_the_run_say_the_age_is_too_short(tmp_pat
 
 
 def _warning_cells(wb):
-    r, c = L.rc(L.RESULTS.anchor)
+    r, c = a1.rc(L.RESULTS.anchor)
     ws = wb[L.MAIN_SHEET]
     w0 = r + L.ResultsLayout.WARN_AT + 1
     return [ws.cell(w0 + i, c).value for i in range(L.WARNING_ROWS)]

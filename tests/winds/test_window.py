@@ -13,6 +13,7 @@ from driftsheet.model.profiles import f214_rows
 from driftsheet.commands.wind import fetch_winds
 from driftsheet.commands.window import run_window
 from driftsheet.workbook import layout as L
+from driftsheet.xlsx import a1
 from driftsheet.workbook.forecast_sheets import read_stored
 from driftsheet.workbook.template import template_bytes
 from driftsheet.workbook.window_sheet import HEADER, excel_time
@@ -132,7 +133,7 @@ def test_the_launch_window_sheet_holds_the_table_and_two_native_charts(tmp_path,
     from driftsheet.workbook.sheetxml import print_extent
     from driftsheet.workbook.window_sheet import window_sheet
     sheet = window_sheet(o.window, o.about)
-    (r1, c1), (r2, c2) = (L.rc(ch.anchor) for ch in sheet.charts)
+    (r1, c1), (r2, c2) = (a1.rc(ch.anchor) for ch in sheet.charts)
     assert r1 == r2 > L.WINDOW_TABLE_ROW + 1 + len(o.window.hours) and (c1, c2) == L.WINDOW_CHART_COLS
     widths = sheet.column_widths()
     spans = [sum(7 * widths[c] for c in range(a, b)) for a, b in ((c1, c2), (c2, len(HEADER) + 1))]
@@ -394,7 +395,7 @@ def test_f214_rows_edited_by_hand_are_said_not_flown_by_the_window_or_the_limits
         rc, out, err = cli(*command, path, "--points", 300, "--no-save", "--json", capsys=capsys)
         assert rc == 0 and not any(w.startswith(said) for w in json.loads(out)["warnings"]), err
     wb = openpyxl.load_workbook(path)
-    r0, c0 = L.span(L.F214_AREA.data_range())[:2]
+    r0, c0 = a1.span(L.F214_AREA.data_range())[:2]
     wb[L.MAIN_SHEET].cell(r0 + 1, c0 + 3).value = 55.0
     wb.save(path)
     for command, flies in commands:

@@ -21,6 +21,8 @@ from pathlib import Path
 
 from helpers import read_book, small_text
 
+from driftsheet.xlsx import a1
+
 FOOTER = re.compile(r"^(.*?) Page\s*\d+\s*of\s*\d+")
 #: How far (pt) a text may reach past its clip or the page before it is called cut: a
 #: glyph's side bearing.
@@ -120,7 +122,6 @@ def _words_in_order(value: str, tokens: list[str]) -> bool:
 def print_areas(book: Path) -> dict[str, tuple[int, int, int, int] | None]:
     """Each visible sheet's print area (first row, first column, last row, last column), None
     for a sheet that prints what it holds, from the book's defined names."""
-    from driftsheet.workbook import layout as L
     from driftsheet.workbook.package import Package
     pkg = Package.from_bytes(Path(book).read_bytes())
     sheets = pkg.sheets()
@@ -130,7 +131,7 @@ def print_areas(book: Path) -> dict[str, tuple[int, int, int, int] | None]:
         if sh.state not in (None, "visible"):
             continue
         text = areas.get(i)
-        out[sh.name] = L.span(text.rsplit("!", 1)[1]) if text else None
+        out[sh.name] = a1.span(text.rsplit("!", 1)[1]) if text else None
     return out
 
 
@@ -183,8 +184,7 @@ def _sheet_geometry(pkg, name: str):
 
 
 def _span(ref: str) -> tuple[int, int, int, int]:
-    from driftsheet.workbook import layout as L
-    return L.span(ref) if ":" in ref else (*L.rc(ref), *L.rc(ref))
+    return a1.span(ref) if ":" in ref else (*a1.rc(ref), *a1.rc(ref))
 
 
 def cut_by_neighbours(book: Path, wb=None) -> list[str]:

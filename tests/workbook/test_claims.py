@@ -12,6 +12,7 @@ import openpyxl
 import pytest
 
 from driftsheet.workbook import layout as L
+from driftsheet.xlsx import a1
 from driftsheet.workbook.ownership import marker
 from driftsheet.workbook.record import results_cells
 
@@ -182,7 +183,7 @@ def test_a_deleted_optional_input_may_lose_its_name(tmp_path, capsys):
     with_name(path, "range_polygon", "#REF!")
     rc, err = run(path, capsys)
     assert rc == 1 and err.count("\n") == 1
-    assert (f"expected a block of cells such as {L.qualified(L.RANGE_SHEET, L.RANGE_AREA.data_range())}. Point it "
+    assert (f"expected a block of cells such as {a1.qualified(L.RANGE_SHEET, L.RANGE_AREA.data_range())}. Point it "
             f"at the input's cell in Formulas > Name Manager, or delete the name to take the default (none)") in err
     wb = openpyxl.load_workbook(path)
     del wb.defined_names["range_polygon"]
@@ -218,7 +219,7 @@ def edited(tmp_path_factory):
     r0, c0 = L.RESULTS.title()
     last = r0 + L.ResultsLayout.HEIGHT
     area = f"H{r0}:P{last}"
-    row_in_f214 = L.span(L.F214_AREA.data_range())[0] + 10
+    row_in_f214 = a1.span(L.F214_AREA.data_range())[0] + 10
     jobs = [dict(name="moved", edits=[["move", area, "R3"]]),
             dict(name="moved-cleared", edits=[["move", area, "R3"], ["clear", f"R3:Z{last}"],
                                               ["set", "I5", "my own note"]]),

@@ -15,7 +15,8 @@ import openpyxl
 import pytest
 
 from driftsheet.workbook import layout as L
-from driftsheet.workbook.names import check_defined_names, name_problem
+from driftsheet.xlsx import a1
+from driftsheet.xlsx.names import check_defined_names
 from driftsheet.workbook.package import Package
 
 from helpers import ROOT, cli, committed_template_path, digest, named_value
@@ -69,25 +70,7 @@ def written(tmp_path_factory) -> dict[str, Path]:
 
 
 # ---------------------------------------------------------------------- defined names
-@pytest.mark.parametrize("name,why", [("f214", "F214"), ("A1", "A1"), ("XFD1048576", "XFD1048576"),
-                                      ("R1C1", "R1C1"), ("R", "R1C1"), ("c", "R1C1"), ("rc", "R1C1"),
-                                      ("1abc", "must start"), ("a b", "must start"), ("x" * 256, "256"),
-                                      ("", "empty")])
-def test_names_excel_refuses_are_refused(name, why):
-    assert why in name_problem(name)
-
-
-@pytest.mark.parametrize("name", ["f214_input", "XFE1", "A1048577", "ABCD1", "results", "_x", "\\odd", "a.b",
-                                  "R1C1x", "_xlnm.Print_Area", "x" * 255])
-def test_names_excel_takes_are_taken(name):
-    assert name_problem(name) is None
-
-
-def test_names_are_unique_without_regard_to_case():
-    with pytest.raises(ValueError, match="repeats"):
-        check_defined_names(["Mass", "mass"])
-
-
+# (the rules themselves are tested in tests/xlsx/test_names.py)
 def test_every_defined_name_in_every_file_we_write_is_legal_in_excel(written):
     for what, path in written.items():
         names = [d.name for d in Package.from_bytes(path.read_bytes()).defined_names()]
@@ -239,7 +222,7 @@ def test_a_0_3_results_book_has_its_old_results_and_chart_cleared(tmp_path, caps
     book = openpyxl.load_workbook(path)
     after = book[L.MAIN_SHEET]
     now = results_cells((r0, c0))
-    left = [L.ref(r, c) for r, c in sorted(old - now) if after.cell(r, c).value is not None]
+    left = [a1.ref(r, c) for r, c in sorted(old - now) if after.cell(r, c).value is not None]
     assert left == [] and old - now
     # its inputs stay where its own names put them (its F214 Input area of 40 rows, not 100)
     assert named_value(book, "mass_kg") == 8 and after.cell(*L.RESULTS.line_cell(L.ResultsLayout.RUN_AT, 0)
@@ -278,12 +261,12 @@ def test_the_sheets_carry_a_page_setup(written):
     ws = openpyxl.load_workbook(written["results paper-example.xlsx"])[L.POINTS_SHEET]
     note = ws.cell(*place.note).value
     area = place.print_setup(len(note)).area
-    assert names[("_xlnm.Print_Area", idx)] == L.qualified(L.POINTS_SHEET, area)
-    r0, c0, r1, c1 = L.span(area)
+    assert names[("_xlnm.Print_Area", idx)] == a1.qualified(L.POINTS_SHEET, area)
+    r0, c0, r1, c1 = a1.span(area)
     assert ws.cell(r0, c0).value == "Marker" and ws.cell(r0 + 2, c0).value == "Sub-apogee point"
     assert (c1 - place.note[1] + 1) * L.POINTS_COLUMN_WIDTH >= len(note)          # the note prints whole
-    assert ws.column_dimensions[L.ref(1, c0)[:-1]].width >= len("Mean-pass touchdown")   # and the markers' names
-    chart_row, chart_col = L.rc(place.chart_anchor)
+    assert ws.column_dimensions[a1.column_letters(c0)].width >= len("Mean-pass touchdown")   # and the markers' names
+    chart_row, chart_col = a1.rc(place.chart_anchor)
     assert c0 <= chart_col and chart_row + L.CHART_ROWS <= r1                      # and so does the chart
 
 
@@ -400,8 +383,8 @@ def test_a_formula_replaced_takes_the_calc_chain_with_it(tmp_path, capsys):
     from driftsheet.workbook.sheetxml import patch_cells
     from helpers import rewrite
     book = new_book(tmp_path)
-    r0, c0 = L.span(L.F214_AREA.data_range())[:2]
-    cell = f"{L.ref(r0, c0 + 3)}"
+    r0, c0 = a1.span(L.F214_AREA.data_range())[:2]
+    cell = f"{a1.ref(r0, c0 + 3)}"
     part = Package.from_bytes(book.read_bytes()).sheet_part(L.MAIN_SHEET)
     # a speed worked out in the sheet, with the value Excel saved for it
     book.write_bytes(rewrite(book.read_bytes(), {part: lambda x: patch_cells(

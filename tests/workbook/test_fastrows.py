@@ -81,7 +81,7 @@ def test_a_streamed_part_is_made_in_the_writing_thread_until_it_is_big():
     for a small sheet); past that, a second thread makes the rest ahead. Every chunk comes
     once, in order, either way."""
     import threading
-    from driftsheet.workbook.ooxml import ahead_when_big
+    from driftsheet.xlsx.ooxml import ahead_when_big
     made_in = []
 
     def chunks(n):

@@ -19,6 +19,7 @@ from hypothesis import strategies as st
 from driftsheet.errors import FileProblem
 from driftsheet.commands.run import run_book
 from driftsheet.workbook import layout as L
+from driftsheet.xlsx import a1
 from driftsheet.workbook import safe_io
 from driftsheet.workbook.package import Package
 from driftsheet.workbook.record import results_cells
@@ -312,7 +313,7 @@ def test_huge_and_tiny_values_are_errors_naming_the_cell(tmp_path, capsys, key, 
 def test_huge_values_and_feet_in_the_f214_are_errors_naming_the_cell(tmp_path, capsys, col, value):
     path = new_book(tmp_path)
     wb = openpyxl.load_workbook(path)
-    cell = L.ref(8, 2 + col)
+    cell = a1.ref(8, 2 + col)
     wb[L.MAIN_SHEET][cell] = value
     wb.save(path)
     rc, out, err = cli(path, capsys=capsys)
@@ -524,7 +525,7 @@ def test_a_grown_results_area_never_writes_over_the_users_text(tmp_path, capsys)
     wb.save(path)
     before = digest(path)
     rc, out, err = cli(path, "-q", capsys=capsys)
-    assert rc == 1 and f"cell 'Input & Output'!{L.ref(row, col)} holds 'my range notes'" in err
+    assert rc == 1 and f"cell 'Input & Output'!{a1.ref(row, col)} holds 'my range notes'" in err
     assert "Move your entry to another cell" in err and digest(path) == before
     # moved out of the way, the run goes ahead and the note is kept where it now is
     wb = openpyxl.load_workbook(path)

@@ -5,6 +5,7 @@ which rewrites every part as Excel does."""
 import openpyxl
 
 from driftsheet.workbook import layout as L
+from driftsheet.xlsx import a1
 from driftsheet.workbook import sheet_notes
 from driftsheet.workbook.record import Written, fingerprint
 from driftsheet.workbook.sheet_notes import NOTES_ROW, NOTES_TITLE, found_in
@@ -157,7 +158,7 @@ def test_a_large_sheets_scan_finds_every_number_of_yours_that_parsing_it_whole_f
         ws["H5"] = "X: car park"     # text, in a column no table fills
     edit(book, mark)
     pkg = Package.from_bytes(book.read_bytes())
-    written = read_record(pkg, L.rc(L.RESULTS.anchor)).written[L.POINTS_SHEET]
+    written = read_record(pkg, a1.rc(L.RESULTS.anchor)).written[L.POINTS_SHEET]
     parsed = found_on(pkg, L.POINTS_SHEET, written)
     monkeypatch.setattr(sheet_notes, "LARGE", 1000)     # as a sheet of tens of thousands of landings is read
     scanned = found_on(pkg, L.POINTS_SHEET, written)
@@ -181,7 +182,7 @@ def test_every_shipped_book_marks_its_driftsheet_sheets_with_todays_marker_and_n
     checked = 0
     for path in shipped_books():
         pkg = Package.from_bytes(path.read_bytes())
-        record = read_record(pkg, L.rc(L.RESULTS.anchor))
+        record = read_record(pkg, a1.rc(L.RESULTS.anchor))
         for name in sorted(record.marked):
             first = first_row(pkg, name)
             assert legacy_marker(name) not in first and marker(name) in first, (path.name, name, first)

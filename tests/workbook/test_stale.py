@@ -5,6 +5,7 @@ import shutil
 import openpyxl
 
 from driftsheet.workbook import layout as L
+from driftsheet.xlsx import a1
 from helpers import ROOT, cli, named_value, read_book, set_cell
 
 
@@ -128,7 +129,7 @@ def test_a_run_on_inputs_edited_by_hand_marks_a_launch_window_and_limits_of_the_
     assert {s: read_book(book)[s]["A1"].value for s in titles} == titles
     # an F214 row typed by hand: the limits flew the book's rows, the window each hour's own
     wb = openpyxl.load_workbook(book)
-    r0, c0, _, _ = L.span(L.F214_AREA.data_range())
+    r0, c0, _, _ = a1.span(L.F214_AREA.data_range())
     wb[L.MAIN_SHEET].cell(r0, c0 + 3).value = float(wb[L.MAIN_SHEET].cell(r0, c0 + 3).value) + 5.0
     wb.save(book)
     rc, out, err = cli(book, "--points", 500, "-q", capsys=capsys)
@@ -180,7 +181,7 @@ def test_a_window_or_limits_on_inputs_edited_by_hand_mark_the_results_of_the_old
     run_at, advice = named_value(wb, "result_run_at"), named_value(wb, "result_advice")
     # the record holds what the run flew, the run's own passes and seed left out
     inp = Inputs.from_dict(read_book_inputs(book, book.read_bytes()).values)
-    record = read_record(Package.from_bytes(book.read_bytes()), L.rc(L.RESULTS.anchor))
+    record = read_record(Package.from_bytes(book.read_bytes()), a1.rc(L.RESULTS.anchor))
     assert record.flown[L.MAIN_SHEET] == flown_inputs(inp) and '"points"' not in record.flown[L.MAIN_SHEET]
     # other passes or another seed for the window change nothing
     window = ("window", book, "--from", "2027-06-12T11:00Z", "--to", "2027-06-12T12:00Z", "--points", 300)

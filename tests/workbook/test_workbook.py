@@ -12,8 +12,9 @@ import pytest
 
 from driftsheet import Inputs, simulate
 from driftsheet.workbook import layout as L
+from driftsheet.xlsx import a1
 from driftsheet.model.inputs import BOOK_SPECS as SPECS, paper_example
-from driftsheet.workbook.ooxml import sheet_parts
+from driftsheet.xlsx.ooxml import sheet_parts
 from driftsheet.workbook.template import template_bytes
 from driftsheet.workbook.xlsx_reader import read_book_inputs
 
@@ -41,18 +42,18 @@ def test_every_input_has_a_defined_name_units_and_an_input_style(tmp_path):
         sheet = L.input_sheet(spec.key)
         if spec.key in L.TABLE_AREAS:
             rng = L.TABLE_AREAS[spec.key].data_range()
-            assert list(wb.defined_names[spec.key].destinations)[0] == (sheet, L.qualified("x", rng).split("!")[1])
+            assert list(wb.defined_names[spec.key].destinations)[0] == (sheet, a1.qualified("x", rng).split("!")[1])
             continue
         assert list(wb.defined_names[spec.key].destinations)[0][0] == sheet
         ws = wb[sheet]
-        r, c = L.rc(L.input_cell(spec.key))
+        r, c = a1.rc(L.input_cell(spec.key))
         assert ws.cell(r, c - 1).value == spec.label
         assert ws.cell(r, c + 1).value == spec.unit
         assert ws.cell(r, c).fill.fgColor.rgb.endswith("FFF2CC")
     covered = {(ws.title, str(rng)): dv for ws in wb for dv in ws.data_validations.dataValidation
                for rng in dv.sqref.ranges}
-    r0, c0, r1, _ = L.span(L.F214_AREA.data_range())
-    vrb = f"{L.ref(r0, c0 + 2)}:{L.ref(r1, c0 + 2)}"
+    r0, c0, r1, _ = a1.span(L.F214_AREA.data_range())
+    vrb = f"{a1.ref(r0, c0 + 2)}:{a1.ref(r1, c0 + 2)}"
     assert (L.MAIN_SHEET, L.input_cell("mass_kg")) in covered and (L.MAIN_SHEET, vrb) in covered  # VRB: 0/1
     for spec in SPECS:  # every input cell carries the validation its rule gives
         if spec.key in L.TABLE_AREAS:
@@ -76,14 +77,14 @@ def test_inputs_are_read_from_moved_areas(tmp_path):
             continue
         parts = []
         for p in rng.replace("$", "").split(":"):
-            r, c = L.rc(p)
-            parts.append(L.ref(r + 60, c + 20))
-        dn.attr_text = L.qualified(sheet, ":".join(parts))
+            r, c = a1.rc(p)
+            parts.append(a1.ref(r + 60, c + 20))
+        dn.attr_text = a1.qualified(sheet, ":".join(parts))
     wb.save(path)
     book = read_book_inputs(path, path.read_bytes())
     assert Inputs.from_dict(book.values) == Inputs.from_dict(paper_example())
-    r, c = L.rc(L.input_cell("mass_kg"))
-    assert book.locator.place("mass_kg") == f"sheet 'Input & Output' cell {L.ref(r + 60, c + 20)} (Rocket dry mass)"
+    r, c = a1.rc(L.input_cell("mass_kg"))
+    assert book.locator.place("mass_kg") == f"sheet 'Input & Output' cell {a1.ref(r + 60, c + 20)} (Rocket dry mass)"
 
 
 def test_missing_name_says_run_driftsheet_new(tmp_path, capsys):
@@ -120,7 +121,7 @@ def test_result_cells_equal_simulate(tmp_path, capsys):
             assert named_value(wb, f"result_ellipse{i + 1}_{col}") == pytest.approx(getattr(el, col), rel=1e-12)
     # the warnings, one a row from the named first cell, as the run gave them
     sheet, cell = list(wb.defined_names["result_warnings"].destinations)[0]
-    r0, c0 = L.rc(cell.replace("$", ""))
+    r0, c0 = a1.rc(cell.replace("$", ""))
     rows = [wb[sheet].cell(r0 + i, c0).value for i in range(len(r.warnings))]
     assert rows == r.warnings and any("above the top of the wind data" in w for w in rows)
     assert set(names) <= set(wb.defined_names)
@@ -388,8 +389,8 @@ def test_the_main_sheet_prints_one_page_wide_at_7_pt_or_more():
     from driftsheet.workbook.sheetxml import page_setup_xml
     from driftsheet.workbook.template import MAIN_WIDTHS
     setup = L.PRINT[L.MAIN_SHEET]
-    r0, c0, r1, c1 = L.span(setup.area)
-    res_row, res_col = L.rc(L.RESULTS.anchor)
+    r0, c0, r1, c1 = a1.span(setup.area)
+    res_row, res_col = a1.rc(L.RESULTS.anchor)
     assert (r0, c0) == (1, 1) and c1 == res_col + L.ResultsLayout.WIDTH - 1
     assert r1 == max(L.INPUTS_LAST_ROW, res_row + L.ResultsLayout.HEIGHT - 1)   # every input and result
     tail = page_setup_xml(setup)[1]
@@ -407,9 +408,9 @@ def test_a_drawn_seed_shows_whole_in_the_seed_cell():
     d digits in a column of width w (7-pixel digits, 5 pixels of padding) where 7·w - 5 >= 7·d."""
     from driftsheet.workbook.template import MAIN_WIDTHS
     digits = len(str(2 ** 31 - 1))
-    col = L.rc(L.input_cell("seed"))[1]
+    col = a1.rc(L.input_cell("seed"))[1]
     assert 7 * MAIN_WIDTHS[col] - 5 >= 7 * digits
-    assert col == L.rc(L.input_cell("points"))[1]      # and so does a count of passes up to 10 million
+    assert col == a1.rc(L.input_cell("points"))[1]      # and so does a count of passes up to 10 million
 
 
 def test_the_other_input_sheets_print_on_one_page_at_11_pt_or_8():
@@ -439,14 +440,14 @@ def test_a_whole_table_in_error_is_named_by_its_first_cell(tmp_path, capsys):
     book = new_book(tmp_path)
     wb = openpyxl.load_workbook(book)
     ws = wb[L.LAUNCH_AREA.sheet]
-    r0, c0, _, _ = L.span(L.LAUNCH_AREA.data_range())
+    r0, c0, _, _ = a1.span(L.LAUNCH_AREA.data_range())
     for i, (la, lo) in enumerate([(53.0, -1.0), (53.001, -1.0), (53.001, -1.001)]):
         ws.cell(r0 + i, c0 + 2, la)
         ws.cell(r0 + i, c0 + 3, lo)
     wb.save(book)
     rc, out, err = cli(book, "--points", 500, capsys=capsys)
     assert rc == 1 and err.count("\n") == 1
-    assert (f"sheet '{L.RANGE_SHEET}' cell {L.ref(r0, c0)} (Launch area polygon, the table from here): has vertices "
+    assert (f"sheet '{L.RANGE_SHEET}' cell {a1.ref(r0, c0)} (Launch area polygon, the table from here): has vertices "
             f"in latitude/longitude but the launch site has none") in err
 
 
@@ -474,7 +475,7 @@ def test_every_header_of_the_results_area_shows_whole_in_its_column():
     from driftsheet.workbook.template import MAIN_WIDTHS
     cells, _ = blank_results()
     filled = {(c.row, c.col) for c in cells if c.value not in (None, "")}
-    cut = [(L.ref(c.row, c.col), c.value) for c in cells
+    cut = [(a1.ref(c.row, c.col), c.value) for c in cells
            if c.style == "header" and isinstance(c.value, str) and (c.row, c.col + 1) in filled
            and len(c.value) * 1.1 > MAIN_WIDTHS.get(c.col, 8.43)]
     assert cut == []
@@ -568,7 +569,7 @@ def test_a_sheet_of_driftsheets_prints_what_it_wrote_not_a_long_lines_run():
     write_sheet(pkg, sheet, StylesPart(pkg))
     names = print_names(pkg, sheet)
     area = next(d for (n, _), d in names.items() if n == "_xlnm.Print_Area")
-    assert area.text == L.qualified(L.LIMITS_SHEET, "A1:S30")
+    assert area.text == a1.qualified(L.LIMITS_SHEET, "A1:S30")
     # the user's input sheets keep none: what they add there prints too
     assert print_names(pkg, Sheet(L.RANGE_SHEET, [], print_setup=L.PRINT[L.RANGE_SHEET]))[
         ("_xlnm.Print_Area", [s.name for s in pkg.sheets()].index(L.RANGE_SHEET))] is None
@@ -609,7 +610,7 @@ def test_a_wrapped_result_is_sized_to_the_books_own_columns(tmp_path, capsys):
     ws = wb[L.MAIN_SHEET]
     r, c = L.RESULTS.names()["result_advice"]
     for col in range(c, c + 4):
-        ws.column_dimensions[L.ref(1, col)[:-1]].width = 6
+        ws.column_dimensions[a1.column_letters(col)].width = 6
     ws.page_setup.fitToHeight = 2
     wb.save(path)
     assert cli(path, "--points", 300, "--seed", 1, "-q", capsys=capsys)[0] == 0
@@ -617,7 +618,7 @@ def test_a_wrapped_result_is_sized_to_the_books_own_columns(tmp_path, capsys):
     ws = wb[L.MAIN_SHEET]
     advice = ws.cell(r, c).value
     merged = next(m for m in ws.merged_cells.ranges if (m.min_row, m.min_col) == (r, c))
-    room = sum(ws.column_dimensions[L.ref(1, k)[:-1]].width or 8.43 for k in range(merged.min_col, merged.max_col + 1))
+    room = sum(ws.column_dimensions[a1.column_letters(k)].width or 8.43 for k in range(merged.min_col, merged.max_col + 1))
     assert ws.cell(r, c).alignment.wrap_text and len(advice) > 200
     assert ws.row_dimensions[r].height >= 15.0 * -(-0.9 * len(advice) // room), (ws.row_dimensions[r].height, room)
     assert ws.page_setup.fitToWidth == 1 and ws.page_setup.fitToHeight == 0

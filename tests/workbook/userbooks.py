@@ -10,6 +10,7 @@ from pathlib import Path
 import openpyxl
 
 from driftsheet.workbook import layout as L
+from driftsheet.xlsx import a1
 from driftsheet.workbook.package import CT, REL_DRAWING, Package
 from driftsheet.workbook.record import read_record
 from driftsheet.workbook.sheetxml import read_cells
@@ -121,7 +122,7 @@ def main_sheet_without(path: Path, cells: set[tuple[int, int]]) -> bytes:
         if rc in found:
             xml = xml.replace(found[rc], b"", 1)
     for m in list(re.finditer(rb'<mergeCell ref="([A-Z]+\d+):[A-Z]+\d+"/>', xml)):
-        if L.rc(m.group(1).decode()) in cells:
+        if a1.rc(m.group(1).decode()) in cells:
             xml = xml.replace(m.group(0), b"", 1)
     xml = re.sub(rb'<mergeCells count="\d+">(</mergeCells>)?', b"<mergeCells>", xml)
     xml = re.sub(rb'<mergeCells></mergeCells>', b"", xml)

@@ -1,19 +1,21 @@
-"""What Excel accepts as a defined name (ECMA-376 Part 1, 18.2.5, and Part 4 "Limits").
+"""A1 references: column letters and numbers, cells, ranges and a defined name's text.
 
-Excel removes a name that breaks these rules when it opens the book ("We found a problem
-with some content"), and with it whatever relied on the name: ``f214`` (column F, row 214)
-was such a name. Every name driftsheet writes is checked here where the template is built.
+The one converter between column letters and numbers in driftsheet ('A' is 1, 'XFD' is
+16,384, Excel's last column), and the references built from it: a cell as (row, column),
+a block of cells, an absolute reference with its sheet. Rows and columns are 1-based, as
+Excel counts them.
 """
 from __future__ import annotations
 
 import re
 from functools import lru_cache
 
-MAX_COLUMNS, MAX_ROWS = 16_384, 1_048_576   # XFD, the last row
-MAX_LENGTH = 255
-_A1 = re.compile(r"^\$?([A-Za-z]{1,3})\$?(\d+)$")
-_R1C1 = re.compile(r"^[Rr](\[?-?\d*\]?)?[Cc](\[?-?\d*\]?)?$|^[Rr]\d*$|^[Cc]\d*$")
-_CHARS = re.compile(r"^[A-Za-z_\\][A-Za-z0-9_.\\]*$")
+MAX_COLUMNS, MAX_ROWS = 16_384, 1_048_576   # XFD, the last row (ECMA-376 Part 4, "Limits")
+
+CELL = re.compile(r"^\$?([A-Za-z]{1,3})\$?(\d+)$")   # a cell in A1 style, absolute or not
+_COLS = re.compile(r"^\$?([A-Za-z]{1,3}):\$?([A-Za-z]{1,3})$")
+_ROWS = re.compile(r"^\$?(\d+):\$?(\d+)$")
+_BARE_CELL = re.compile(r"^([A-Za-z]{1,3})(\d+)$")
 
 
 @lru_cache(maxsize=4096)
@@ -25,51 +27,56 @@ def column_number(letters: str) -> int:
     return n
 
 
-_column = column_number
+def column_letters(col: int) -> str:
+    """1 -> 'A', 16384 -> 'XFD'."""
+    if not 1 <= col <= MAX_COLUMNS:
+        raise ValueError(f"column {col} is outside A to XFD")
+    out = ""
+    while col:
+        col, rem = divmod(col - 1, 26)
+        out = chr(65 + rem) + out
+    return out
 
 
-def name_problem(name: str) -> str | None:
-    """Why Excel would refuse ``name``, or None if it is a legal defined name. Built-in names
-    (``_xlnm.Print_Area`` and the like) are legal."""
-    if name.startswith("_xlnm."):
-        return None
-    if not name:
-        return "is empty"
-    if len(name) > MAX_LENGTH:
-        return f"has {len(name)} characters (at most {MAX_LENGTH})"
-    if not _CHARS.match(name):
-        return "must start with a letter, an underscore or a backslash and hold only letters, digits, underscores, dots"
-    m = _A1.match(name)
-    if m and _column(m.group(1)) <= MAX_COLUMNS and 1 <= int(m.group(2)) <= MAX_ROWS:
-        return f"is the cell reference {m.group(1).upper()}{m.group(2)} (A1 style)"
-    if _R1C1.match(name):
-        return "is a cell reference in R1C1 style (or R or C)"
-    return None
+@lru_cache(maxsize=4096)
+def rc(ref: str) -> tuple[int, int]:
+    """'C5' (or '$C$5') -> (5, 3), 1-based row and column (cached: every result cell is
+    placed from its area's anchor)."""
+    m = _BARE_CELL.match(ref.replace("$", "").strip())
+    if not m or int(m.group(2)) < 1:
+        raise ValueError(f"{ref!r} is not a cell reference")
+    return int(m.group(2)), column_number(m.group(1))
 
 
-def check_defined_names(names: list[str]) -> None:
-    """Raise ValueError naming the first name Excel would refuse, or a repeat (names are
-    the same without regard to case)."""
-    seen: dict[str, str] = {}
-    for n in names:
-        why = name_problem(n)
-        if why:
-            raise ValueError(f"defined name {n!r} {why}; Excel would remove it")
-        key = n.lower()
-        if key in seen and not n.startswith("_xlnm."):
-            raise ValueError(f"defined name {n!r} repeats {seen[key]!r} (names are compared without regard to case)")
-        seen.setdefault(key, n)
+def ref(row: int, col: int, absolute: bool = False) -> str:
+    """(5, 3) -> 'C5' (or '$C$5')."""
+    c = column_letters(col)
+    return f"${c}${row}" if absolute else f"{c}{row}"
+
+
+def span(cell_or_range: str) -> tuple[int, int, int, int]:
+    """'B6:E25' -> (6, 2, 25, 5): first row, first column, last row, last column (1-based;
+    a single cell spans itself)."""
+    parts = cell_or_range.replace("$", "").split(":")
+    (r0, c0), (r1, c1) = rc(parts[0]), rc(parts[-1])
+    return min(r0, r1), min(c0, c1), max(r0, r1), max(c0, c1)
+
+
+def absolute(span: str) -> str:
+    """A cell, a range, whole rows ("20:21") or whole columns ("A:A") as an absolute
+    reference: $C$5, $A$1:$M$54, $20:$21, $A:$A."""
+    return ":".join(ref(*rc(p), absolute=True) if _BARE_CELL.match(p) else f"${p}" for p in span.split(":"))
+
+
+def qualified(sheet: str, span: str) -> str:
+    """A reference with its sheet, for a defined name: 'Input & Output'!$C$5, 'Flights'!$1:$2."""
+    return "'" + sheet.replace("'", "''") + "'!" + absolute(span)
 
 
 # ---------------------------------------------------------------------- what a name points at
 class BadReference(ValueError):
     """A defined name's text that is not one block of cells on one sheet; the message says
     what it is instead, in words ("points to a deleted cell (#REF!)")."""
-
-
-_CELL = re.compile(r"^\$?([A-Za-z]{1,3})\$?(\d+)$")
-_COLS = re.compile(r"^\$?([A-Za-z]{1,3}):\$?([A-Za-z]{1,3})$")
-_ROWS = re.compile(r"^\$?(\d+):\$?(\d+)$")
 
 
 def cell_block(text: str) -> tuple[int, int, int, int]:
@@ -90,10 +97,10 @@ def cell_block(text: str) -> tuple[int, int, int, int]:
         raise BadReference(f"is {_quote(t)}, not a cell or a block of cells")
     ends = []
     for p in parts:
-        m = _CELL.match(p)
+        m = CELL.match(p)
         if not m:
             raise BadReference(f"is {_quote(t)}, not a cell or a block of cells")
-        row, col = int(m.group(2)), _column(m.group(1))
+        row, col = int(m.group(2)), column_number(m.group(1))
         if not (1 <= row <= MAX_ROWS and 1 <= col <= MAX_COLUMNS):
             raise BadReference(f"is {_quote(t)}, beyond the sheet's last column (XFD) or row ({MAX_ROWS:,})")
         ends.append((row, col))
@@ -101,7 +108,7 @@ def cell_block(text: str) -> tuple[int, int, int, int]:
     return min(r0, r1), min(c0, c1), max(r0, r1), max(c0, c1)
 
 
-def _whole(kind: str, span: str):
+def _whole(kind: str, span: str) -> tuple[int, int, int, int]:
     raise BadReference(f"refers to whole {kind} {span}, not a block of cells")
 
 
@@ -135,19 +142,5 @@ def reference(text: str) -> tuple[str, str]:
     if "," in rest or "!" in rest or "(" in rest:
         raise BadReference(f"is {_quote(t)}, not one block of cells (several areas, or a formula)")
     r0, c0, r1, c1 = cell_block(rest)
-    first = f"{_letters(c0)}{r0}"
-    return sheet, first if (r0, c0) == (r1, c1) else f"{first}:{_letters(c1)}{r1}"
-
-
-def column_letters(col: int) -> str:
-    """1 -> 'A', 16384 -> 'XFD'."""
-    if not 1 <= col <= MAX_COLUMNS:
-        raise ValueError(f"column {col} is outside A to XFD")
-    out = ""
-    while col:
-        col, rem = divmod(col - 1, 26)
-        out = chr(65 + rem) + out
-    return out
-
-
-_letters = column_letters
+    first = ref(r0, c0)
+    return sheet, first if (r0, c0) == (r1, c1) else f"{first}:{ref(r1, c1)}"
