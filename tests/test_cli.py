@@ -351,16 +351,16 @@ def test_starting_the_command_line_loads_nothing_heavy():
 
 
 def test_ctrl_c_while_the_heavy_modules_load_is_a_message_not_a_traceback(tmp_path, capsys, monkeypatch):
-    import builtins
+    import importlib
     book = new_book(tmp_path)
     before = digest(book)
-    real = builtins.__import__
+    real = importlib.import_module
 
-    def interrupted(name, globals_=None, locals_=None, fromlist=(), level=0):
-        if level == 1 and name == "commands.run":
+    def interrupted(name, package=None):
+        if name == ".commands.run":   # the run's module, with numpy and the model, is loading
             raise KeyboardInterrupt
-        return real(name, globals_, locals_, fromlist, level)
-    monkeypatch.setattr(builtins, "__import__", interrupted)
+        return real(name, package)
+    monkeypatch.setattr(importlib, "import_module", interrupted)
     rc, out, err = cli(book, "--points", 200, capsys=capsys)
     assert rc == 130 and err == "driftsheet: interrupted; the workbook is unchanged\n" and digest(book) == before
 

@@ -4,6 +4,9 @@ the stored simulation's own conditions beside that simulation's apogee, with the
 (docs/MODEL.md "The ascent against OpenRocket"). It writes nothing."""
 from __future__ import annotations
 
+import argparse
+import json
+import sys
 from pathlib import Path
 
 from ..errors import DriftsheetError, InputError
@@ -11,6 +14,8 @@ from ..model.ascent import DYNAMIC, INSTANT
 from ..model.ascent_check import ALT_TOL, POS_FLOOR_M, POS_TOL, Comparison, as_simulated
 from ..model.ascent_source import SIMULATION, AscentSource
 from ..model.wording import pct
+from .arguments import command_parser, quiet_option
+from .console import jsonable
 
 DESIGN_SUFFIXES = (".ork",)
 
@@ -18,10 +23,10 @@ DESIGN_SUFFIXES = (".ork",)
 def design_sources(path: Path, simulation: str | None = None, first: bool = False) -> list[AscentSource]:
     """Every simulation of an OpenRocket design whose data branch holds thrust (or the one named;
     or, ``first``, the first)."""
-    from .import_design import design_bytes, design_root
     from ..model.databranch import ascent_table, flown_conditions, has_thrust
     from ..model.design import launch_length_m
     from ..workbook.safe_io import digest
+    from .import_design import design_bytes, design_root
     raw = design_bytes(path)   # read once: a regular file, at most a design's size
     root = design_root(path, raw)
     if root.tag != "openrocket":
@@ -51,8 +56,8 @@ def design_sources(path: Path, simulation: str | None = None, first: bool = Fals
 
 def book_sheet(path: Path) -> tuple:
     """(the book's checked inputs, its Ascent sheet) of a book, read only."""
-    from .book import open_run
     from ..workbook.ascent_sheet import read_ascent
+    from .book import open_run
     with open_run(path, write=False) as run:
         src = read_ascent(run.path, run.data, run.owned_sheets)
         if src is None:
@@ -149,3 +154,50 @@ def docs_table(folder: Path) -> tuple[str, list[Comparison]]:
         rows.append(markdown_row(path.name, c))
     return ("\n".join([MARKDOWN_HEADER, *rows]) + "\n\n" + summary_line(cs) + ".\n\nWith instant weathercocking "
             "(weathercock = instant): " + summary_line(instant) + ".\n", cs)
+
+
+def parser() -> argparse.ArgumentParser:
+    p = command_parser("ascent", "The ascent on its own: apogee flown in the book's winds from its Ascent "
+                                 "sheet; with --as-simulated (and always for an OpenRocket design) flown "
+                                 "in the stored simulation's own conditions beside that simulation's "
+                                 "apogee, with the differences. Writes nothing.")
+    p.add_argument("path", type=Path, help="the driftsheet workbook (.xlsx/.xlsm) with an Ascent sheet, or an "
+                                           "OpenRocket design (.ork)")
+    p.add_argument("--as-simulated", action="store_true",
+                   help="fly the stored simulation's wind, rod and site (ISA air) and compare with its apogee")
+    p.add_argument("--simulation", metavar="NAME", help="of a design: only this simulation")
+    p.add_argument("--weathercock", choices=("dynamic", "instant"), default="dynamic",
+                   help="as simulated: the body's own pitch dynamics (the default) or along the airspeed at once "
+                        "(a book's run follows its weathercock input)")
+    p.add_argument("--json", action="store_true", help="print the figures as JSON")
+    quiet_option(p)
+    return p
+
+
+def run(a) -> int:
+    from ..workbook.targets import Target, check_targets
+    check_targets([Target("the book" if a.path.suffix.lower() not in DESIGN_SUFFIXES else "the design", a.path,
+                          written=False)])
+    from ..input_files import check_input
+    check_input(a.path, "a driftsheet workbook or an OpenRocket design")
+    if a.as_simulated or a.path.suffix.lower() in DESIGN_SUFFIXES:
+        cs = comparisons(a.path, a.simulation, a.weathercock)
+        if a.json:
+            print(json.dumps(jsonable(dict(comparisons=[c.to_dict() for c in cs], summary=summary_line(cs))),
+                             indent=1, allow_nan=False))
+            return 0
+        for c in cs:
+            print("\n".join(comparison_lines(c)))
+        if len(cs) > 1:
+            print(summary_line(cs))
+        return 0
+    point, warnings = book_apogee(a.path)
+    for w in warnings:
+        print(f"driftsheet: warning: {w}", file=sys.stderr)
+    if a.json:
+        print(json.dumps(jsonable(dict(apogee=point.to_dict(), warnings=warnings)), indent=1, allow_nan=False))
+    else:
+        print(f"Apogee      {point.describe()}")
+        print(f"            {point.time_s:.1f} s after ignition; off the rod at {point.rod_exit_ms:.1f} m/s, "
+              f"{point.rod_exit_aoa_deg:.0f}° of angle of attack")
+    return 0

@@ -18,8 +18,18 @@ from ..model.wording import counted
 from ..workbook.ownership import owned_sheet_names
 from ..workbook.package import Package
 from ..workbook.reader import check_inputs
-from ..workbook.safe_io import (BookLock, check_readable, check_writable, copy_note, digest, hard_link_note,
-                               read_workbook_bytes, real_target, remove_stale_temps, save_atomic)
+from ..workbook.safe_io import (
+    BookLock,
+    check_readable,
+    check_writable,
+    copy_note,
+    digest,
+    hard_link_note,
+    read_workbook_bytes,
+    real_target,
+    remove_stale_temps,
+    save_atomic,
+)
 from ..workbook.targets import output_target
 from ..workbook.writer import stamp_copy
 from ..workbook.xlsx_reader import BookInputs, read_book_inputs

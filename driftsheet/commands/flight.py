@@ -8,14 +8,16 @@ and their ascent's winds their rows on 'Flight F214'.
 """
 from __future__ import annotations
 
+import argparse
 import datetime as _dt
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import DriftsheetError, InputError
+from ..errors import DriftsheetError, InputError, option_expected
 from ..model.tracks import TOP_FT, RecordedFlight, clean_track, recorded_flight
-from ..winds.tracks import read_track
 from ..model.wording import counted
+from ..winds.tracks import read_track
+from .arguments import command_parser, quiet_option
 
 
 @dataclass(frozen=True)
@@ -66,3 +68,45 @@ def summary(read: FlightsRead, out: Path) -> str:
     lines += [f"  {c}" for c in read.cleaning]
     lines += [f"  left out: {name}: {why}" for name, why in read.refused]
     return "\n".join(lines)
+
+
+def parser() -> argparse.ArgumentParser:
+    p = command_parser("flight", "Read recorded GPS tracks (radiosondy.info exports or CSV) into a flights "
+                                 "workbook for `driftsheet verify` and `driftsheet calibrate`.")
+    p.add_argument("tracks", type=Path, nargs="+", help="track files, one flight each")
+    p.add_argument("-o", "--output", type=Path, required=True, help="the flights workbook to write (.xlsx)")
+    p.add_argument("--top-ft", default=None, help="where the predicted descent starts, ft AMSL (default 24,000)")
+    p.add_argument("--time-zone", default=None,
+                   help="the zone of a track's local times (eosstracker's packettime): an IANA name such as "
+                        "America/Denver, or an offset such as -07:00")
+    p.add_argument("--force", action="store_true", help="replace an existing output")
+    quiet_option(p)
+    return p
+
+
+def run(a) -> int:
+    from ..model.tracks import TOP_FT
+    from ..workbook.flights import flights_template_bytes
+    from ..workbook.safe_io import save_atomic
+    from ..workbook.targets import Target, check_targets
+    top = TOP_FT
+    if a.top_ft is not None:
+        from ..errors import InputError
+        from ..model.rules import between
+        try:
+            top = between(1_000, 60_000).convert("top_ft", a.top_ft, "ft AMSL")
+        except InputError as e:
+            raise DriftsheetError(f"option --top-ft {e.problem}; expected {option_expected(e.expected)}") from None
+    check_targets([Target("the tracks", t, written=False) for t in a.tracks] + [Target("-o", a.output, "xlsx")])
+    if a.output.exists() and not a.force:
+        raise DriftsheetError(f"{a.output}: already exists; it was left as it is (use --force to replace it)")
+    from ..workbook.safe_io import BookLock
+    with BookLock(a.output):   # as every command that writes a book
+        read = read_tracks(a.tracks, top, a.time_zone)
+        if not read.flights:
+            raise DriftsheetError("no track is a usable flight: " + "; ".join(f"{n}: {w}" for n, w in read.refused))
+        levels = [[f.name, *row] for f in read.flights for row in f.f214]
+        save_atomic(flights_template_bytes([f.record for f in read.flights], levels), a.output)
+    print(summary(read, a.output))
+    print(f"Next: `driftsheet verify {a.output}` judges every error model on them")
+    return 0

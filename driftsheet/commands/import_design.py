@@ -8,17 +8,20 @@ file's name. It is parsed with defusedxml: no DTD, no entities (an XML bomb is r
 """
 from __future__ import annotations
 
+import argparse
 import gzip
 import io
+import sys
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import DriftsheetError, InputError
 from ..model.design import DescentCheck, Design, deploy_delays, descent_check, design_inputs, read_design
-from ..model.rocksim import read_rocksim
 from ..model.inputs import SPEC_BY_KEY, Inputs
+from ..model.rocksim import read_rocksim
 from ..workbook.design_sheet import design_sheet
+from .arguments import command_parser, force_option, quiet_option
 
 #: Decimal places of each imported input as the book's cell holds it (a user's precision).
 PLACES = {"apogee_ft": 0, "main_ft": 0, "fin_area_sqin": 2, "apogee_offset_m": 1, "apogee_offset_bearing_deg": 1,
@@ -91,9 +94,10 @@ def _bounded(stream, path: Path, member: str, declared: int) -> bytes:
 
 def design_root(path: Path, raw: bytes | None = None):
     """The root element of a design file's XML (of its bytes ``raw``, read here if not given)."""
+    from xml.etree.ElementTree import ParseError
+
     from defusedxml import DefusedXmlException
     from defusedxml import ElementTree as DET
-    from xml.etree.ElementTree import ParseError
     data = design_xml(path, raw)
     try:
         return DET.fromstring(data, forbid_dtd=True)
@@ -198,10 +202,10 @@ def import_into(design: Path, data: bytes, book: Path, simulation: str | None = 
     """The package of the book ``data`` (named ``book``) with the rocket of ``design`` in its
     inputs and its Design and Ascent sheets, made in memory: nothing is written, so a design
     that cannot be imported leaves every file as it was. Returns (the package, :class:`Imported`)."""
+    from ..workbook.ascent_sheet import ascent_sheet
     from ..workbook.package import Package
     from ..workbook.safe_io import digest as sha
     from ..workbook.template import write_inputs
-    from ..workbook.ascent_sheet import ascent_sheet
     from ..workbook.writer import write_owned_sheets
     from ..workbook.xlsx_reader import read_book_inputs
     design, book = Path(design), Path(book)
@@ -289,7 +293,8 @@ def import_motor(motor: Path, book: Path, out: Path | None = None):
     from ..model.motor import read_eng
     from ..workbook.ascent_sheet import ascent_sheet
     from ..workbook.package import Package
-    from ..workbook.safe_io import BookLock, digest as sha, read_workbook_bytes, real_target, save_atomic
+    from ..workbook.safe_io import BookLock, read_workbook_bytes, real_target, save_atomic
+    from ..workbook.safe_io import digest as sha
     from ..workbook.stale import mark_stale
     from ..workbook.targets import output_target
     from ..workbook.writer import stamp_copy, write_owned_sheets
@@ -321,3 +326,56 @@ def import_motor(motor: Path, book: Path, out: Path | None = None):
             stamp_copy(pkg, book)
         save_atomic(pkg.write, target)
     return m, notes
+
+
+def parser() -> argparse.ArgumentParser:
+    p = command_parser("import", "Fill the book's rocket and descent inputs from an OpenRocket (.ork) or "
+                                 "RockSim (.rkt) design: the body, the fins, the chutes and their "
+                                 "deployment, and from a stored simulation the apogee (and, from "
+                                 "OpenRocket, the mass at apogee, the apogee's offset and the ascent's "
+                                 "tables on an 'Ascent' sheet). A RASP .eng motor file writes the Ascent "
+                                 "sheet alone.")
+    p.add_argument("design", type=Path, help="the design: OpenRocket .ork (a zip, a gzip or plain XML) or RockSim .rkt; "
+                                             "or a RASP .eng motor file, for the ascent")
+    p.add_argument("book", type=Path, help="the driftsheet workbook to fill (.xlsx/.xlsm)")
+    p.add_argument("-o", "--output", type=Path, help="write into a copy here and leave BOOK untouched")
+    force_option(p)
+    p.add_argument("--simulation", metavar="NAME", help="the stored simulation to take the apogee and mass from")
+    quiet_option(p)
+    return p
+
+
+def run(a) -> int:
+    from ..workbook.targets import Target, book_targets, check_targets
+    if a.book.suffix.lower() in (".ork", ".rkt") and a.design.suffix.lower() in (".xlsx", ".xlsm"):
+        raise DriftsheetError(f"{a.book.name} is the design and {a.design.name} the book: give the design first, "
+                              f"`driftsheet import {a.book} {a.design}`; nothing was changed")
+    check_targets([Target("the design", a.design, written=False)] + book_targets(a.book, a.output), a.force)
+    design_exists(a.design)
+    if a.design.suffix.lower() == ".eng":
+        m, notes = import_motor(a.design, a.book, a.output)
+        for n in notes:
+            print(f"driftsheet: warning: {n}", file=sys.stderr)
+        print(f"Motor from {a.design.name}: {m.name} ({m.maker}), {m.total_impulse_ns:,.0f} N s over {m.burn_s:.2f} s, "
+              f"propellant {m.propellant_kg:g} kg")
+        print(f"Written into {a.output or a.book}: an 'Ascent' sheet (the rest of the book as it was); the ascent "
+              f"flies it with the book's mass and ascent_cd where ascent is yes")
+        return 0
+    imp = import_design(a.design, a.book, a.output, a.simulation)
+    for n in imp.notes:
+        print(f"driftsheet: warning: {n}", file=sys.stderr)
+    d = imp.design
+    print(f"Rocket from {a.design.name} ({d.creator}" + (f", simulation {imp.simulation!r})" if imp.simulation else ")")
+          + f": {d.name}")
+    for k, v in imp.values.items():
+        print(f"  {k:<26} {v:>12,.{PLACES.get(k, 3)}f}   {imp.sources.get(k, '')}")
+    if imp.check:
+        print(f"Check       {imp.check}")
+    print(f"Written into {a.output or a.book} (the rest of the book as it was; a 'Design' sheet says where each "
+          f"value came from)")
+    return 0
+
+
+def design_exists(design: Path) -> None:
+    from ..input_files import check_input
+    check_input(design, DESIGN + (", or a RASP .eng motor file" if design.suffix.lower() == ".eng" else ""))

@@ -9,31 +9,56 @@ sheet is written.
 """
 from __future__ import annotations
 
+import argparse
+import json
+import sys
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from ..errors import DriftsheetError, InputError
+from .. import __version__, utc
+from ..errors import DriftsheetError, InputError, option_expected
 from ..model.decision import configured_model
 from ..model.geo import to_east_north, to_latlon
-from ..model.limits import (BOOK_WINDS, RESOLUTION_FT, STEP_FT, TRIAL_START_POINTS, BestPad, Limit, apogee_limit,
-                           best_pad, headline, risk_of, sweep_apogees)
+from ..model.limits import (
+    BOOK_WINDS,
+    RESOLUTION_FT,
+    STEP_FT,
+    TRIAL_START_POINTS,
+    BestPad,
+    Limit,
+    apogee_limit,
+    best_pad,
+    headline,
+    risk_of,
+    sweep_apogees,
+)
 from ..model.montecarlo import new_seed
 from ..model.rso import Boundary, launch_area_from_inputs
 from ..model.simulate import age_warning, check_warnings, simulate
+from ..model.surface import over_limit_wind
 from ..model.sweep import Draws, Sweep, sweepable
 from ..model.wind import WindProfile
-from ..model.surface import over_limit_wind
-from .. import utc
-from .book import open_run
 from ..utc import past_note
-from .window import (age_at_launch, age_words, hours_asked, judged_facts, plan_hours, said_facts, said_once,
-                             stored_hours, unused_age)
 from ..workbook import layout as L
+from ..workbook.flown import HOURLY_KEYS, flown_inputs
 from ..workbook.forecast_sheets import winds_of_book
 from ..workbook.limits_sheet import limits_sheet
-from ..workbook.flown import HOURLY_KEYS, flown_inputs
 from ..workbook.stale import mark_changed_inputs
 from ..workbook.writer import write_owned_sheets
+from .arguments import book_or_nothing, book_parser
+from .book import open_run
+from .console import Progress, jsonable
+from .window import (
+    age_at_launch,
+    age_words,
+    hours_asked,
+    judged_facts,
+    plan_hours,
+    said_facts,
+    said_once,
+    stored_hours,
+    unused_age,
+)
 
 
 @dataclass
@@ -260,3 +285,90 @@ def _limit_at_pad(inp, ens, src, cautious, best: BestPad, step_ft: float, sw) ->
     def fly(i):
         return simulate(i, ensemble=ens, wind_source=src, compare_models=cautious, keep_passes=True)
     return apogee_limit(inp, fly, top, step_ft=step_ft, risk=lambda r: risk_of(r, *shift), book_ft=inp.apogee_ft)
+
+
+def parser() -> argparse.ArgumentParser:
+    p = book_parser("limits", "The highest apogee whose P(outside) stays under the threshold in today's "
+                      "winds (by hour with --hours), and the best pad in the launch area. Writes a 'Limits' sheet.",
+                      "the driftsheet workbook (.xlsx/.xlsm) with a range boundary", no_save=True)
+    p.add_argument("--hours", action="store_true", help="a limit for every hour stored on the Forecast sheet")
+    p.add_argument("--from", dest="start", metavar="TIME", help="first hour, ISO 8601 UTC (implies --hours)")
+    p.add_argument("--to", dest="end", metavar="TIME", help="last hour, ISO 8601 UTC (implies --hours)")
+    p.add_argument("--points", help="passes a trial (doubled until it decides; default the book's)")
+    p.add_argument("--seed", help="random seed, the same for every trial (overrides the workbook)")
+    p.add_argument("--step-ft", default="500", help="apogee steps the user can fly (default 500 ft)")
+    p.add_argument("--area-radius", help="the launch area: pads within this many m of today's (default the book's "
+                                         "launch_area_radius_m or launch area polygon)")
+    p.add_argument("--json", action="store_true", help="print the limits as JSON")
+    p.add_argument("--kml", type=Path, metavar="FILE", help="also save a KML map with the launch area and the best pad")
+    p.add_argument("--geojson", type=Path, metavar="FILE", help="also save a GeoJSON map of the same")
+    p.add_argument("--report", type=Path, metavar="PDF", help="also save the limits page: the limits, the trials, "
+                                                              "and the map with the launch area and the best pad")
+    return p
+
+
+def run(a) -> int:
+    from ..errors import InputError
+    from ..workbook.targets import check_targets, outputs, written_stamp
+    check_targets(book_or_nothing(a) + outputs(a.book, kml=a.kml, geojson=a.geojson, report=a.report), a.force)
+    from ..model.rules import between
+    try:
+        step = between(100, 10_000).convert("step_ft", a.step_ft, "ft")
+        radius = None if a.area_radius is None else between(1, 100_000).convert("area_radius", a.area_radius, "m")
+    except InputError as e:
+        raise DriftsheetError(f"option --{e.key.replace('_', '-')} {e.problem}; "
+                              f"expected {option_expected(e.expected)}") from None
+    progress = Progress(enabled=not a.quiet, unit="hours")
+    o = run_limits(a.book, a.output, hours=a.hours, start=a.start, end=a.end, points=a.points, seed=a.seed,
+                   area_radius_m=radius, step_ft=step, write=not a.no_save, progress=progress,
+                   need_area="/".join(o for o, v in (("--kml", a.kml), ("--geojson", a.geojson)) if v) or None)
+    progress.finish()
+    for n in o.notes:
+        print(f"driftsheet: warning: {n}", file=sys.stderr)
+    if a.kml or a.geojson:   # a launch area is there: run_limits refused before the search without one
+        from ..outputs import maps
+        from ..workbook.safe_io import save_atomic
+        if a.kml:
+            save_atomic(maps.kml(o.result, a.book.stem, o.best, o.area, written_stamp(a.book)).encode("utf-8"), a.kml)
+        if a.geojson:
+            save_atomic(maps.geojson(o.result, o.best, o.area, written_stamp(a.book)).encode("utf-8"), a.geojson)
+    if a.report:
+        from ..outputs.limits_page import save_limits_pdf
+        from ..workbook.safe_io import save_atomic
+        save_atomic(lambda f: save_limits_pdf(o, o.about, f, a.book.name, written_stamp(a.book)), a.report)
+    if a.json:
+        print(json.dumps(jsonable(o.to_dict()), indent=1))
+        return 0
+    from ..model.limits import BOOK_WINDS
+    from ..model.window import JUDGED_LABELS
+    about = dict(o.about)
+    models = list(dict.fromkeys(t.model for _, lim in o.rows for t in lim.trials))
+    print(f"driftsheet {__version__}: apogee limits, seed {o.seed}, "
+          + (f"{models[0]} model" if len(models) == 1 else
+             f"the {' or '.join(models)} model, the most cautious in each trial (advice_rule cautious)" if models
+             else "no trial flown"))
+    for key in ("Winds", "Error model", "Forecast age", *JUDGED_LABELS[:2], "Search"):
+        if about.get(key):
+            print(f"{key:<18} {about[key]}")
+    lines = [(t, lim.describe(), f" ({lim.why_undecided()})" if lim.undecided else "") for t, lim in o.rows]
+    whys = [w for _, _, w in lines if w]
+    # a reason many hours share is said once, below them, each hour naming it by its number
+    shared = {w: i for i, w in enumerate(dict.fromkeys(w for w in whys if whys.count(w) > 1), start=1)}
+    one = len(shared) == 1 and len(set(whys)) == 1
+    for t, text, why in lines:
+        if why in shared:
+            text = text.replace(why, "" if one else f" (reason {shared[why]})")
+        print(f"{t or BOOK_WINDS:<18} {text}")
+    for why, i in shared.items():
+        print(f"{'Undecided' if one else f'Reason {i}':<18} {why.strip(' ()')}"
+              + (", at every hour undecided above" if one else ""))
+    if about.get("Verdict"):
+        print(about["Verdict"])
+    uncertain = about.get("Limit's uncertainty")
+    if uncertain:
+        print(f"The limit's uncertainty: {uncertain}")
+    if o.best:
+        print(f"Best pad           {o.best.describe()}{o.best_limit.there()}")
+    if o.output:
+        print(f"Written to the 'Limits' sheet of {o.output}")
+    return 0

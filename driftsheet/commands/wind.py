@@ -8,37 +8,57 @@ writes, saves atomically and leaves the book untouched on any failure.
 """
 from __future__ import annotations
 
+import argparse
 import datetime as _dt
 import re
+import sys
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from .. import utc
 from ..errors import DriftsheetError, ForecastProblem, InputError
 from ..excel.xlsm import drop_macros
 from ..model.atmosphere import sea_level_from_site
 from ..model.geo import distance_words
 from ..model.inputs import SPEC_BY_KEY, Inputs
 from ..model.profiles import MIN_ROWS, f214_rows
+from ..model.wording import counted, were
 from ..units import FT
-from .. import utc
 from ..utc import UTC, NotWholeHour, hour_text, parse_hour, parse_utc, past_note
 from ..winds import files as wfiles
 from ..winds import openmeteo as om
 from ..workbook import layout as L
-from ..workbook.forecast_sheets import (FLIGHT_TOP_FACT, SITE_ALT_FACT, SITE_FACT, STATION_FACT, Provenance,
-                                       forecast_sheet, marked_stale, read_stored, stale_note, station_phrase)
+from ..workbook.forecast_sheets import (
+    FLIGHT_TOP_FACT,
+    SITE_ALT_FACT,
+    SITE_FACT,
+    STATION_FACT,
+    Provenance,
+    forecast_sheet,
+    marked_stale,
+    read_stored,
+    stale_note,
+    station_phrase,
+)
 from ..workbook.ownership import owned_sheet_names
 from ..workbook.package import Package
 from ..workbook.reader import Locator
-from ..workbook.targets import output_target
-from ..workbook.safe_io import (BookLock, check_writable, copy_note, digest, read_workbook_bytes, real_target,
-                               save_atomic)
+from ..workbook.safe_io import (
+    BookLock,
+    check_writable,
+    copy_note,
+    digest,
+    read_workbook_bytes,
+    real_target,
+    save_atomic,
+)
 from ..workbook.stale import mark_stale
+from ..workbook.targets import output_target
 from ..workbook.template import write_inputs
 from ..workbook.writer import stamp_copy, write_owned_sheets
 from ..workbook.xlsx_reader import read_book_inputs
-from ..model.wording import counted, were
+from .arguments import book_parser
 
 MAX_HOURS = 72
 ENSEMBLE_TITLE = "The ensemble's members: the deep forecast error of error_model forecast or ensemble"
@@ -460,3 +480,47 @@ def _atmosphere(surface: dict, values: dict, loc: Locator, book: str, site_ft: f
     r = _input(values, loc, "gas_constant", book)
     p0, t0, rho0 = sea_level_from_site(float(t2) + 273.15, float(msl), site_ft * FT, lapse, r)
     return dict(pressure_mb=round(p0, 2), temp0_k=round(t0, 2), density0=round(rho0, 4))
+
+
+def parser() -> argparse.ArgumentParser:
+    from ..winds.openmeteo import DEFAULT_MODEL
+    p = book_parser("wind", "Fill the F214 Input area from the Open-Meteo forecast for the launch site "
+                      "(the Met Office's model by default), a University of Wyoming sounding or a CSV table, and keep "
+                      "where the winds came from on a 'Forecast' sheet. Needs a network unless --sounding or --csv "
+                      "is given. The forecast and ensemble services' base URLs may be moved with the environment "
+                      "variables DRIFTSHEET_FORECAST_URL and DRIFTSHEET_ENSEMBLE_URL (a mirror, or a test server).",
+                      "the driftsheet workbook (.xlsx/.xlsm)")
+    p.add_argument("--lat", type=float, help="latitude of the launch site (default: the book's)")
+    p.add_argument("--lon", type=float, help="longitude of the launch site, east positive (default: the book's)")
+    p.add_argument("--time", help="valid time, ISO 8601 in UTC, a whole hour (default: the next whole hour)")
+    p.add_argument("--hours", type=int, help="hourly profiles to store from --time, for a launch window (default 1; "
+                                             "with --csv, every hour the table holds)")
+    p.add_argument("--model", help=f"forecast model (default {DEFAULT_MODEL}; also best_match, ecmwf_ifs025, "
+                                   "gfs_seamless, icon_seamless...)")
+    p.add_argument("--ensemble", metavar="MODEL", help="also fetch this ensemble's members (ecmwf_ifs025, gfs05)")
+    p.add_argument("--sounding", type=Path, metavar="FILE", help="a University of Wyoming TEXT:LIST sounding")
+    p.add_argument("--csv", type=Path, metavar="FILE", help="a CSV table: height (ft or m AMSL), direction, speed")
+    p.add_argument("--atmosphere", action="store_true", help="also set the density model's sea-level pressure, "
+                                                             "temperature and density from the forecast")
+    p.add_argument("--heights-agl", action="store_true", help="the --csv table's heights are above the launch site "
+                                                              "(AGL): add the book's launch-site altitude")
+    return p
+
+
+def run(a) -> int:
+    from ..workbook.targets import Target, book_targets, check_targets
+    reads = [Target(f"--{k}", v, written=False) for k, v in (("sounding", a.sounding), ("csv", a.csv)) if v]
+    check_targets(book_targets(a.book, a.output) + reads, a.force)
+    o = fetch_winds(a.book, a.output, lat=a.lat, lon=a.lon, time=a.time, hours=a.hours, model=a.model,
+                    ensemble=a.ensemble, sounding=a.sounding, csv=a.csv, atmosphere=a.atmosphere,
+                    heights_agl=a.heights_agl)
+    for n in o.notes:
+        print(f"driftsheet: warning: {n}", file=sys.stderr)
+    when = f" for {o.times[0]}" if o.times and o.times[0] else " (no valid time: the table gives none)"
+    print(f"Winds from {o.source}{when}" + (f" ({len(o.times)} hours stored)" if len(o.times) > 1 else "")
+          + (f", with {o.members} ensemble members" if o.members else "") + f": {len(o.rows)} F214 rows written "
+          f"to {o.output}")
+    if o.atmosphere:
+        print("Atmosphere set from the forecast: " + atmosphere_words(o.atmosphere, o.times))
+    print(f"Now run `driftsheet {o.output}`" + (" (with error_model forecast, the members of the F214's hour are its deep error)" if o.members else ""))
+    return 0

@@ -8,11 +8,15 @@ the Results area stay as they were.
 """
 from __future__ import annotations
 
+import argparse
 import datetime as _dt
+import json
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
+from .. import __version__, utc
 from ..errors import DriftsheetError, InputError
 from ..model.decision import configured_model
 from ..model.failures import any_failure, failure_modes, left_out_words
@@ -23,18 +27,28 @@ from ..model.profiles import MIN_ROWS, Ensemble, WindSource, f214_rows
 from ..model.rso import boundary_from_inputs
 from ..model.simulate import simulate
 from ..model.window import JUDGED_LABELS, Hour, Window, window
-from ..model.wording import passes_words, counted
-from .book import book_ascent, open_run
-from .. import utc
+from ..model.wording import counted, passes_words
+from ..model.wording import pct_band as band
 from ..utc import hour_text, parse_utc, past_note
-from .wind import parse_time
 from ..workbook import layout as L
-from ..workbook.forecast_sheets import (Stored, edited_words, f214_as_stored, foreign_sheet_notes, read_stored, site_note,
-                                       stale_note, station_detail)
-from ..workbook.window_sheet import window_sheet
 from ..workbook.flown import HOURLY_KEYS, flown_inputs
+from ..workbook.forecast_sheets import (
+    Stored,
+    edited_words,
+    f214_as_stored,
+    foreign_sheet_notes,
+    read_stored,
+    site_note,
+    stale_note,
+    station_detail,
+)
 from ..workbook.stale import mark_changed_inputs
+from ..workbook.window_sheet import window_sheet
 from ..workbook.writer import write_owned_sheets
+from .arguments import book_or_nothing, book_parser
+from .book import book_ascent, open_run
+from .console import Progress, jsonable
+from .wind import parse_time
 
 HOUR = _dt.timedelta(hours=1)
 MAX_WINDOW_HOURS = 168
@@ -325,3 +339,75 @@ def run_window(path: Path | str, out: Path | str | None = None, *, start: str | 
         run.notes += mark_changed_inputs(run.pkg, inp, run.write)   # Results, a window, limits of other inputs
         run.save()
     return WindowOutcome(win, run.target if write else None, run_seed, inp.points, run.notes, about)
+
+
+def parser() -> argparse.ArgumentParser:
+    p = book_parser("window", "Fly the book's flight in every hour that `driftsheet wind --hours` stored "
+                      "on its 'Forecast' sheet, and mark the safest hour. Writes a 'Launch Window' sheet; the F214 "
+                      "Input and Results areas stay as they are.",
+                      "the driftsheet workbook (.xlsx/.xlsm) with a Forecast sheet", no_save=True)
+    p.add_argument("--from", dest="start", metavar="TIME", help="first hour, ISO 8601 UTC (default: the first stored)")
+    p.add_argument("--to", dest="end", metavar="TIME", help="last hour, ISO 8601 UTC (default: the last stored)")
+    p.add_argument("--points", help="randomised passes each hour, or auto (overrides the workbook)")
+    p.add_argument("--seed", help="random seed, the same every hour (overrides the workbook)")
+    p.add_argument("--report", type=Path, metavar="PDF", help="also save the launch-window page")
+    p.add_argument("--json", action="store_true", help="print the window as JSON on stdout")
+    return p
+
+
+def run(a) -> int:
+    from ..workbook.safe_io import save_atomic
+    from ..workbook.targets import check_targets, outputs, written_stamp
+    check_targets(book_or_nothing(a) + outputs(a.book, report=a.report), a.force)
+    progress = Progress(enabled=not a.quiet, unit="hours")
+    o = run_window(a.book, a.output, start=a.start, end=a.end, points=a.points, seed=a.seed, progress=progress,
+                   write=not a.no_save)
+    progress.finish()
+    for n in o.notes:
+        print(f"driftsheet: warning: {n}", file=sys.stderr)
+    if a.report:
+        from ..outputs.window_page import save_window_pdf
+        save_atomic(lambda f: save_window_pdf(o.window, o.about, f, a.book.name, written_stamp(a.book)), a.report)
+    if a.json:
+        print(json.dumps(jsonable(o.to_dict()), indent=1, allow_nan=False))
+    elif not a.quiet:
+        print(window_summary(o))
+    return 0
+
+
+def window_summary(o) -> str:
+    """The window as a table for the terminal."""
+    from ..model.window import JUDGED_LABELS, NOMINAL_DESCENT, p_descent
+    from ..model.wording import passes_words
+    from ..workbook.layout import WINDOW_SHEET
+    combined = o.window.combined
+    lines = [f"driftsheet {__version__}: launch window of {counted(len(o.window.hours), 'hour')}, "
+             f"{passes_words(o.points, flown_passes(o.window.hours))} an hour, "
+             f"seed {o.seed}" + ("; P(outside) of all descents, weighted by the failure modes' chances" if combined
+                                 else "")]
+    about = dict(o.about)
+    lines += [f"{key:<18} {about[key]}" for key in JUDGED_LABELS[:3] if about.get(key)]   # the modes: in the line above
+    # each figure names its descent: the touchdown and the radius the nominal's, P(outside) perhaps all descents'
+    lines += [f"{'':<27} {'-- ' + NOMINAL_DESCENT + ' --':>21} {p_descent(combined):>31}",
+              f"{'Valid time (UTC)':<18} {'wind mph':>8} {'touchdown m':>11} {'99.7 % m':>9} "
+              f"{'P(outside) (95 % interval)':>31} {'model':>8}  advice"]
+    for h in o.window.hours:
+        if not h.ok:
+            lines.append(f"{h.valid_time:<18} missing: {h.missing}")
+            continue
+        r = h.risk
+        p = band(r.p, r.ci_low, r.ci_high, h.result.p_places) if r else "—"
+        mark = "  <- best" if h is o.window.best else ("  <- least bad, not GO" if h is o.window.least_bad else "")
+        wind = h.wind_text(8)
+        star = "*" if h in o.window.beyond_radius else " "
+        lines.append(f"{h.valid_time:<18} {wind} {h.touchdown_range_m:>11,.0f} "
+                     f"{h.radius_997_m:>8,.0f}{star} {p:>31} {h.model:>8}  "
+                     f"{h.verdict_text if h.verdict else '—'}{mark}")
+    if any(h.ok for h in o.window.hours) and not any(h.risk for h in o.window.hours if h.ok):
+        lines.append("(no range boundary: no P(outside) in any hour; the 99.7 % radius is round the pad)")
+    if o.window.beyond_radius_note():
+        lines.append(o.window.beyond_radius_note())
+    lines.append(f"Best hour   {o.window.best.valid_time if o.window.best else 'none'}: {o.window.why}")
+    if o.output:
+        lines.append(f"Written to the '{WINDOW_SHEET}' sheet of {o.output}")
+    return "\n".join(lines)

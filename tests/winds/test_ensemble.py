@@ -102,7 +102,7 @@ def test_51_agreeing_members_far_inside_are_go_at_one_percent_and_the_count_is_k
     info = r.to_dict()["advice_by_error_model"][0]["member_count_information"]
     assert info["outside"] == 0 and info["members"] == 51 and "information, not the decision" in info["note"]
     assert "fitted as the deep error" in r.model and "sampling uncertainty of 51 members" in r.model
-    from driftsheet.cli import summary
+    from driftsheet.commands.run import summary
     (line,) = [x for x in summary(r, None).splitlines() if x.startswith("Members")]
     assert line == "Members     " + text
 
