@@ -13,6 +13,14 @@ and the products of sines and cosines are sums of cos and sin of theta_i ± thet
 by exp(-var(delta_i ± delta_j) / 2). The landings are not Gaussian (the directions wrap), but
 their first two moments are these exactly: the calibration's likelihood uses them, with no
 sampling noise and no passes.
+
+With correlated slices, var(delta_i ± delta_j) = sigma_i² + sigma_j² ± 2 rho_ij sigma_i sigma_j,
+so each damping is d_i d_j g_ij^(±1), d_i = exp(-sigma_i²/2), g_ij = exp(rho_ij sigma_i sigma_j);
+and cos(theta_i ∓ theta_j), sin(theta_i ± theta_j) expand into products of the slices' own
+sines and cosines. The sums over i, j are then quadratic forms of the damped sines and cosines
+d_i sin theta_i, d_i cos theta_i in the matrices K∘g and K∘/g (K_ij = ts_i ts_j + a_i a_j rho_ij):
+two exponentials of an n x n array, no trigonometry of one (a third of the time). The
+sin(theta_i - theta_j) term, odd in i, j against even matrices, sums to zero and is not formed.
 """
 from __future__ import annotations
 
@@ -48,9 +56,8 @@ def landing_moments(prof: DescentProfile, noise: SliceNoise, correlation_ft: flo
     sig = noise.dir_rad
     damp = np.exp(-0.5 * sig ** 2)
     mean = -np.array([ts * damp @ np.sin(theta), ts * damp @ np.cos(theta)])
-    phi = correlation_phi(prof.mid_amsl_ft, correlation_ft)
     n = prof.n
-    if phi is None:   # independent slices: only i = j, where var(delta_i - delta_j) = 0
+    if correlation_phi(prof.mid_amsl_ft, correlation_ft) is None:   # independent slices: only i = j matters
         k = ts ** 2 + a ** 2
         ep = np.exp(-2.0 * sig ** 2)
         c2, s2 = np.cos(2 * theta), np.sin(2 * theta)
@@ -66,20 +73,18 @@ def landing_moments(prof: DescentProfile, noise: SliceNoise, correlation_ft: flo
         # rho_ij = exp(-|s_i - s_j|), s the height travelled down the slices in units of lambda
         dist = np.zeros(n) if correlation_ft == "profile" else np.concatenate(
             [[0.0], np.cumsum(np.abs(np.diff(prof.mid_amsl_ft)))]) / float(correlation_ft)
+        ds, dc = damp * np.sin(theta), damp * np.cos(theta)    # the damped sines and cosines
         see = snn = sen = 0.0
         for lo in range(0, n, ROWS):
             hi = min(lo + ROWS, n)
             rho = _rho_rows(dist, lo, hi)
-            si, sj = sig[lo:hi, None], sig[None, :]
-            cross = 2.0 * rho * si * sj
-            em = np.exp(-0.5 * (si ** 2 + sj ** 2 - cross))
-            ep = np.exp(-0.5 * (si ** 2 + sj ** 2 + cross))
+            g = np.exp(rho * (sig[lo:hi, None] * sig[None, :]))
             k = ts[lo:hi, None] * ts[None, :] + a[lo:hi, None] * a[None, :] * rho
-            dif = theta[lo:hi, None] - theta[None, :]
-            tot = theta[lo:hi, None] + theta[None, :]
-            cd, ct = np.cos(dif) * em, np.cos(tot) * ep
-            see += 0.5 * np.sum(k * (cd - ct))
-            snn += 0.5 * np.sum(k * (cd + ct))
-            sen += 0.5 * np.sum(k * (np.sin(tot) * ep + np.sin(dif) * em))
+            kg, k_g = k * g, k / g       # K∘g damps cos(theta_i - theta_j), K∘/g cos and sin(theta_i + theta_j)
+            plus, minus = kg + k_g, kg - k_g
+            # sin A sin B = (cos(A - B) - cos(A + B)) / 2, cos A cos B = (cos(A - B) + cos(A + B)) / 2
+            see += 0.5 * (dc[lo:hi] @ minus @ dc + ds[lo:hi] @ plus @ ds)
+            snn += 0.5 * (dc[lo:hi] @ plus @ dc + ds[lo:hi] @ minus @ ds)
+            sen += ds[lo:hi] @ k_g @ dc
     cov = np.array([[see, sen], [sen, snn]]) - np.outer(mean, mean)
     return LandingMoments(mean, cov)
