@@ -1,6 +1,7 @@
 """Helpers shared by the workbook tests."""
 from __future__ import annotations
 
+import functools
 import hashlib
 import math
 import os
@@ -51,9 +52,32 @@ def committed_template_path(suffix: str = ".xlsx") -> Path:
     return ROOT / "templates" / f"driftsheet-template{suffix}"
 
 
+@functools.cache
+def template() -> bytes:
+    """The template's bytes (template_bytes(): the same on every build), built once a
+    process: building it cost a test more than many of them do with the book. The build
+    itself is checked against the committed template in tests/workbook/test_workbook.py."""
+    return template_bytes()
+
+
+@functools.lru_cache(maxsize=32)
+def book_bytes(inp) -> bytes:
+    """template_bytes(inp): a book holding the Inputs ``inp``, built once a process for
+    equal inputs (the build depends on nothing else)."""
+    return template_bytes(inp)
+
+
+@functools.cache
+def xlsm_template() -> bytes:
+    """The macro-enabled template's bytes (xlsm_template_bytes()), built once a process; the
+    build is checked against the committed one in tests/excel/test_vba.py."""
+    from driftsheet.excel.xlsm import xlsm_template_bytes
+    return xlsm_template_bytes()
+
+
 def new_book(folder: Path, name: str = "book.xlsx") -> Path:
     p = folder / name
-    p.write_bytes(template_bytes())
+    p.write_bytes(template())
     return p
 
 

@@ -22,7 +22,7 @@ import pytest
 from driftsheet.model.inputs import paper_example
 from driftsheet.workbook.safe_io import lock_path, temp_prefix
 
-from helpers import ROOT, cli, new_book
+from helpers import ROOT, cli, new_book, xlsm_template
 
 SHARED = ROOT.parent / "shared"
 PRECIOUS = b"the user's precious file\n"
@@ -76,8 +76,7 @@ def folder(tmp_path: Path) -> Path:
     (tmp_path / "i.json").write_text(json.dumps(paper_example(), default=str))
     (tmp_path / "w.csv").write_text("height_ft,direction_deg,speed_kt\n1000,200,10\n3000,210,12\n6000,220,14\n"
                                     "24000,240,30\n")
-    from driftsheet.excel.xlsm import xlsm_template_bytes
-    (tmp_path / "m.xlsm").write_bytes(xlsm_template_bytes())
+    (tmp_path / "m.xlsm").write_bytes(xlsm_template())
     (tmp_path / "tb.xlsx").write_bytes(tilt_book())
     (tmp_path / "precious.txt").write_bytes(PRECIOUS)
     return tmp_path

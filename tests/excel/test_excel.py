@@ -19,7 +19,7 @@ from driftsheet.workbook import layout as L
 from driftsheet.xlsx import a1
 from driftsheet import simulate
 from driftsheet.model.inputs import BOOK_SPECS as SPECS, paper_example
-from driftsheet.excel.xlsm import xlsm_template_bytes
+from helpers import xlsm_template
 
 # xlwings itself is imported by the child process only (importing it here cost each worker a second)
 REMOTE_BAS = Path(importlib.util.find_spec("xlwings").origin).parent / "addin" / "Remote.bas"
@@ -119,7 +119,7 @@ def press(tmp_path, changes=None):
     key = json.dumps(changes, sort_keys=True)
     if key not in _pressed:
         path = tmp_path / "book.xlsm"
-        path.write_bytes(xlsm_template_bytes())
+        path.write_bytes(xlsm_template())
         _pressed[key] = remote(tmp_path, payload(path, changes))["actions"]
     return copy.deepcopy(_pressed[key])
 
@@ -183,7 +183,7 @@ def test_a_0_3_books_scatter_picture_on_the_main_sheet_is_deleted(tmp_path):
     """driftsheet 0.3 put the scatter (a picture under this engine) on Input & Output; it is on
     Landing Points now, so the button's run deletes the main sheet's old one, and only it."""
     path = tmp_path / "book.xlsm"
-    path.write_bytes(xlsm_template_bytes())
+    path.write_bytes(xlsm_template())
     p = payload(path)
     pic = dict(height=100, width=100, left=0, top=0, lock_aspect_ratio=True)
     p["sheets"][0]["pictures"] = [dict(pic, name="My logo", id=1),
@@ -206,7 +206,7 @@ def test_a_typo_is_shown_in_excel_not_as_a_traceback(tmp_path):
 
 def test_inputs_read_through_xlwings_equal_the_openpyxl_reading(tmp_path):
     path = tmp_path / "book.xlsm"
-    path.write_bytes(xlsm_template_bytes())
+    path.write_bytes(xlsm_template())
     values = remote(tmp_path, payload(path), "read")["values"]
     from driftsheet import Inputs
     assert Inputs.from_dict(values) == Inputs.from_dict(paper_example())
@@ -282,7 +282,7 @@ def test_text_typed_on_driftsheets_sheet_is_kept_in_its_notes_by_press_to_run(tm
     from driftsheet.cli import main
     from driftsheet.workbook.sheet_notes import NOTES_TITLE
     path = tmp_path / "book.xlsm"
-    path.write_bytes(xlsm_template_bytes())
+    path.write_bytes(xlsm_template())
     assert main([str(path), "--points", "200", "-q"]) == 0      # the record now knows what it wrote there
     p = payload(path)
     report = next(s for s in p["sheets"] if s["name"] == L.REPORT_SHEET)

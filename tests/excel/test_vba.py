@@ -18,7 +18,7 @@ from driftsheet.excel.vba_project import (DOC_SHEET, MACRO, XLWINGS_REFERENCE, M
 from driftsheet.excel.xlsm import xlsm_template_bytes
 from driftsheet.workbook import layout as L
 
-from helpers import cli, committed_template_path
+from helpers import cli, committed_template_path, xlsm_template
 
 TEXT = (b"Public Sub PressToRun()\r\n    RunPython \"import driftsheet.excel; driftsheet.excel.press_to_run()\"\r\n"
         b"End Sub\r\n' comment line with some repetition repetition repetition\r\n")
@@ -134,7 +134,7 @@ def macro_parts(path: Path):
 
 def test_the_command_line_keeps_the_macros_after_one_and_two_runs(tmp_path, capsys):
     book = tmp_path / "book.xlsm"
-    book.write_bytes(xlsm_template_bytes())
+    book.write_bytes(xlsm_template())
     vba0, _ = macro_parts(book)
     for run in (1, 2):
         rc, out, err = cli(book, "--points", 300, "--seed", run, "-q", capsys=capsys)
@@ -149,7 +149,7 @@ def test_the_command_line_keeps_the_macros_after_one_and_two_runs(tmp_path, caps
 
 def test_xlsm_to_xlsx_output_drops_macros_cleanly(tmp_path, capsys):
     book = tmp_path / "book.xlsm"
-    book.write_bytes(xlsm_template_bytes())
+    book.write_bytes(xlsm_template())
     out = tmp_path / "plain.xlsx"
     assert cli(book, "-o", out, "--points", 200, "--seed", 1, "-q", capsys=capsys)[0] == 0
     with zipfile.ZipFile(out) as z:
@@ -175,7 +175,7 @@ def uno(book: Path, tmp_path: Path, *run):
 @pytest.mark.libreoffice
 def test_libreoffice_sees_our_module_and_the_bound_button(tmp_path):
     book = tmp_path / "book.xlsm"
-    book.write_bytes(xlsm_template_bytes())
+    book.write_bytes(xlsm_template())
     d = uno(book, tmp_path)
     code = d["libraries"]["VBAProject"]["driftsheet"]
     assert "Public Sub PressToRun()" in code and "driftsheet.excel.press_to_run()" in code

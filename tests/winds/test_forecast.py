@@ -18,10 +18,9 @@ from driftsheet.winds import openmeteo as om
 from driftsheet.workbook import layout as L
 from driftsheet.xlsx import a1
 from driftsheet.workbook.forecast_sheets import read_stored
-from driftsheet.workbook.template import template_bytes
 from driftsheet.workbook.xlsx_reader import read_book_inputs
 
-from helpers import cli, digest, named_value, set_cell
+from helpers import book_bytes, cli, digest, named_value, set_cell
 from helpers import read_book
 
 TIME = "2026-12-14T10:00Z"
@@ -33,7 +32,7 @@ def book(tmp_path, name="book.xlsx", **changes):
     d = paper_example()
     d.update(SITE, range_radius_m=3000.0, **changes)
     path = tmp_path / name
-    path.write_bytes(template_bytes(Inputs.from_dict(d)))
+    path.write_bytes(book_bytes(Inputs.from_dict(d)))
     return path
 
 

@@ -15,11 +15,10 @@ from driftsheet.commands.window import run_window
 from driftsheet.workbook import layout as L
 from driftsheet.xlsx import a1
 from driftsheet.workbook.forecast_sheets import read_stored
-from driftsheet.workbook.template import template_bytes
 from driftsheet.workbook.window_sheet import HEADER, excel_time
 from driftsheet.workbook.xlsx_reader import read_book_inputs
 
-from helpers import cli, digest
+from helpers import book_bytes, cli, digest, template
 from helpers import read_book
 
 START = "2026-12-15T09:00Z"
@@ -35,7 +34,7 @@ def window_book(tmp_path, open_meteo, name="window.xlsx", ensemble=None, **chang
              points=3000, seed=4, error_model="paper", correlation_ft="profile")
     d.update(changes)
     path = tmp_path / name
-    path.write_bytes(template_bytes(Inputs.from_dict(d)))
+    path.write_bytes(book_bytes(Inputs.from_dict(d)))
     open_meteo.calm_hours = (2, 3)
     fetch_winds(path, time=START, hours=len(HOURS), ensemble=ensemble)
     return path
@@ -211,7 +210,7 @@ def test_bad_windows_are_refused_and_the_book_is_untouched(tmp_path, open_meteo,
     rc, _, err = cli("window", path, "--from", "tomorrow", capsys=capsys)
     assert rc == 1 and "--from is 'tomorrow'; expected an ISO 8601 time" in err
     plain = tmp_path / "plain.xlsx"
-    plain.write_bytes(template_bytes())
+    plain.write_bytes(template())
     rc, _, err = cli("window", plain, capsys=capsys)
     assert rc == 1 and "no 'Forecast' sheet" in err and "driftsheet wind" in err
     assert digest(path) == before

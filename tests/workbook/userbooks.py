@@ -14,8 +14,10 @@ from driftsheet.xlsx import a1
 from driftsheet.workbook.package import CT, REL_DRAWING, Package
 from driftsheet.workbook.record import read_record
 from driftsheet.workbook.sheetxml import read_cells
-from driftsheet.workbook.template import package_bytes, template_bytes
+from driftsheet.workbook.template import package_bytes
 from driftsheet.workbook.writer import subparts
+
+from helpers import template
 
 X14 = "http://schemas.microsoft.com/office/spreadsheetml/2009/9/main"
 SPARKLINES = (f'<extLst><ext uri="{{05C60535-1F16-4fd2-B633-F4F36F0B64E0}}" xmlns:x14="{X14}">'
@@ -38,7 +40,7 @@ CUSTOM_XML = b'<?xml version="1.0" encoding="UTF-8"?><flightcard xmlns="urn:exam
 def openpyxl_book(path: Path) -> Path:
     """A template with user content openpyxl makes: a sheet with formulas, a comment, a
     picture and a chart of the user's own, a defined name, a note on the main sheet."""
-    path.write_bytes(template_bytes())
+    path.write_bytes(template())
     wb = openpyxl.load_workbook(path)
     notes = wb.create_sheet("My notes")
     notes["A1"] = "Launch window 10:00-16:00"
