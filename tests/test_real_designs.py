@@ -433,3 +433,39 @@ def test_a_motor_ejection_after_the_apogee_is_said_from_the_simulations_data(tmp
     assert any(f"the book's apogee_deploy_delay_s is {round(t_open - t_ap, 1):g} s, so the rocket falls from apogee "
                f"with nothing open" in n for n in notes), notes
     assert sources["apogee_deploy_delay_s"].startswith("simulation 'Simulation 1': parachute")
+
+
+def test_a_simulation_whose_descent_opens_another_stages_chutes_is_refused_by_name():
+    """Failing first: in Pods--powered's 'BoosterOnly [Turn off Sustainer]' the sustainer's
+    motor is off, so its 12 in chute (on the sustainer's ejection charge) never opens, and the
+    stack, never separating, comes down under the booster pods' two 10 in chutes: the data
+    branch's deployments name them. The import flew the 12 in chute from apogee and said no
+    simulation data told when it opened."""
+    path = DESIGNS / "openrocket--Pods--powered_with_recovery_deployment.ork"
+    d = parse_design(path)
+    sim = next(s for s in d.simulations if s.name == "BoosterOnly [Turn off Sustainer]")
+    with pytest.raises(InputError) as e:
+        design_inputs(d, sim)
+    said = e.value.problem
+    assert said.startswith("in simulation 'BoosterOnly [Turn off Sustainer]' the rocket comes down under parachute "
+                           "'Parachute, plastic, preassembled, 10 in., PN 2262' of stage 'Booster' (twice)"), said
+    assert "parachute 'Parachute kit, plastic, 12 in., PN 2263' never opens" in said, said
+    ok = next(s for s in d.simulations if s.name == "Powered Pods with Recovery Devices")
+    assert design_inputs(d, ok)[0]["main_diameter_in"] == pytest.approx(12.0)   # the others fly as they did
+
+
+def test_a_chute_the_simulation_never_opens_is_said():
+    """Tube_fin_rocket's simulation with its chute's deployment taken out of the data (a motor
+    plugged, say): the chute is flown as the design deploys it, and the import says the
+    simulation never opened it, so its descent is not the book's."""
+    path = DESIGNS / "openrocket--Tube_fin_rocket.ork"
+    root = xml_root(path)
+    branch = root.find("simulations/simulation/flightdata/databranch")
+    for e in [e for e in branch.findall("event") if e.get("type") == "recoverydevicedeployment"]:
+        branch.remove(e)
+    d = parse_design(path, root)
+    _, _, notes = design_inputs(d, d.simulations[0])
+    assert ("in simulation 'Simulation 1' parachute 'Parachute kit, plastic, 12 in., PN 85564' never opens (its data "
+            "name no deployment of it, to the ground hit)") in " ".join(notes), notes
+    fresh = parse_design(path)
+    assert not any("never opens" in n for n in design_inputs(fresh, fresh.simulations[0])[2])

@@ -67,6 +67,8 @@ class Simulation:
     launch: str = ""                 # how it was launched (rod, site), in words, for the offset's source
     summary_only: bool = False       # a <flightdata> summary without a data branch
     openings: tuple = ()             # (chute ident or "", s after the APOGEE event, m below it, vertical m/s there)
+    others_opened: tuple = ()        # (name, stage) of each chute of a lower stage its descent opens (no separation)
+    never_opened: tuple = ()         # names of the sustainer's chutes its data never open, where they name each opening
 
 
 @dataclass
@@ -210,7 +212,10 @@ def read_design(root) -> Design:
         notes.append(tube_fins_words(tubes, bool(fins)))
     separation = Separation.of(stages[1] if len(stages) > 1 else None)
     chutes = [separation.apply(c, None) for c in chutes]
-    sims = [_simulation(s, chutes, overrides, separation) for s in root.iter("simulation")]
+    elsewhere = {(el.findtext("id") or "").strip(): (el.findtext("name") or el.tag, st.findtext("name") or "a lower stage")
+                 for st in stages[1:] for el in st.iter() if el.tag in ("parachute", "streamer")}
+    elsewhere.pop("", None)
+    sims = [_simulation(s, chutes, overrides, separation, elsewhere) for s in root.iter("simulation")]
     creator = root.get("creator") or "OpenRocket"
     version = root.get("version")
     return Design(rocket.findtext("name") or "rocket", creator, length, 2 * max(radii),
@@ -292,7 +297,8 @@ def _launch_words(cond) -> str:
     return ", ".join(parts)
 
 
-def _simulation(sim, chutes: list[Chute], overrides: list[dict], separation: Separation) -> Simulation:
+def _simulation(sim, chutes: list[Chute], overrides: list[dict], separation: Separation,
+                elsewhere: dict | None = None) -> Simulation:
     name = sim.findtext("name") or "simulation"
     status = (sim.get("status") or "").strip().lower()
     cond = sim.find("conditions")
@@ -359,9 +365,16 @@ def _simulation(sim, chutes: list[Chute], overrides: list[dict], separation: Sep
                 f"{mass:,.3f} kg at the APOGEE event is the whole stack's" if later else
                 f" (the {mass:,.3f} kg at the APOGEE event is not)"))
             mass = landed
+    sources = [o[0] for o in openings]
+    others = tuple(elsewhere[x] for x in sources if elsewhere and x in elsewhere)
+    named = ground is not None and any(e.get("source") for e in branch.findall("event"))   # its events name their
+    # sources (format 1.9 on): a chute that opened would be named, to the ground hit
+    never = tuple(f.name for f in flown if named and f.ident and f.event != "never" and f.ident not in sources
+                  and not (f.event == "altitude" and top is not None and (f.altitude_m or 0.0) > top))
     return Simulation(name, True, top, mass, at("Position East of launch"),
                       at("Position North of launch"), (ground - apogee) if ground is not None else None,
-                      notes=tuple(notes), mass_source=mass_source, openings=tuple(openings), **base)
+                      notes=tuple(notes), mass_source=mass_source, openings=tuple(openings), others_opened=others,
+                      never_opened=never, **base)
 
 
 def _at_time(t: list, rows: list, col: dict, column: str, when: float) -> float | None:
@@ -411,6 +424,14 @@ def flown_chutes(d: Design, sim: Simulation | None) -> tuple[Chute | None, Chute
     cannot be flown so is refused by name (:class:`InputError`)."""
     chutes = list(sim.chutes) if sim is not None and sim.chutes is not None else list(d.chutes)
     apogee_m = sim.apogee_m if sim is not None and sim.has_data else None
+    if sim is not None and sim.others_opened:    # the stack comes down whole, under a lower stage's chutes
+        counts = {o: sim.others_opened.count(o) for o in dict.fromkeys(sim.others_opened)}
+        raise InputError("design", f"in simulation {sim.name!r} the rocket comes down under " + ", ".join(
+            f"parachute {n!r} of stage {st!r}" + ("" if k == 1 else " (twice)" if k == 2 else f" ({k} times)")
+            for (n, st), k in counts.items()) + ", the stages not separating"
+            + ("; " + ", ".join(f"parachute {n!r}" for n in sim.never_opened) + " never opens" if sim.never_opened else ""),
+            "a simulation whose descent is the sustainer under its own chutes (choose another with --simulation; "
+            "driftsheet flies one body's chutes)")
     flown, left = [], []
     for c in chutes:
         if c.event == "never":
@@ -422,6 +443,10 @@ def flown_chutes(d: Design, sim: Simulation | None) -> tuple[Chute | None, Chute
         else:
             flown.append(c)
     notes = [f"{w}: not flown" for w in left]
+    if sim is not None and sim.never_opened:
+        notes += [f"in simulation {sim.name!r} parachute {n!r} never opens (its data name no deployment of it, to the "
+                  f"ground hit): driftsheet flies it as the design deploys it, so that simulation's descent is not the "
+                  f"book's" for n in sim.never_opened if any(c.name == n for c in flown)]
     if chutes and not flown:
         raise InputError("design", "has no parachute that deploys: " + "; ".join(left),
                          "a parachute deployed at apogee, on the motor's ejection charge or at an altitude below the "
