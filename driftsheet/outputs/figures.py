@@ -80,6 +80,9 @@ def scatter_axes(ax, result: Result, halfwidth: float | None = None) -> None:
     ax.set_xlim(*xl)
     ax.set_ylim(*yl)
     ax.set_aspect("equal")
+    from matplotlib.ticker import MaxNLocator
+    ax.xaxis.set_major_locator(MaxNLocator(6))   # a wide scatter's labels never run into each other
+    ax.yaxis.set_major_locator(MaxNLocator(6))
     ax.grid(alpha=0.3)
     ax.set_xlabel("east of the sub-apogee point (m)")
     ax.set_ylabel("north (m)")

@@ -161,7 +161,7 @@ def test_the_overview_picture_keeps_its_legends_off_the_data_and_its_markers_ins
     """The README's picture (and --plot): no legend box over a landing or over the wind
     profile's lowest rows, and the sub-apogee point inside the axes, not on their edge."""
     from driftsheet.outputs.figures import overview_figure
-    r = simulate(sample_inputs("paper-example.xlsx"), points=5000, seed=1)
+    r = simulate(sample_inputs("paper-example.xlsx"), points=10_000, seed=1)   # as the README picture
     fig = overview_figure(r)
     try:
         fig.canvas.draw()
@@ -174,9 +174,16 @@ def test_the_overview_picture_keeps_its_legends_off_the_data_and_its_markers_ins
         for e, n in [(0.0, 0.0), (r.mean_pass.landing_east_m, r.mean_pass.landing_north_m)]:
             assert x0 + 0.03 * (x1 - x0) < e < x1 - 0.03 * (x1 - x0) and y0 + 0.03 * (y1 - y0) < n < y1 - 0.03 * (y1 - y0)
         assert overlapping_texts(fig) == []
+        # tick labels apart by at least a third of their type's height, never run into one
+        # another ("-6000-5000-4000" on a wide scatter)
+        for axis in (scatter_ax.xaxis, scatter_ax.yaxis):
+            boxes = sorted((t.label1.get_window_extent(renderer) for t in axis._update_ticks() if t.label1.get_text()),
+                           key=lambda b: b.x0 if axis is scatter_ax.xaxis else b.y0)
+            gaps = [(b.x0 - a.x1) if axis is scatter_ax.xaxis else (b.y0 - a.y1) for a, b in zip(boxes, boxes[1:])]
+            assert min(gaps) > boxes[0].height / 3, (axis.axis_name, gaps)
         # the title says the frame of its distance, the error model and whose winds of which hour
         top, second = fig._suptitle.get_text().split("\n")
-        assert top.startswith(f"5,000 passes, seed 1: mean-pass touchdown "
+        assert top.startswith(f"10,000 passes, seed 1: mean-pass touchdown "
                               f"{np.hypot(r.mean_pass.landing_east_m, r.mean_pass.landing_north_m):,.0f} m from the "
                               f"sub-apogee point")
         assert second == "error model: forecast error; winds: F214, the template's example (the paper's Figure 7)"
