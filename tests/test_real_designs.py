@@ -469,3 +469,20 @@ def test_a_chute_the_simulation_never_opens_is_said():
             "name no deployment of it, to the ground hit)") in " ".join(notes), notes
     fresh = parse_design(path)
     assert not any("never opens" in n for n in design_inputs(fresh, fresh.simulations[0])[2])
+
+
+def test_an_offset_flown_in_a_multilevel_wind_names_that_wind():
+    """Failing first: OpenRocket 24.12 writes both winds; a simulation set to its multi-level
+    one (<windmodeltype>MultiLevel) flew that, and the offset's source named the average's
+    2 m/s toward 90°. Dual_parachute_deployment's level is 3.8 m/s from 177° at 0 m."""
+    path = DESIGNS / "openrocket--Dual_parachute_deployment.ork"
+    root = xml_root(path)
+    cond = root.find("simulations/simulation/conditions")
+    cond.find("windmodeltype").text = "MultiLevel"
+    d = parse_design(path, root)
+    src = design_inputs(d, d.simulations[0])[1]["apogee_offset_m"]
+    assert "in its multi-level wind (one level, at 0 m AMSL: 3.8 m/s, direction 177° as OpenRocket gives it)" in src, src
+    assert "2 m/s" not in src
+    plain = parse_design(path)
+    assert "in that simulation's wind (2 m/s, direction 90° as OpenRocket gives it)" in design_inputs(
+        plain, plain.simulations[0])[1]["apogee_offset_m"]

@@ -67,6 +67,7 @@ class Simulation:
     launch: str = ""                 # how it was launched (rod, site), in words, for the offset's source
     summary_only: bool = False       # a <flightdata> summary without a data branch
     openings: tuple = ()             # (chute ident or "", s after the APOGEE event, m below it, vertical m/s there)
+    wind_words: str = ""             # the wind it flew in words, where not its average wind (a multi-level wind)
     others_opened: tuple = ()        # (name, stage) of each chute of a lower stage its descent opens (no separation)
     never_opened: tuple = ()         # names of the sustainer's chutes its data never open, where they name each opening
 
@@ -297,6 +298,30 @@ def _launch_words(cond) -> str:
     return ", ".join(parts)
 
 
+def _multilevel_words(cond) -> str:
+    """The wind a simulation flew where it is OpenRocket's multi-level wind (24.12 on:
+    <windmodeltype>MultiLevel, its <windlevel>s' altitude m, speed m/s and direction in
+    radians FROM), in words; "" where it flew its average wind."""
+    if cond is None or (cond.findtext("windmodeltype") or "").strip().lower() != "multilevel":
+        return ""
+    ml = cond.find("wind[@model='multilevel']")
+    levels = []
+    for lv in (ml.findall("windlevel") if ml is not None else []):
+        try:
+            levels.append((float(lv.get("altitude")), float(lv.get("speed")), math.degrees(float(lv.get("direction"))) % 360))
+        except (TypeError, ValueError):
+            continue
+    if not levels:
+        return "its multi-level wind (no levels read)"
+    ref = "AGL" if ml is not None and (ml.get("altituderef") or "").strip().lower() == "agl" else "AMSL"
+    if len(levels) == 1:
+        a, v, d = levels[0]
+        return f"its multi-level wind (one level, at {a:,.0f} m {ref}: {v:g} m/s, direction {d:.0f}° as OpenRocket gives it)"
+    speeds = [v for _, v, _ in levels]
+    return (f"its multi-level wind ({len(levels)} levels from {levels[0][0]:,.0f} to {levels[-1][0]:,.0f} m {ref}, "
+            f"{min(speeds):g} to {max(speeds):g} m/s)")
+
+
 def _simulation(sim, chutes: list[Chute], overrides: list[dict], separation: Separation,
                 elsewhere: dict | None = None) -> Simulation:
     name = sim.findtext("name") or "simulation"
@@ -308,12 +333,13 @@ def _simulation(sim, chutes: list[Chute], overrides: list[dict], separation: Sep
         configid = (cond.findtext("configid") or "").strip() or None
         wind = _num(cond, "windaverage")
         wdir = _num(cond, "winddirection")   # radians, the bearing it blows from
-        w = cond.find("wind")
+        w = cond.find("wind[@model='average']") if cond.find("wind[@model='average']") is not None else cond.find("wind")
         if w is not None:
             wind = _num(w, "speed") if _num(w, "speed") is not None else wind
             wdir = _num(w, "direction") if _num(w, "direction") is not None else wdir
         wdir = math.degrees(wdir) % 360 if wdir is not None else None
     notes = []
+    wind_words = _multilevel_words(cond)
     flown = tuple(separation.apply(o.get(configid, c), configid) if configid else c
                   for c, o in zip(chutes, overrides))
     for c, f in zip(chutes, flown):
@@ -323,7 +349,8 @@ def _simulation(sim, chutes: list[Chute], overrides: list[dict], separation: Sep
     if status == "outdated":
         notes.append(f"simulation {name!r} is marked outdated in the file: the design was changed after it was run, so "
                      f"its results are of the design as it was (run it again in OpenRocket and save)")
-    base: dict[str, Any] = dict(wind_ms=wind, wind_dir_deg=wdir, chutes=flown, status=status, launch=_launch_words(cond))
+    base: dict[str, Any] = dict(wind_ms=wind, wind_dir_deg=wdir, chutes=flown, status=status, launch=_launch_words(cond),
+                                wind_words=wind_words)
     data = sim.find("flightdata")
     branch = sim.find("flightdata/databranch")
     if branch is None or not branch.findall("datapoint"):
@@ -534,10 +561,11 @@ def design_inputs(d: Design, sim: Simulation | None) -> tuple[dict, dict, list[s
         v["apogee_offset_m"] = math.hypot(sim.east_m, sim.north_m)
         v["apogee_offset_bearing_deg"] = math.degrees(math.atan2(sim.east_m, sim.north_m)) % 360
         src["apogee_offset_m"] = src["apogee_offset_bearing_deg"] = (
-            f"simulation {sim.name!r}: Position East/North of launch at APOGEE, in that simulation's wind"
-            + (f" ({sim.wind_ms:g} m/s" + (f", direction {sim.wind_dir_deg:.0f}° as OpenRocket gives it"
-                                             if sim.wind_dir_deg is not None else "") + ")"
-               if sim.wind_ms is not None else "") + (f" and {sim.launch}" if sim.launch else ""))
+            f"simulation {sim.name!r}: Position East/North of launch at APOGEE, in "
+            + (sim.wind_words if sim.wind_words else "that simulation's wind"
+               + (f" ({sim.wind_ms:g} m/s" + (f", direction {sim.wind_dir_deg:.0f}° as OpenRocket gives it"
+                                                if sim.wind_dir_deg is not None else "") + ")"
+                  if sim.wind_ms is not None else "")) + (f" and {sim.launch}" if sim.launch else ""))
     return v, src, notes
 
 
