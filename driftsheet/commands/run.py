@@ -269,6 +269,20 @@ def summary(result, output) -> str:
             f"surface wind not known ({sw.source}): the {limit:g} mph limit was not checked")
     lines.append(f"For the RSO {wind}")
     lines.append(f"            landing energy {rso.energy_advice}")
+    lines += failure_mode_lines(result) + model_lines(result)
+    lines.append(f"Sub-apogee  the paper's figures, from the point under apogee: touchdown {td.range_m:,.0f} m at "
+                 f"{td.bearing_deg:.0f}° true; landings {sc.range_m.mean:,.0f} m, σ {sc.range_m.sd:,.0f} m "
+                 f"(±3σ {sc.range_m.band_text()}), bearing {sc.bearing_deg.mean:.1f}°, σ {sc.bearing_deg.sd:.1f}°, "
+                 f"every landing {sc.bearing_deg.arc_text()}")
+    if output:
+        lines.append(f"Results written to {output}")
+    return "\n".join(lines)
+
+
+def failure_mode_lines(result) -> list[str]:
+    """Each failure mode flown: its chance, where its mean pass lands and its P(outside); the
+    nominal descent's own risk where the lines above it are the nominal's; the combined P(outside)."""
+    lines = []
     nominal = result.modes[0]
     if result.combined and nominal.outside:   # the lines above are the nominal descent's: its own chance and risk
         n = nominal.outside
@@ -285,6 +299,13 @@ def summary(result, output) -> str:
         c = result.combined
         lines.append(f"Combined    P(outside) of all descents, weighted by their chances: "
                      f"{band(c.p, c.ci_low, c.ci_high, result.p_places)}" + (f"; {c.left_out}" if c.left_out else ""))
+    return lines
+
+
+def model_lines(result) -> list[str]:
+    """P(outside) under each error model judged, with the calibration's range beside it, and
+    the ensemble members' count."""
+    lines = []
     d = result.decision
     if d:
         lines.append("By model    " + "; ".join(f"{r.model.short} {band(r.p, r.ci_low, r.ci_high, d.places)}"
@@ -294,13 +315,7 @@ def summary(result, output) -> str:
         counts = [r.member_count_text(d.places) for r in d.risks if r.member_count is not None]
         if counts:
             lines.append(f"Members     {counts[0]}")
-    lines.append(f"Sub-apogee  the paper's figures, from the point under apogee: touchdown {td.range_m:,.0f} m at "
-                 f"{td.bearing_deg:.0f}° true; landings {sc.range_m.mean:,.0f} m, σ {sc.range_m.sd:,.0f} m "
-                 f"(±3σ {sc.range_m.band_text()}), bearing {sc.bearing_deg.mean:.1f}°, σ {sc.bearing_deg.sd:.1f}°, "
-                 f"every landing {sc.bearing_deg.arc_text()}")
-    if output:
-        lines.append(f"Results written to {output}")
-    return "\n".join(lines)
+    return lines
 
 
 def _check_outputs(a) -> None:

@@ -148,6 +148,70 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
     """Fill the F214 Input area of ``book`` (or of a copy ``out``) and keep the source."""
     book = Path(book)
     target, keep_vba = output_target(book, Path(out) if out else None)
+    model = check_sources(hours, sounding, csv, lat=lat, lon=lon, model=model, ensemble=ensemble,
+                          atmosphere=atmosphere, heights_agl=heights_agl)
+    with BookLock(target):
+        data = read_workbook_bytes(real_target(book))
+        check_writable(real_target(target))
+        inputs = read_book_inputs(book, data)
+        values, loc = inputs.values, inputs.locator
+        site_ft = _input(values, loc, "launch_alt_ft", book.name)
+        if site_ft is None:
+            raise DriftsheetError(f"{book.name}: {loc.place('launch_alt_ft')} is blank; the winds are put above the "
+                                  f"launch site, so its altitude (ft AMSL) is needed first")
+        notes: list[str] = list(inputs.notes)
+        busy = copy_note(real_target(book)) if out else None
+        if busy:
+            notes.append(busy)
+        if sounding or csv:
+            got = file_winds(Path(sounding or csv), bool(sounding), time, hours, heights_agl, site_ft, values, loc,
+                             book.name, notes, now)
+        else:
+            got = forecast_winds(lat, lon, time, hours, model, ensemble, atmosphere, site_ft, values, loc, book.name,
+                                 notes, now, opener)
+        made = f214_of(got, values, loc, site_ft, notes)
+        if not got.atmos:
+            keep_atmosphere(got, book, data, values, loc, notes)
+        got.prov.append(("F214 rows written", f"{len(made.rows)} (levels above the site, and the 10 m wind at the "
+                                              f"site's altitude)" if got.profiles[0].surface else f"{len(made.rows)}"))
+        if notes:
+            got.prov.append(("Notes", "; ".join(notes)))
+        pkg = Package.from_bytes(data)
+        notes += write_winds(pkg, got, made, book, data, bool(ensemble))
+        if book.suffix.lower() == ".xlsm" and not keep_vba:
+            drop_macros(pkg)
+        if out:
+            stamp_copy(pkg, book)
+        save_atomic(pkg.write, target, expect=None if out else digest(data))
+    return WindOutcome(made.rows, got.kind + (f" {got.model_name}" if got.model_name else ""), got.times,
+                       got.members, notes, got.atmos, target)
+
+
+@dataclass
+class WindsGot:
+    """The winds read from a file or fetched, before their F214 rows are made: the source's
+    kind and model (or station), every hour's profile, the Forecast sheet's rows and facts,
+    and what the forecast brings besides (the density model's inputs, the ensemble's sheet,
+    the launch site a book without one keeps)."""
+
+    kind: str
+    model_name: str | None
+    source_name: str        # what names the source where too few levels remain: the file, or the model
+    times: list[str]
+    profiles: list          # each hour's (first) profile: the first hour's gives the F214 rows
+    forecast_rows: list     # each hour's profiles, for the Forecast sheet
+    prov: list[tuple[str, Any]]
+    from_file: bool
+    atmos: dict | None = None
+    members: int = 0
+    sheets: list = field(default_factory=list)
+    site_values: dict[str, float] = field(default_factory=dict)
+
+
+def check_sources(hours: int | None, sounding: Path | None, csv: Path | None, *, lat, lon, model, ensemble,
+                  atmosphere: bool, heights_agl: bool) -> str:
+    """The options checked together before the book is read: one source, options only the
+    forecast has refused with a file, the hours a source can hold. Returns the forecast model."""
     if hours is not None and not 1 <= hours <= MAX_HOURS:
         raise DriftsheetError(f"--hours is {hours}; expected 1 to {MAX_HOURS} hourly profiles")
     if sounding is not None and csv is not None:
@@ -164,190 +228,190 @@ def fetch_winds(book: Path | str, out: Path | str | None = None, *, lat: float |
     elif heights_agl:
         raise DriftsheetError("--heights-agl applies to a --csv table whose heights are above the launch site; the "
                               "forecast's heights are AMSL already")
-    model = model or om.DEFAULT_MODEL
     if sounding and hours not in (None, 1):
         raise DriftsheetError(f"--hours is {hours}, but a sounding holds one time; expected --hours 1")
     if ensemble:
         om.check_ensemble_model(ensemble)  # before any request
-    with BookLock(target):
-        data = read_workbook_bytes(real_target(book))
-        check_writable(real_target(target))
-        inputs = read_book_inputs(book, data)
-        values, loc = inputs.values, inputs.locator
-        site_ft = _input(values, loc, "launch_alt_ft", book.name)
-        if site_ft is None:
-            raise DriftsheetError(f"{book.name}: {loc.place('launch_alt_ft')} is blank; the winds are put above the "
-                                  f"launch site, so its altitude (ft AMSL) is needed first")
-        notes: list[str] = list(inputs.notes)
-        busy = copy_note(real_target(book)) if out else None
-        if busy:
-            notes.append(busy)
-        sheets = []
-        atmos = None
-        members = 0
-        site_values: dict[str, float] = {}
-        if sounding or csv:
-            path = Path(sounding or csv)
-            text = wfiles.read_text(path, wfiles.SOUNDING if sounding else wfiles.TABLE)
-            if sounding:
-                profile, meta = wfiles.parse_wyoming(text, path.name)
-                if time and profile.valid_time and hour_text(parse_time(time, now)) != profile.valid_time:
-                    raise DriftsheetError(f"--time is {time}, but {path.name} is the sounding of "
-                                          f"{profile.valid_time}; leave --time out, or give the sounding of that hour")
-                profiles = file_hours([profile], time, 1, path.name, now)
-                profile = profiles[0]
-                kind = "University of Wyoming sounding"
-                if meta.get("skipped"):
-                    notes.append(f"{counted(meta['skipped'], 'level')} of {path.name} without a height, direction or "
-                                 f"speed {were(meta['skipped'])} left out")
-                where, said = station_words(meta, _input(values, loc, "launch_lat_deg", book.name),
-                                            _input(values, loc, "launch_lon_deg", book.name))
-                prov = [("Source", kind), ("File", str(path)), ("Station", meta.get("station", ""))] + where + [
-                        ("Valid time (UTC)", profile.valid_time)]
-            else:
-                profiles = file_hours(wfiles.parse_csv(text, path.name, site_ft if heights_agl else None), time,
-                                      hours, path.name, now)
-                kind = "CSV table"
-                prov = [("Source", kind), ("File", str(path)), ("Valid time (UTC)", profiles[0].valid_time)]
-                if len(profiles) > 1:
-                    prov.append(("Hours stored", hours_words([p.valid_time for p in profiles])))
-                if heights_agl:
-                    prov.append(("Heights", f"AGL in the file, the launch site's {site_ft:,.0f} ft AMSL added"))
-            times = [p.valid_time for p in profiles]
-            prov.append((SITE_ALT_FACT, f"{site_ft:g}"))   # the rows are those above it
-            model_name = said if sounding else None
-            forecast_rows = [[p] for p in profiles]
-        else:
-            book_site = (_input(values, loc, "launch_lat_deg", book.name), _input(values, loc, "launch_lon_deg",
-                                                                                     book.name))
-            if None in book_site and lat is not None and lon is not None:
-                # a book without a launch site keeps the one the winds were fetched for: a run's map needs it
-                site_values = dict(launch_lat_deg=lat, launch_lon_deg=lon)
-                notes.append(f"the book had no launch site: {loc.place('launch_lat_deg')} and "
-                             f"{loc.place('launch_lon_deg')} now hold --lat {lat:g} and --lon {lon:g}, the site these "
-                             f"winds were fetched for")
-            lat = lat if lat is not None else book_site[0]
-            lon = lon if lon is not None else book_site[1]
-            if lat is None or lon is None:
-                raise DriftsheetError(f"{book.name}: {loc.place('launch_lat_deg')} is blank; the forecast is fetched "
-                                      f"for the launch site: give its latitude and longitude in the book, or "
-                                      f"--lat and --lon")
-            start = parse_time(time, now)
-            hours = hours or 1
-            site_m = site_ft * FT
-            fc = om.get("forecast", lat, lon, start, hours, model, atmosphere, now, opener, elevation_m=site_m)
-            notes += [f"{model}: {s}" for s in fc.skipped] + ground_notes(fc, site_m)
-            past = past_note(fc.times, now or utc.now(), "leave --time out for the coming hour, unless this "
-                                                          "replays a past day")   # asked for a past hour
-            if past:
-                notes.append(past)
-            kind = "Open-Meteo forecast"
-            model_name = model
-            times = fc.times
-            forecast_rows = fc.profiles
-            profiles = [row[0] for row in fc.profiles]
-            prov = [("Source", kind), ("Model", model), ("Request", fc.request.public_url()),
-                    ("Fetched (UTC)", fc.fetched), ("Valid time (UTC)", times[0]),
-                    ("Hours stored", hours_words(times)),
-                    ("Grid point (lat, lon)", f"{fc.latitude:.4f}, {fc.longitude:.4f}"),
-                    ("Grid point from the launch site", distance_words(lat, lon, fc.latitude, fc.longitude)),
-                    ("Surface values for (m AMSL)", fc.elevation_m),
-                    ("Model grid cell's ground (m AMSL)", fc.grid_elevation_m),
-                    (SITE_FACT, f"{lat:.5f}, {lon:.5f}, {site_ft:g}")]
-            if atmosphere:
-                atmos = _atmosphere(fc.surface[0], values, loc, book.name, site_ft)
-                prov.append((ATMOSPHERE_FACT, atmosphere_words(atmos, times)))
-            if ensemble:
-                ens = om.get("ensemble", lat, lon, start, hours, ensemble, False, now, opener, elevation_m=site_m)
-                notes += [f"{ensemble}: {s}" for s in ens.skipped] + [f"{ensemble}: {n}" for n in
-                                                                       ground_notes(ens, site_m)]
-                members = ens.members
-                eprov = Provenance([("Source", "Open-Meteo ensemble"), ("Model", ensemble),
-                                    ("Request", ens.request.public_url()), ("Fetched (UTC)", ens.fetched),
-                                    ("Valid time (UTC)", ens.times[0]), ("Members", members),
-                                    ("Hours stored", hours_words(ens.times)),
-                                    ("Grid point (lat, lon)", f"{ens.latitude:.4f}, {ens.longitude:.4f}"),
-                                    ("Grid point from the launch site",
-                                     distance_words(lat, lon, ens.latitude, ens.longitude)),
-                                    ("Surface values for (m AMSL)", ens.elevation_m),
-                                    ("Model grid cell's ground (m AMSL)", ens.grid_elevation_m)])
-                sheets.append(forecast_sheet(L.ENSEMBLE_SHEET, ENSEMBLE_TITLE, eprov, ens.profiles))
-                prov.append(("Ensemble", f"{ensemble}, {members} members (sheet '{L.ENSEMBLE_SHEET}')"))
-        apogee_ft = _apogee(values)
-        room = loc.room(L.F214_AREA.key)   # the book's own: one made before the area grew keeps fewer
-        made = f214_rows(profiles[0], site_ft, room, site_ft + apogee_ft if apogee_ft else None)
-        prov.append((FLIGHT_TOP_FACT, f"{made.flight_top_ft:g}"))
-        if made.below_ground:
-            notes.append(f"{counted(len(made.below_ground), 'level')} below the launch site ({site_ft:,.0f} ft AMSL) "
-                         f"{were(len(made.below_ground))} "
-                         f"left out: {level_names(made.below_ground)}")
-        if made.site_level is not None:
-            lv = made.site_level
-            notes.append(f"the lowest level ({lv.height_m:,.0f} m AMSL, {lv.height_m / FT:,.0f} ft) is taken as the "
-                         f"wind at the launch site ({site_ft:,.0f} ft AMSL)")
-        if made.above_top:
-            notes.append(f"{counted(len(made.above_top), 'level')} above 60,000 ft {were(len(made.above_top))} left out")
-        top_words = (f"the apogee, {made.flight_top_ft:,.0f} ft AMSL" if apogee_ft else
-                     f"the F214 chart's top, {made.flight_top_ft:,.0f} ft AMSL: the book has no apogee")
-        above = [lv for lv in made.thinned if not any(lv is x for x in made.lost)]
-        if above:
-            notes.append(f"{counted(len(above), 'level')} above the flight ({top_words}) {were(len(above))} thinned out "
-                         f"to fit the F214 Input area's {room} rows, the most closely spaced first, then the "
-                         f"highest" + ("" if made.lost else "; every level up to it is kept") + f": {level_names(above)}"
-                         + ("" if made.lost else older_area(room)))
-        if made.lost:
-            notes.append(f"the F214 Input area's {room} rows cannot hold every level up to {top_words}: "
-                         f"{counted(len(made.lost), 'level')} inside the flight {were(len(made.lost))} thinned out, the "
-                         f"most closely spaced first (never a standard pressure level or the surface): "
-                         + ", ".join(f"{lv.height_m / FT:,.0f} ft AMSL" + (f" ({lv.pressure_hpa:g} hPa)"
-                                                                            if lv.pressure_hpa else "")
-                                     for lv in made.lost) + "; " + lost_drift(values, profiles[0], site_ft, made)
-                         + older_area(room))
-        if len(made.rows) < MIN_ROWS:
-            when = f" for {profiles[0].valid_time}" if profiles[0].valid_time else ""
-            source = path.name if (sounding or csv) else model
-            raise ForecastProblem(f"{source}: only {counted(len(made.rows), 'usable level')} remain above the launch site"
-                                  f" ({site_ft:,.0f} ft AMSL){when}; expected at least {MIN_ROWS}. Nothing was changed")
-        if not atmos:
-            kept = kept_atmosphere(book, data, values, loc)
-            if kept:   # carried to the new sheet, so that the next fetch can say it too; said if of another hour
-                words, fact, hour = kept
-                if hour != times[0]:
-                    notes.append(words + (": add --atmosphere to set it from this forecast, or type it" if not
-                                          (sounding or csv) else ": type it for these winds' day"))
-                prov.append((ATMOSPHERE_FACT, fact if KEPT in fact else f"{fact}{KEPT}"))
-        prov.append(("F214 rows written", f"{len(made.rows)} (levels above the site, and the 10 m wind at the "
-                                          f"site's altitude)" if profiles[0].surface else f"{len(made.rows)}"))
-        if notes:
-            prov.append(("Notes", "; ".join(notes)))
-        sheets.insert(0, forecast_sheet(L.FORECAST_SHEET, "Where the winds came from (driftsheet wind)",
-                                        Provenance(prov), forecast_rows))
-        pkg = Package.from_bytes(data)
-        if not ensemble:  # an ensemble left from an earlier fetch no longer goes with these rows
-            old = read_stored(book, data, L.ENSEMBLE_SHEET, owned_sheet_names(pkg))
-            if old is not None and old.times and not stale_note(old):
-                fetched = dict(prov).get("Fetched (UTC)") or "now"
-                sheets.append(marked_stale(old, f"the F214 rows were fetched again ({kind}, {times[0]}, "
-                                                f"fetched {fetched}) without --ensemble; these members are of "
-                                                f"{old.times[0]}" + (f" to {old.times[-1]}" if len(old.times) > 1
-                                                                     else ""), ENSEMBLE_TITLE))
-                notes.append(f"the '{L.ENSEMBLE_SHEET}' sheet from an earlier fetch is marked stale: fetch the "
-                             f"ensemble again with these winds to fly its members")
-        new_values = {L.F214_AREA.key: made.rows[::-1]}  # highest first, as the F214 prints it
-        if atmos:
-            new_values.update(atmos)
-        new_values.update(site_values)
-        write_inputs(pkg, new_values)
-        notes += mark_stale(pkg, f"the F214 rows were {'read' if sounding or csv else 'fetched'} again "
-                                 f"({kind}{' ' + model_name if model_name else ''}, valid {times[0]})")
-        notes += write_owned_sheets(pkg, sheets, book.name)
-        if book.suffix.lower() == ".xlsm" and not keep_vba:
-            drop_macros(pkg)
-        if out:
-            stamp_copy(pkg, book)
-        save_atomic(pkg.write, target, expect=None if out else digest(data))
-    return WindOutcome(made.rows, kind + (f" {model_name}" if model_name else ""), times, members, notes, atmos,
-                       target)
+    return model or om.DEFAULT_MODEL
+
+
+def file_winds(path: Path, is_sounding: bool, time: str | None, hours: int | None, heights_agl: bool,
+               site_ft: float, values: dict, loc: Locator, book: str, notes: list[str], now) -> WindsGot:
+    """The winds of a University of Wyoming sounding (one time, over its station) or of a CSV
+    table (the hours asked for), with their Forecast sheet facts; what to know goes to ``notes``."""
+    text = wfiles.read_text(path, wfiles.SOUNDING if is_sounding else wfiles.TABLE)
+    said = None
+    if is_sounding:
+        profile, meta = wfiles.parse_wyoming(text, path.name)
+        if time and profile.valid_time and hour_text(parse_time(time, now)) != profile.valid_time:
+            raise DriftsheetError(f"--time is {time}, but {path.name} is the sounding of "
+                                  f"{profile.valid_time}; leave --time out, or give the sounding of that hour")
+        profiles = file_hours([profile], time, 1, path.name, now)
+        profile = profiles[0]
+        kind = "University of Wyoming sounding"
+        if meta.get("skipped"):
+            notes.append(f"{counted(meta['skipped'], 'level')} of {path.name} without a height, direction or "
+                         f"speed {were(meta['skipped'])} left out")
+        where, said = station_words(meta, _input(values, loc, "launch_lat_deg", book),
+                                    _input(values, loc, "launch_lon_deg", book))
+        prov = [("Source", kind), ("File", str(path)), ("Station", meta.get("station", ""))] + where + [
+                ("Valid time (UTC)", profile.valid_time)]
+    else:
+        profiles = file_hours(wfiles.parse_csv(text, path.name, site_ft if heights_agl else None), time,
+                              hours, path.name, now)
+        kind = "CSV table"
+        prov = [("Source", kind), ("File", str(path)), ("Valid time (UTC)", profiles[0].valid_time)]
+        if len(profiles) > 1:
+            prov.append(("Hours stored", hours_words([p.valid_time for p in profiles])))
+        if heights_agl:
+            prov.append(("Heights", f"AGL in the file, the launch site's {site_ft:,.0f} ft AMSL added"))
+    prov.append((SITE_ALT_FACT, f"{site_ft:g}"))   # the rows are those above it
+    return WindsGot(kind, said, path.name, [p.valid_time for p in profiles], profiles, [[p] for p in profiles], prov,
+                    from_file=True)
+
+
+def forecast_winds(lat: float | None, lon: float | None, time: str | None, hours: int | None, model: str,
+                   ensemble: str | None, atmosphere: bool, site_ft: float, values: dict, loc: Locator, book: str,
+                   notes: list[str], now, opener) -> WindsGot:
+    """The Open-Meteo forecast for the launch site (the book's, or --lat and --lon), with its
+    Forecast sheet facts, the density model's inputs (``atmosphere``) and the ensemble's members
+    on a sheet of their own (``ensemble``); what to know goes to ``notes``."""
+    book_site = (_input(values, loc, "launch_lat_deg", book), _input(values, loc, "launch_lon_deg", book))
+    site_values = {}
+    if None in book_site and lat is not None and lon is not None:
+        # a book without a launch site keeps the one the winds were fetched for: a run's map needs it
+        site_values = dict(launch_lat_deg=lat, launch_lon_deg=lon)
+        notes.append(f"the book had no launch site: {loc.place('launch_lat_deg')} and "
+                     f"{loc.place('launch_lon_deg')} now hold --lat {lat:g} and --lon {lon:g}, the site these "
+                     f"winds were fetched for")
+    lat = lat if lat is not None else book_site[0]
+    lon = lon if lon is not None else book_site[1]
+    if lat is None or lon is None:
+        raise DriftsheetError(f"{book}: {loc.place('launch_lat_deg')} is blank; the forecast is fetched "
+                              f"for the launch site: give its latitude and longitude in the book, or "
+                              f"--lat and --lon")
+    start = parse_time(time, now)
+    hours = hours or 1
+    site_m = site_ft * FT
+    fc = om.get("forecast", lat, lon, start, hours, model, atmosphere, now, opener, elevation_m=site_m)
+    notes += [f"{model}: {s}" for s in fc.skipped] + ground_notes(fc, site_m)
+    past = past_note(fc.times, now or utc.now(), "leave --time out for the coming hour, unless this "
+                                                  "replays a past day")   # asked for a past hour
+    if past:
+        notes.append(past)
+    kind = "Open-Meteo forecast"
+    prov = [("Source", kind), ("Model", model), ("Request", fc.request.public_url()),
+            ("Fetched (UTC)", fc.fetched), ("Valid time (UTC)", fc.times[0]),
+            ("Hours stored", hours_words(fc.times))] + grid_facts(fc, lat, lon) + [
+            (SITE_FACT, f"{lat:.5f}, {lon:.5f}, {site_ft:g}")]
+    got = WindsGot(kind, model, model, fc.times, [row[0] for row in fc.profiles], fc.profiles, prov,
+                   from_file=False, site_values=site_values)
+    if atmosphere:
+        got.atmos = _atmosphere(fc.surface[0], values, loc, book, site_ft)
+        prov.append((ATMOSPHERE_FACT, atmosphere_words(got.atmos, got.times)))
+    if ensemble:
+        ens = om.get("ensemble", lat, lon, start, hours, ensemble, False, now, opener, elevation_m=site_m)
+        notes += [f"{ensemble}: {s}" for s in ens.skipped] + [f"{ensemble}: {n}" for n in ground_notes(ens, site_m)]
+        got.members = ens.members
+        eprov = Provenance([("Source", "Open-Meteo ensemble"), ("Model", ensemble),
+                            ("Request", ens.request.public_url()), ("Fetched (UTC)", ens.fetched),
+                            ("Valid time (UTC)", ens.times[0]), ("Members", ens.members),
+                            ("Hours stored", hours_words(ens.times))] + grid_facts(ens, lat, lon))
+        got.sheets.append(forecast_sheet(L.ENSEMBLE_SHEET, ENSEMBLE_TITLE, eprov, ens.profiles))
+        prov.append(("Ensemble", f"{ensemble}, {ens.members} members (sheet '{L.ENSEMBLE_SHEET}')"))
+    return got
+
+
+def grid_facts(fc: om.Forecast, lat: float, lon: float) -> list[tuple[str, Any]]:
+    """Where a forecast's (or an ensemble's) grid point is, and the heights it answered for."""
+    return [("Grid point (lat, lon)", f"{fc.latitude:.4f}, {fc.longitude:.4f}"),
+            ("Grid point from the launch site", distance_words(lat, lon, fc.latitude, fc.longitude)),
+            ("Surface values for (m AMSL)", fc.elevation_m),
+            ("Model grid cell's ground (m AMSL)", fc.grid_elevation_m)]
+
+
+def f214_of(got: WindsGot, values: dict, loc: Locator, site_ft: float, notes: list[str]):
+    """The F214 rows of the first hour's profile, up to the flight's top and as many as the
+    book's area holds; every level left out or thinned is said in ``notes``."""
+    profile = got.profiles[0]
+    apogee_ft = _apogee(values)
+    room = loc.room(L.F214_AREA.key)   # the book's own: one made before the area grew keeps fewer
+    made = f214_rows(profile, site_ft, room, site_ft + apogee_ft if apogee_ft else None)
+    got.prov.append((FLIGHT_TOP_FACT, f"{made.flight_top_ft:g}"))
+    if made.below_ground:
+        notes.append(f"{counted(len(made.below_ground), 'level')} below the launch site ({site_ft:,.0f} ft AMSL) "
+                     f"{were(len(made.below_ground))} "
+                     f"left out: {level_names(made.below_ground)}")
+    if made.site_level is not None:
+        lv = made.site_level
+        notes.append(f"the lowest level ({lv.height_m:,.0f} m AMSL, {lv.height_m / FT:,.0f} ft) is taken as the "
+                     f"wind at the launch site ({site_ft:,.0f} ft AMSL)")
+    if made.above_top:
+        notes.append(f"{counted(len(made.above_top), 'level')} above 60,000 ft {were(len(made.above_top))} left out")
+    top_words = (f"the apogee, {made.flight_top_ft:,.0f} ft AMSL" if apogee_ft else
+                 f"the F214 chart's top, {made.flight_top_ft:,.0f} ft AMSL: the book has no apogee")
+    above = [lv for lv in made.thinned if not any(lv is x for x in made.lost)]
+    if above:
+        notes.append(f"{counted(len(above), 'level')} above the flight ({top_words}) {were(len(above))} thinned out "
+                     f"to fit the F214 Input area's {room} rows, the most closely spaced first, then the "
+                     f"highest" + ("" if made.lost else "; every level up to it is kept") + f": {level_names(above)}"
+                     + ("" if made.lost else older_area(room)))
+    if made.lost:
+        notes.append(f"the F214 Input area's {room} rows cannot hold every level up to {top_words}: "
+                     f"{counted(len(made.lost), 'level')} inside the flight {were(len(made.lost))} thinned out, the "
+                     f"most closely spaced first (never a standard pressure level or the surface): "
+                     + ", ".join(f"{lv.height_m / FT:,.0f} ft AMSL" + (f" ({lv.pressure_hpa:g} hPa)"
+                                                                        if lv.pressure_hpa else "")
+                                 for lv in made.lost) + "; " + lost_drift(values, profile, site_ft, made)
+                     + older_area(room))
+    if len(made.rows) < MIN_ROWS:
+        when = f" for {profile.valid_time}" if profile.valid_time else ""
+        raise ForecastProblem(f"{got.source_name}: only {counted(len(made.rows), 'usable level')} remain above the "
+                              f"launch site ({site_ft:,.0f} ft AMSL){when}; expected at least {MIN_ROWS}. Nothing was "
+                              f"changed")
+    return made
+
+
+def keep_atmosphere(got: WindsGot, book: Path, data: bytes, values: dict, loc: Locator, notes: list[str]) -> None:
+    """Winds without --atmosphere leave the density model an earlier fetch set as it is: its
+    fact is carried to the new Forecast sheet, so that the next fetch can say it too, and said
+    where it is of another hour than these winds."""
+    kept = kept_atmosphere(book, data, values, loc)
+    if not kept:
+        return
+    words, fact, hour = kept
+    if hour != got.times[0]:
+        notes.append(words + (": add --atmosphere to set it from this forecast, or type it" if not got.from_file
+                              else ": type it for these winds' day"))
+    got.prov.append((ATMOSPHERE_FACT, fact if KEPT in fact else f"{fact}{KEPT}"))
+
+
+def write_winds(pkg: Package, got: WindsGot, made, book: Path, data: bytes, ensemble: bool) -> list[str]:
+    """The F214 rows (and the density model, the launch site) into the book's inputs, the
+    Forecast sheet (and the ensemble's), an ensemble of an earlier fetch marked stale, and the
+    book's results of other winds marked so. Returns what to say."""
+    notes = []
+    sheets = [forecast_sheet(L.FORECAST_SHEET, "Where the winds came from (driftsheet wind)", Provenance(got.prov),
+                             got.forecast_rows)] + got.sheets
+    if not ensemble:  # an ensemble left from an earlier fetch no longer goes with these rows
+        old = read_stored(book, data, L.ENSEMBLE_SHEET, owned_sheet_names(pkg))
+        if old is not None and old.times and not stale_note(old):
+            fetched = dict(got.prov).get("Fetched (UTC)") or "now"
+            sheets.append(marked_stale(old, f"the F214 rows were fetched again ({got.kind}, {got.times[0]}, "
+                                            f"fetched {fetched}) without --ensemble; these members are of "
+                                            f"{old.times[0]}" + (f" to {old.times[-1]}" if len(old.times) > 1
+                                                                 else ""), ENSEMBLE_TITLE))
+            notes.append(f"the '{L.ENSEMBLE_SHEET}' sheet from an earlier fetch is marked stale: fetch the "
+                         f"ensemble again with these winds to fly its members")
+    new_values = {L.F214_AREA.key: made.rows[::-1]}  # highest first, as the F214 prints it
+    if got.atmos:
+        new_values.update(got.atmos)
+    new_values.update(got.site_values)
+    write_inputs(pkg, new_values)
+    notes += mark_stale(pkg, f"the F214 rows were {'read' if got.from_file else 'fetched'} again "
+                             f"({got.kind}{' ' + got.model_name if got.model_name else ''}, valid {got.times[0]})")
+    notes += write_owned_sheets(pkg, sheets, book.name)
+    return notes
 
 
 #: A model grid cell whose ground differs from the site's by more than this (m) is said so.
