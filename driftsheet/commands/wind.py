@@ -354,7 +354,7 @@ def f214_of(got: WindsGot, values: dict, loc: Locator, site_ft: float, notes: li
     if above:
         notes.append(f"{counted(len(above), 'level')} above the flight ({top_words}) {were(len(above))} thinned out "
                      f"to fit the F214 Input area's {room} rows, the most closely spaced first, then the "
-                     f"highest" + ("" if made.lost else "; every level up to it is kept") + f": {level_names(above)}"
+                     f"highest" + ("" if made.lost else "; every level up to it is kept") + f": {level_span(above)}"
                      + ("" if made.lost else older_area(room)))
     if made.lost:
         notes.append(f"the F214 Input area's {room} rows cannot hold every level up to {top_words}: "
@@ -362,7 +362,8 @@ def f214_of(got: WindsGot, values: dict, loc: Locator, site_ft: float, notes: li
                      f"most closely spaced first (never a standard pressure level or the surface): "
                      + ", ".join(f"{lv.height_m / FT:,.0f} ft AMSL" + (f" ({lv.pressure_hpa:g} hPa)"
                                                                         if lv.pressure_hpa else "")
-                                 for lv in made.lost) + "; " + lost_drift(values, profile, site_ft, made)
+                                 for lv in sorted(made.lost, key=lambda x: x.height_m))
+                     + "; " + lost_drift(values, profile, site_ft, made)
                      + older_area(room))
     if len(made.rows) < MIN_ROWS:
         when = f" for {profile.valid_time}" if profile.valid_time else ""
@@ -495,6 +496,20 @@ def lost_drift(values: dict, profile, site_ft: float, made) -> str:
     drift = math.hypot(b.landing_east_m, b.landing_north_m)
     return (f"the book's mean pass lands {moved:,.0f} m from where it lands on every level ("
             + (f"{100 * moved / drift:.1f} % of its {drift:,.0f} m drift)" if drift > 0 else "its drift is 0)"))
+
+
+#: Up to this many levels are named one by one where only their span matters (above the flight).
+NAMED_LEVELS = 12
+
+
+def level_span(levels) -> str:
+    """Levels in words, lowest first: each (:func:`level_names`) where there are a few, else
+    their span, ``from 24,900 to 60,000 ft AMSL`` (the heights above a flight, which its
+    descent does not fly through: a dense table's hundreds are no line to read)."""
+    levels = sorted(levels, key=lambda lv: lv.height_m)
+    if len(levels) <= NAMED_LEVELS:
+        return level_names(levels)
+    return f"from {levels[0].height_m / FT:,.0f} to {levels[-1].height_m / FT:,.0f} ft AMSL"
 
 
 def level_names(levels) -> str:

@@ -449,3 +449,25 @@ def test_no_level_inside_the_flight_is_thinned_while_one_above_is_kept():
         if missing:   # then nothing above the flight's first level over its top is kept
             over = sorted(r[0] for r in made.rows if r[0] * 1000 > top_ft)
             assert len(over) <= 1
+
+
+def test_a_tall_dense_table_says_its_levels_in_a_line_an_rso_can_read(tmp_path, capsys):
+    """Failing first: a table every 100 ft to 60,000 ft (601 levels) under the template's
+    24,000 ft flight wrote one warning of 352 heights above the flight (20 kB) and one of the
+    142 inside it in the order they were thinned. Above the flight the levels are counted with
+    their span; inside it each height is still named, lowest first, with the drift it costs."""
+    import math
+    import re
+    src = tmp_path / "tall.csv"
+    src.write_text("height_ft,direction_deg,speed_kt\n" + "".join(
+        f"{h},{(250 + 30 * math.sin(h / 7000)) % 360:.1f},{10 + 60 * h / 40000 + 5 * math.sin(h / 1300):.1f}\n"
+        for h in range(0, 60_001, 100)))
+    book = new_book(tmp_path)
+    rc, out, err = cli("wind", book, "--csv", src, capsys=capsys)
+    assert rc == 0, err
+    above = next(ln for ln in err.splitlines() if "above the flight" in ln)
+    assert len(above) < 400 and "352 levels above the flight" in above
+    assert above.endswith("from 24,900 to 60,000 ft AMSL"), above
+    lost = next(ln for ln in err.splitlines() if "cannot hold every level" in ln)
+    named = [int(x.replace(",", "")) for x in re.findall(r"([\d,]+) ft AMSL(?=[,;])", lost.split("thinned out")[1])]
+    assert len(named) == 142 and named == sorted(named), named[:5]
