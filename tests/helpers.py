@@ -13,7 +13,7 @@ from pathlib import Path
 import openpyxl
 
 from driftsheet.cli import main
-from driftsheet.workbook.package import Package
+from driftsheet.xlsx.package import Package
 from driftsheet.workbook.template import package_bytes, template_bytes
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -337,7 +337,7 @@ def test_a_sheets_first_row_is_read_without_parsing_the_rest_of_it():
     not), and the owned sheets are told without looking past it."""
     from driftsheet.workbook import layout as L
     from driftsheet.workbook.ownership import marker, owned_sheet_names
-    from driftsheet.workbook.package import Package
+    from driftsheet.xlsx.package import Package
     from driftsheet.workbook.record import first_row
     from driftsheet.workbook.template import template_bytes
     pkg = Package.from_bytes(template_bytes())
@@ -445,7 +445,7 @@ def test_the_launch_window_example_named_relative_to_the_folder_is_saved_there(t
     rc, out, err = cli("new", "n.xlsx", "--example", "launch-window", capsys=capsys)
     assert rc == 0 and "Wrote the 'launch-window' example n.xlsx" in out, err
     from driftsheet.workbook import layout as L
-    from driftsheet.workbook.package import Package
+    from driftsheet.xlsx.package import Package
     assert L.FORECAST_SHEET in {s.name for s in Package.from_bytes((tmp_path / "n.xlsx").read_bytes()).sheets()}
     assert (tmp_path / "launch-window-winds.csv").read_text() == "the user's own winds\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["launch-window-winds.csv", "n.xlsx"]

@@ -16,7 +16,7 @@ from ..errors import DriftsheetError, InputError
 from ..model.inputs import Inputs, legacy_error_model
 from ..model.wording import counted
 from ..workbook.ownership import owned_sheet_names
-from ..workbook.package import Package
+from ..xlsx.package import Package
 from ..workbook.reader import check_inputs
 from ..workbook.safe_io import (
     BookLock,

@@ -203,7 +203,7 @@ def import_into(design: Path, data: bytes, book: Path, simulation: str | None = 
     inputs and its Design and Ascent sheets, made in memory: nothing is written, so a design
     that cannot be imported leaves every file as it was. Returns (the package, :class:`Imported`)."""
     from ..workbook.ascent_sheet import ascent_sheet
-    from ..workbook.package import Package
+    from ..xlsx.package import Package
     from ..workbook.safe_io import digest as sha
     from ..workbook.template import write_inputs
     from ..workbook.writer import write_owned_sheets
@@ -292,7 +292,7 @@ def import_motor(motor: Path, book: Path, out: Path | None = None):
     from ..model.ascent_source import MOTOR, AscentSource
     from ..model.motor import read_eng
     from ..workbook.ascent_sheet import ascent_sheet
-    from ..workbook.package import Package
+    from ..xlsx.package import Package
     from ..workbook.safe_io import BookLock, read_workbook_bytes, real_target, save_atomic
     from ..workbook.safe_io import digest as sha
     from ..workbook.stale import mark_stale

@@ -20,7 +20,7 @@ def parser() -> argparse.ArgumentParser:
 
 def run(a) -> int:
     from ..excel.xlsm import macro_problems, repair_macros
-    from ..workbook.package import Package
+    from ..xlsx.package import Package
     from ..workbook.safe_io import BookLock, digest, read_workbook_bytes, real_target, save_atomic
     from ..workbook.targets import Target, check_targets
     if a.book.suffix.lower() != ".xlsm":

@@ -42,7 +42,7 @@ from ..workbook.forecast_sheets import (
     station_phrase,
 )
 from ..workbook.ownership import owned_sheet_names
-from ..workbook.package import Package
+from ..xlsx.package import Package
 from ..workbook.reader import Locator
 from ..workbook.safe_io import (
     BookLock,

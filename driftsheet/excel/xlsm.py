@@ -16,10 +16,10 @@ import olefile
 from ..errors import DriftsheetError
 from ..workbook import layout as L
 from ..xlsx import a1
-from ..workbook.package import CT, Package
+from ..xlsx.package import CT, Package
 from ..workbook.cells import Cell, Sheet
 from ..workbook.plan import WritePlan, blank_results
-from ..workbook.sheetxml import ensure_ref
+from ..xlsx.sheetxml import ensure_ref
 from ..workbook.template import book_with_sheets, input_sheets, package_bytes, template_values
 from ..workbook.writer import write_plan
 from ..model.inputs import paper_example

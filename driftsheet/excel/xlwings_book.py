@@ -294,14 +294,14 @@ XL_PORTRAIT, XL_LANDSCAPE = 1, 2
 
 def _page_setup(ws, setup: "L.PrintSetup | None") -> None:
     """Set a sheet's page setup through Excel's object model (PageSetup, HPageBreaks), as
-    :func:`driftsheet.workbook.sheetxml.page_setup_xml` writes it into a file: orientation,
+    :func:`driftsheet.xlsx.sheetxml.page_setup_xml` writes it into a file: orientation,
     fit to pages (False: as many as it takes), print area and titles, margins (points), the
     manual page breaks."""
     if setup is None:
         return
     ps = ws.api.PageSetup
     ps.Orientation = XL_LANDSCAPE if setup.landscape else XL_PORTRAIT
-    ps.PaperSize = L.PAPER_A4
+    ps.PaperSize = setup.paper
     if setup.fit_width or setup.fit_height:
         ps.Zoom = False
         ps.FitToPagesWide = setup.fit_width or False
@@ -425,7 +425,7 @@ def saved_rocket_source(book, inp) -> str:
     (`driftsheet import` writes it; Excel does not change it): "typed" for an unsaved book."""
     from ..workbook.design_sheet import read_design, rocket_source
     from ..workbook.ownership import owned_sheet_names
-    from ..workbook.package import Package
+    from ..xlsx.package import Package
     path = Path(getattr(book, "fullname", "") or "")
     if not path.is_file():
         return "typed"
@@ -435,7 +435,7 @@ def saved_rocket_source(book, inp) -> str:
 
 def saved_tilt(book, inp):
     """The answer of the Tilt sheet of the book as last saved (`driftsheet tilt` writes it), or None."""
-    from ..workbook.package import Package
+    from ..xlsx.package import Package
     from ..workbook.tilt_sheet import read_tilt
     path = Path(getattr(book, "fullname", "") or "")
     return read_tilt(Package.from_bytes(read_workbook_bytes(path)), inp) if path.is_file() else None
@@ -448,7 +448,7 @@ def saved_ascent(book, inp):
         return None
     from ..workbook.ascent_sheet import read_ascent
     from ..workbook.ownership import owned_sheet_names
-    from ..workbook.package import Package
+    from ..xlsx.package import Package
     path = Path(getattr(book, "fullname", "") or "")
     if not path.is_file():
         raise DriftsheetError(f"{book.name}: ascent is yes, but the book is not saved, so its '{L.ASCENT_SHEET}' "

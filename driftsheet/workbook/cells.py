@@ -8,13 +8,13 @@ from typing import Any
 import numpy as np
 
 from . import layout as L
-from .wrap import row_heights as wrapped_row_heights
+from ..xlsx.wrap import DEFAULT_WIDTH
+from ..xlsx.wrap import row_heights as wrapped_row_heights
 
 
 #: The widest a column is made to show its heading whole (characters); a longer heading is
 #: cut where the next cell holds something.
 MAX_HEADING_WIDTH = 45
-DEFAULT_WIDTH = 8.43    # Excel's width of a column no one set (characters)
 
 
 @dataclass
@@ -28,7 +28,7 @@ class Cell:
     fmt: str = "General"
     style: str = "value"
     #: Wrapped across this many columns from its own (merged where more than one), the row
-    #: made tall enough for every line (:mod:`driftsheet.workbook.wrap`); 0: one line.
+    #: made tall enough for every line (:mod:`driftsheet.xlsx.wrap`); 0: one line.
     wrap: int = 0
 
 

@@ -20,7 +20,7 @@ from ..model.parsing import to_number
 from ..model.wording import sentence
 from . import layout as L
 from ..xlsx import a1
-from .package import Package
+from ..xlsx.package import Package
 from .cells import Cell, Sheet
 from .flown import flights_flown
 from .safe_io import read_workbook_bytes, save_atomic

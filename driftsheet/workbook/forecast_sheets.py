@@ -24,7 +24,7 @@ from ..units import FT
 from . import layout as L
 from ..xlsx import a1
 from .ownership import owned_sheet_names
-from .package import Package
+from ..xlsx.package import Package
 from .cells import Cell, Sheet, Table
 from .reader import Locator
 from .xlsx_reader import open_book

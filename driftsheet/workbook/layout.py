@@ -131,6 +131,7 @@ class PrintSetup:
     margins: tuple[float, ...] = MARGINS
     breaks_after: tuple[int, ...] = ()
     title_cols: str | None = None     # the columns repeated on every page ("A:A")
+    paper: int = PAPER_A4             # the paper it prints on (the file's paperSize)
 
 
 # ---------------------------------------------------------------------- input areas

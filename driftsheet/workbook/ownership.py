@@ -28,7 +28,7 @@ from . import layout as L
 from ..xlsx import a1
 from .cells import Cell, Sheet
 from ..xlsx.a1 import BadReference, reference
-from .package import Package
+from ..xlsx.package import Package
 from .record import TITLE, Record, declared_results_cells, fingerprint, first_row, read_record, signature_matches
 from ..model.wording import counted
 

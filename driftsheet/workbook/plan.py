@@ -27,7 +27,7 @@ from .cells import Cell, Chart, Series, Sheet, Table, series_of
 from .flown import flown_inputs
 from .report_sheet import report_sheet
 from .scatter import scatter_chart
-from .wrap import column_px, lines_of
+from ..xlsx.wrap import column_px, lines_of
 
 
 @dataclass

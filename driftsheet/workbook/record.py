@@ -24,7 +24,7 @@ from typing import Any
 from . import layout as L
 from ..xlsx import a1
 from ..xlsx.a1 import BadReference, cell_block
-from .package import Package
+from ..xlsx.package import Package
 from .plan import Cell, Sheet, blank_results
 from .xlsx_reader import first_row_values, part_values
 

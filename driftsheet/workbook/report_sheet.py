@@ -18,7 +18,7 @@ from . import layout as L
 from ..xlsx import a1
 from .cells import Cell, Sheet
 from .scatter import scatter_chart
-from .wrap import column_px, lines_of
+from ..xlsx.wrap import column_px, lines_of
 
 #: Characters of a wrapped line across the page, and in a warning.
 LINE_WIDTH = 120

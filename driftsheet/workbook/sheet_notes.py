@@ -56,7 +56,7 @@ def digest(xml: bytes) -> str:
 def notes_column(sheet: Sheet) -> int:
     """The Notes column of ``sheet`` (and its marker's): two right of everything it writes
     and prints, its charts and its print area included."""
-    from .sheetxml import print_extent
+    from ..xlsx.sheetxml import print_extent
     _, last = print_extent(sheet)
     area = sheet.print_setup.area if sheet.print_setup else None
     if area:

@@ -23,11 +23,11 @@ from . import layout as L
 from ..xlsx import a1
 from ..xlsx.a1 import BadReference, cell_block, reference
 from .ownership import owns_sheet
-from .package import Package
+from ..xlsx.package import Package
 from .flown import changed_flights, flown_inputs
 from .record import fingerprint, first_row, read_record
 from .sheet_notes import digest
-from .sheetxml import cell_xml
+from ..xlsx.sheetxml import cell_xml
 from .writer import StylesPart, patch_sheet, write_record
 from .xlsx_reader import part_values
 

@@ -18,11 +18,12 @@ from ..model.inputs import LEGACY_KEYS, SPEC_BY_KEY, Inputs, paper_example
 from . import layout as L
 from ..xlsx import a1
 from ..xlsx.names import check_defined_names
-from .package import DefinedName, Package, new_package
+from ..xlsx.package import DefinedName, Package, new_package
+from ..xlsx.styles import BASE_STYLESHEET
 from .cells import Cell, Sheet
 from .input_cells import area_cells, table_cells, table_rows
 from .plan import WritePlan, blank_results
-from .sheetxml import cell_xml
+from ..xlsx.sheetxml import cell_xml
 from .writer import StylesPart, patch_sheet, print_names, write_plan, write_sheet
 
 INSTRUCTIONS = (f"Type into the yellow cells (blank F214 rows are ignored; the range's polygons are on "
@@ -77,7 +78,7 @@ def input_sheets(defaults: dict[str, Any]) -> tuple[list[Sheet], dict[str, tuple
 def book_with_sheets(sheets: list[Sheet], names: dict[str, tuple[str, str]], code_name: str | None = None) -> Package:
     """A new package holding ``sheets`` (the user's: not recorded as driftsheet's), with
     workbook-scope defined names (name -> (sheet, cell or range)) and print names."""
-    pkg = new_package()
+    pkg = new_package("driftsheet", BASE_STYLESHEET)
     styles = StylesPart(pkg)
     defined: dict = {}
     for sheet in sheets:

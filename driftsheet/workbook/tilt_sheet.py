@@ -15,7 +15,7 @@ from ..model.wording import pct_band
 from . import layout as L
 from ..xlsx import a1
 from .cells import Cell, Sheet, Table
-from .package import Package
+from ..xlsx.package import Package
 
 #: The inputs a tilt search does not depend on: it flies the ascent whatever ``ascent`` says, and
 #: every rod up to the maximum whatever the book's rod is. Setting the rod to the tilt found does

@@ -13,7 +13,7 @@ from ..utc import UTC, parse_utc
 from . import layout as L
 from ..xlsx import a1
 from .cells import Cell, Chart, Series, Sheet, Table, series_of
-from .sheetxml import as_written
+from ..xlsx.sheetxml import as_written
 
 #: The charts' type (pt): the sheet prints at about 0.7 of full size, the table's width on a
 #: landscape page, and its charts' ticks and legends at 7 pt or more.

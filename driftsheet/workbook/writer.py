@@ -16,23 +16,28 @@ from __future__ import annotations
 from dataclasses import replace
 
 from ..errors import DriftsheetError
+from ..outputs.style import LINE_WIDTH_PT, MARKER_SIZE
 from . import layout as L
 from ..xlsx import a1
-from .drawing import (OUR_NAME, anchor_name, anchor_rids, anchors, chart_anchor, chart_xml, drawing_xml,
-                      picture_anchor, replace_anchors)
-from .package import CT, REL_CHART, REL_DRAWING, REL_IMAGE, DefinedName, Package
-from .cells import DEFAULT_WIDTH, Sheet
+from ..xlsx.drawing import (anchor_name, anchor_rids, anchors, chart_anchor, chart_xml, drawing_xml, picture_anchor,
+                            replace_anchors)
+from ..xlsx.package import CT, REL_CHART, REL_DRAWING, REL_IMAGE, DefinedName, Package
+from .cells import Sheet
+from .looks import LOOKS
 from .plan import WritePlan
 from .ownership import (check_sheets, claim_problem, main_sheet_names, marked, record_written, results_claim,
                         rows_to_read, shifts_of)
 from .record import Record, first_row, read_record, results_cells, sheet_values, source_key
 from .sheet_notes import digest, found_on, written_of
-from .sheetxml import (as_many_pages_tall, cell_xml, column_widths, patch_cells, patch_merges, print_extent,
+from ..xlsx.sheetxml import (as_many_pages_tall, cell_xml, column_widths, patch_cells, patch_merges, print_extent,
                        replaces_formula, worksheet_xml)
-from .styles import Styles
-from .wrap import merges, row_heights
+from ..xlsx.styles import Styles
+from ..xlsx.wrap import DEFAULT_WIDTH, merges, row_heights
 
 REL_STYLES = "http://schemas.openxmlformats.org/officeDocument/2006/relationships/styles"
+#: How every chart and picture driftsheet writes is named ("driftsheet: " and its title), which is
+#: how a rerun finds and replaces exactly its own in a drawing of the user's.
+OUR_NAME = "driftsheet: "
 #: Titles of the charts driftsheet 0.1 put on the main sheet, which had no "driftsheet: " name.
 LEGACY_CHART_TITLES = (b"Landing scatter around the sub-apogee point",)
 
@@ -49,7 +54,7 @@ class StylesPart:
             pkg.add_rel(wb, REL_STYLES, self.part)
         else:
             self.part = rel.target
-        self.styles = Styles(pkg.get(self.part))
+        self.styles = Styles(pkg.get(self.part), LOOKS)
 
     def xf(self, tag: str, fmt: str = "General", align: str | None = None) -> int:
         return self.styles.xf(tag, fmt, align)
@@ -121,14 +126,15 @@ def write_sheet(pkg: Package, sheet: Sheet, styles: StylesPart) -> str:
         items = []
         for i, ch in enumerate(sheet.charts):
             cpart = pkg.unused_name("xl/charts/chart{}.xml")
-            pkg.set(cpart, chart_xml(ch), CT["chart"])
-            items.append(chart_anchor(ch.anchor, ch.size_cm, pkg.add_rel(dpart, REL_CHART, cpart), i + 2, ch.title))
+            pkg.set(cpart, chart_xml(ch, MARKER_SIZE, LINE_WIDTH_PT), CT["chart"])
+            items.append(chart_anchor(ch.anchor, ch.size_cm, pkg.add_rel(dpart, REL_CHART, cpart), i + 2,
+                                      OUR_NAME + ch.title))
         for j, (anchor, png) in enumerate(sheet.images):
             ipart = pkg.unused_name("xl/media/image{}.png")
             pkg.set(ipart, png)
             pkg.ensure_default("png", CT["png"])
             items.append(picture_anchor(anchor, png, pkg.add_rel(dpart, REL_IMAGE, ipart), len(items) + 2,
-                                        f"{sheet.name} picture {j + 1}"))
+                                        f"{OUR_NAME}{sheet.name} picture {j + 1}"))
         pkg.set(dpart, drawing_xml(items), CT["drawing"])
         drawing_rid = pkg.add_rel(part, REL_DRAWING, dpart)
     style_of = _style_map(sheet, styles, sheet.row_heights())

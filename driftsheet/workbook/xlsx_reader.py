@@ -27,31 +27,14 @@ from . import layout as L
 from ..xlsx import a1
 from . import reader
 from ..xlsx.a1 import BadReference, column_number, reference
+from ..xlsx.numfmt import DATE_FORMAT_IDS, PERCENT_FORMAT_IDS, is_date_format, is_percent_format
 from ..xlsx.ooxml import NS
-from .package import Package
+from ..xlsx.package import Package
 from .reader import FormulaWithoutValue, Locator
 from ..xlsx.xmltext import first_inside, local
 
 M = "{" + NS["m"] + "}"
-#: Excel's built-in number formats that are dates or times (ECMA-376 Part 1, 18.8.30).
-DATE_FORMAT_IDS = frozenset(range(14, 23)) | {45, 46, 47}
 _CELL_REF = re.compile(r"([A-Z]+)(\d+)$")
-
-
-def is_date_format(code: str) -> bool:
-    """Is a custom number format a date or time? Its quoted text, escapes and [colour] or
-    [condition] brackets set aside, it shows a day, month, year, hour or second."""
-    bare = re.sub(r'"[^"]*"|\\.|\[(?![hms]+\])[^\]]*\]', "", code)
-    return bool(re.search(r"[dmyhsDMYHS]", bare)) and code.lower() != "general"
-
-
-#: Excel's built-in percent formats, 0% and 0.00% (ECMA-376 Part 1, 18.8.30).
-PERCENT_FORMAT_IDS = frozenset({9, 10})
-
-
-def is_percent_format(code: str) -> bool:
-    """Does a custom number format show a percentage (a % outside quoted text and escapes)?"""
-    return "%" in re.sub(r'"[^"]*"|\\.', "", code)
 
 
 def excel_date(serial: float, date1904: bool = False) -> _dt.datetime:

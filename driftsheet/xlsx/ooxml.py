@@ -107,7 +107,7 @@ def ahead(chunks: Iterable[bytes], depth: int = 2) -> Iterator[bytes]:
         except BaseException as e:   # noqa: BLE001 - handed to the consumer, raised there
             q.put((None, e))
 
-    t = threading.Thread(target=produce, name="driftsheet-rows", daemon=True)
+    t = threading.Thread(target=produce, name="xlsx-rows", daemon=True)
     t.start()
     try:
         while True:

@@ -24,6 +24,22 @@ NS = {"m": "http://schemas.openxmlformats.org/spreadsheetml/2006/main",
 _ILLEGAL = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
 
 
+def found(m: re.Match[bytes] | None, what: str) -> re.Match[bytes]:
+    """``m``, a search for an element the part must hold; a ValueError naming ``what`` where
+    the part has none (a part that is not what it says)."""
+    if m is None:
+        raise ValueError(f"the part has no {what}")
+    return m
+
+
+def spanned(span: tuple[int, int] | None, what: str) -> tuple[int, int]:
+    """``span``, an element's span (:func:`element_span`) the part must hold; a ValueError
+    naming ``what`` where it has none."""
+    if span is None:
+        raise ValueError(f"the part has no {what}")
+    return span
+
+
 def esc(text: str, quote: bool = True) -> str:
     """``text`` escaped for element content or a double-quoted attribute; characters XML
     cannot hold are dropped."""

@@ -252,7 +252,7 @@ def test_macros_carries_the_users_own_modules_through_a_repair(tmp_path, capsys)
     assert SHEET_CODE in after["Sheet1.cls"] and BOOK_CODE in after["ThisWorkbook.cls"]
     assert after["driftsheet.bas"] == bas_source()
     from driftsheet.excel.xlsm import macro_problems
-    from driftsheet.workbook.package import Package
+    from driftsheet.xlsx.package import Package
     assert macro_problems(Package.from_bytes(lo.read_bytes())) == []
 
 
@@ -261,7 +261,7 @@ def test_macros_refuses_what_it_cannot_carry_and_names_it(tmp_path, capsys):
     sheet are refused by name, the book unchanged."""
     from driftsheet.excel.vba_project import document_module
     from driftsheet.excel.xlsm import FORM_BASE
-    from driftsheet.workbook.package import Package
+    from driftsheet.xlsx.package import Package
     from driftsheet.workbook.template import package_bytes
     from helpers import digest
     form = Module("FlightForm", f'Attribute VB_Name = "FlightForm"\r\nAttribute VB_Base = "{FORM_BASE}"\r\n'

@@ -129,7 +129,7 @@ def test_the_launch_window_sheet_holds_the_table_and_two_native_charts(tmp_path,
     assert excel_time("2026-12-15T12:00Z") == to_excel(datetime.datetime(2026, 12, 15, 12))
     # the charts side by side below the table, each in the columns it spans, so that the sheet
     # prints one page wide at the table's width (they stood right of it, and the page shrank to 5 pt)
-    from driftsheet.workbook.sheetxml import print_extent
+    from driftsheet.xlsx.sheetxml import print_extent
     from driftsheet.workbook.window_sheet import window_sheet
     sheet = window_sheet(o.window, o.about)
     (r1, c1), (r2, c2) = (a1.rc(ch.anchor) for ch in sheet.charts)

@@ -122,7 +122,7 @@ def _words_in_order(value: str, tokens: list[str]) -> bool:
 def print_areas(book: Path) -> dict[str, tuple[int, int, int, int] | None]:
     """Each visible sheet's print area (first row, first column, last row, last column), None
     for a sheet that prints what it holds, from the book's defined names."""
-    from driftsheet.workbook.package import Package
+    from driftsheet.xlsx.package import Package
     pkg = Package.from_bytes(Path(book).read_bytes())
     sheets = pkg.sheets()
     areas = {(d.local_sheet_id): d.text for d in pkg.defined_names() if d.name == "_xlnm.Print_Area"}
@@ -156,7 +156,7 @@ _FONTS: dict = {}
 def text_width_px(text: str, size_pt: float, bold: bool) -> float:
     """The advance width of ``text`` (px at 96 dpi) in Carlito (Calibri's metrics) at
     ``size_pt``, from the font file itself (PIL's FreeType), independent of driftsheet's own
-    table of widths (driftsheet.workbook.wrap)."""
+    table of widths (driftsheet.xlsx.wrap)."""
     from PIL import ImageFont
     key = (size_pt, bold)
     if key not in _FONTS:
@@ -194,7 +194,7 @@ def cut_by_neighbours(book: Path, wb=None) -> list[str]:
     aligned, to the left for one aligned right, both ways for one centred), up to the print
     area's edge. A neighbour that holds anything, a number too, stops it: the text prints cut.
     ``wb``: the book as :func:`helpers.read_book` reads it, if read already."""
-    from driftsheet.workbook.package import Package
+    from driftsheet.xlsx.package import Package
     pkg = Package.from_bytes(Path(book).read_bytes())
     wb = wb or read_book(book)
     out = []
@@ -227,7 +227,7 @@ class _SheetRoom:
         self.edge = self.last_col or max((c for _, c in self.filled), default=self.first_col) + 1
 
     def px(self, col: int) -> int:
-        from driftsheet.workbook.wrap import column_px
+        from driftsheet.xlsx.wrap import column_px
         return column_px(self.widths.get(col, self.default))
 
     def spill(self, r: int, col: int, step: int, need: float) -> float:

@@ -17,7 +17,7 @@ import pytest
 from driftsheet.workbook import layout as L
 from driftsheet.xlsx import a1
 from driftsheet.xlsx.names import check_defined_names
-from driftsheet.workbook.package import Package
+from driftsheet.xlsx.package import Package
 
 from helpers import ROOT, cli, committed_template_path, digest, named_value
 from helpers import read_book
@@ -352,7 +352,7 @@ def test_no_defined_name_repeats_within_its_scope(written):
 
 def test_a_sheet_that_would_write_a_cell_twice_is_refused():
     from driftsheet.workbook.cells import Cell, Sheet, Table
-    from driftsheet.workbook.sheetxml import worksheet_xml
+    from driftsheet.xlsx.sheetxml import worksheet_xml
     import numpy as np
     t = Table(1, 1, ["a", "b"], ["", ""], [np.arange(3.0), np.arange(3.0)], ["0", "0"])
     for sheet, words in ((Sheet("x", [Cell(1, 2, "note")], [t]), "lies on the table"),
@@ -365,7 +365,7 @@ def test_a_sheet_that_would_write_a_cell_twice_is_refused():
 # ---------------------------------------------------------------------- what Excel would repair or change
 def with_calc_chain(path: Path, cells: list[str]) -> None:
     """A calculation chain over ``cells`` of the main sheet, as Excel writes one."""
-    from driftsheet.workbook.package import CT_PART, REL
+    from driftsheet.xlsx.package import CT_PART, REL
     from driftsheet.workbook.template import package_bytes
     pkg = Package.from_bytes(path.read_bytes())
     body = "".join(f'<c r="{c}" i="1"/>' for c in cells)
@@ -380,7 +380,7 @@ def with_calc_chain(path: Path, cells: list[str]) -> None:
 
 def test_a_formula_replaced_takes_the_calc_chain_with_it(tmp_path, capsys):
     from helpers import new_book
-    from driftsheet.workbook.sheetxml import patch_cells
+    from driftsheet.xlsx.sheetxml import patch_cells
     from helpers import rewrite
     book = new_book(tmp_path)
     r0, c0 = a1.span(L.F214_AREA.data_range())[:2]
@@ -422,7 +422,7 @@ def test_a_run_asks_excel_to_recalculate_the_users_formulas(tmp_path, capsys):
 
 def test_the_vba_project_gets_its_own_override_not_the_bin_default(tmp_path):
     from driftsheet.excel.xlsm import VBA_PART, xlsm_template_bytes
-    from driftsheet.workbook.package import CT
+    from driftsheet.xlsx.package import CT
     pkg = Package.from_bytes(xlsm_template_bytes())
     ct = pkg.get("[Content_Types].xml")
     assert b'PartName="/xl/vbaProject.bin"' in ct and b'Extension="bin"' not in ct

@@ -252,7 +252,7 @@ DTD = b'<?xml version="1.0"?><!DOCTYPE x [<!ENTITY a "aaaaaaaaaa">]>'
 
 def part_named(data: bytes, part: str) -> str:
     """``part``, or for "sheet:NAME" (and "rels:NAME") that sheet's part (its relationships)."""
-    from driftsheet.workbook.package import Package, rels_part
+    from driftsheet.xlsx.package import Package, rels_part
     kind, _, name = part.partition(":")
     if kind not in ("sheet", "rels"):
         return part

@@ -58,13 +58,14 @@ def _cut_book(path):
     filled cell (cut at it), a title in 5 pt type, and the Verification sheet's old rows (a
     name cut by the number beside it)."""
     from driftsheet.workbook.cells import Cell, Sheet
-    from driftsheet.workbook.package import new_package
-    from driftsheet.workbook.styles import LOOKS, Look
+    from driftsheet.xlsx.package import new_package
+    from driftsheet.workbook.looks import LOOKS
+    from driftsheet.xlsx.styles import BASE_STYLESHEET, Look
     from driftsheet.workbook.template import package_bytes
     from driftsheet.workbook.writer import StylesPart, write_sheet
     LOOKS["tiny"] = Look(size=5)
     try:
-        pkg = new_package()
+        pkg = new_package("driftsheet", BASE_STYLESHEET)
         styles = StylesPart(pkg)
         old = [Cell(4 + i, 1 + j, v, "#,##0" if isinstance(v, float) else "General", "label")
                for i, row in enumerate(OLD_VERIFICATION_ROWS) for j, v in enumerate(row) if v is not None]

@@ -21,7 +21,7 @@ from driftsheet.commands.run import run_book
 from driftsheet.workbook import layout as L
 from driftsheet.xlsx import a1
 from driftsheet.workbook import safe_io
-from driftsheet.workbook.package import Package
+from driftsheet.xlsx.package import Package
 from driftsheet.workbook.record import results_cells
 
 from helpers import FakeMsvcrt, cli, digest, named_value, new_book, read_book, set_cell

@@ -10,7 +10,7 @@ from openpyxl.cell.text import InlineFont
 
 from driftsheet.errors import FileProblem
 from driftsheet.workbook.reader import FormulaWithoutValue
-from driftsheet.workbook.xlsx_reader import Book, BookSource, excel_date, is_date_format
+from driftsheet.workbook.xlsx_reader import Book, BookSource, excel_date
 
 VALUES = [5, -12, 2.5, 1e-9, 123456789012, "text", " 7 ", "VRB", True, False, "#N/A", "#REF!",
           dt.datetime(2026, 1, 2, 3, 4, 5), dt.datetime(1900, 1, 15), None]
@@ -82,19 +82,9 @@ def test_a_sheet_with_entities_or_broken_xml_is_refused_naming_the_file():
         assert str(e.value).startswith("b.xlsx: ")
 
 
-def test_date_formats_and_serials():
-    assert is_date_format("dd/mm/yyyy") and is_date_format("[h]:mm") and is_date_format("yyyy-mm-dd hh:mm")
-    assert not is_date_format("[Red]0.00") and not is_date_format('"day "0') and not is_date_format("General")
-    assert not is_date_format("0.0%") and not is_date_format("#,##0")
+def test_date_serials():
     assert excel_date(1) == dt.datetime(1900, 1, 1) and excel_date(61) == dt.datetime(1900, 3, 1)
     assert excel_date(45658) == dt.datetime(2025, 1, 1) and excel_date(0, True) == dt.datetime(1904, 1, 1)
-
-
-@pytest.mark.parametrize("code, percent", [("0%", True), ("0.00%", True), ("#,##0.0%", True), ("0.0\\%", False),
-                                           ('0.0" %"', False), ("General", False), ("0.00", False)])
-def test_percent_formats_are_told_from_a_quoted_or_escaped_percent_sign(code, percent):
-    from driftsheet.workbook.xlsx_reader import is_percent_format
-    assert is_percent_format(code) is percent
 
 
 def test_a_percent_typed_as_excel_stores_it_is_read_as_the_cell_shows_it(tmp_path, capsys):

@@ -23,7 +23,7 @@ def run(book, capsys, *args):
 
 def notes_of(book, sheet: str) -> list:
     """The Notes column of ``sheet``: what is under its heading (read as the file holds it)."""
-    from driftsheet.workbook.package import Package
+    from driftsheet.xlsx.package import Package
     from driftsheet.workbook.xlsx_reader import part_values
     pkg = Package.from_bytes(book.read_bytes())
     values = part_values(pkg, pkg.sheet_part(sheet))
@@ -143,7 +143,7 @@ def test_a_large_sheets_scan_finds_every_number_of_yours_that_parsing_it_whole_f
     its tables, so one typed over a heading, or in a table's column above or below that
     table's rows (another table of the sheet reaching further down), was taken for
     driftsheet's and dropped. Scanned or parsed, the same cells are the user's."""
-    from driftsheet.workbook.package import Package
+    from driftsheet.xlsx.package import Package
     from driftsheet.workbook.record import read_record
     from driftsheet.workbook.sheet_notes import found_on
     book = new_book(tmp_path)
@@ -176,7 +176,7 @@ def test_every_shipped_book_marks_its_driftsheet_sheets_with_todays_marker_and_n
     shipped book carries today's marker and its Notes column (regenerate the samples,
     `python3 samples/make_samples.py`, where this fails)."""
     from driftsheet.workbook.ownership import legacy_marker, marker
-    from driftsheet.workbook.package import Package
+    from driftsheet.xlsx.package import Package
     from driftsheet.workbook.record import first_row, read_record
     from driftsheet.workbook.xlsx_reader import part_values
     checked = 0

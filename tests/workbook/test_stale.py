@@ -169,7 +169,7 @@ def test_a_window_or_limits_on_inputs_edited_by_hand_mark_the_results_of_the_old
     and the Report stale, naming the inputs that changed, and the next run clears the marks.
     Results already marked stale (by new winds) keep their one mark."""
     from helpers import digest
-    from driftsheet.workbook.package import Package
+    from driftsheet.xlsx.package import Package
     from driftsheet.workbook.record import read_record
     from driftsheet.workbook.flown import flown_inputs
     from driftsheet import Inputs

@@ -361,7 +361,7 @@ def test_xlsm_input_is_accepted(tmp_path, capsys):
 def test_a_tables_numbers_keep_their_digits_whatever_the_format_shows():
     # "#,##0" shows 631 but the cell holds 630.63; a date keeps its seconds; whole numbers stay whole
     from driftsheet.workbook.cells import Sheet, Table
-    from driftsheet.workbook.sheetxml import worksheet_xml
+    from driftsheet.xlsx.sheetxml import worksheet_xml
     t = Table(1, 1, ["a", "b", "c"], ["", "", ""],
               [np.array([630.629077244336, 1.5]), np.array([46371.5, 46371.541666666664]), np.array([3, 4])],
               ["#,##0", "yyyy-mm-dd hh:mm", "0"])
@@ -386,7 +386,7 @@ def test_the_main_sheet_prints_one_page_wide_at_7_pt_or_more():
     LibreOffice count them. (What LibreOffice prints is in test_excel_validity.py.)"""
     import re
 
-    from driftsheet.workbook.sheetxml import page_setup_xml
+    from driftsheet.xlsx.sheetxml import page_setup_xml
     from driftsheet.workbook.template import MAIN_WIDTHS
     setup = L.PRINT[L.MAIN_SHEET]
     r0, c0, r1, c1 = a1.span(setup.area)
@@ -429,7 +429,7 @@ def test_the_bundled_theme_is_the_one_openpyxl_writes():
     the way); the copy must stay the text openpyxl itself writes."""
     from openpyxl.writer.theme import theme_xml
 
-    from driftsheet.workbook.package import THEME
+    from driftsheet.xlsx.package import THEME
     assert THEME.read_bytes() == theme_xml.encode()
 
 
@@ -520,7 +520,7 @@ def test_every_fact_of_the_report_sheet_shows_whole_in_its_columns(sample):
     from driftsheet import simulate
     from driftsheet.outputs.report import report
     from driftsheet.workbook.report_sheet import LAYOUT, WIDTHS, report_sheet
-    from driftsheet.workbook.wrap import merges
+    from driftsheet.xlsx.wrap import merges
     from driftsheet.workbook.xlsx_reader import read_book_inputs
     from helpers import ROOT
     path = ROOT / "samples" / sample
@@ -558,8 +558,8 @@ def test_a_sheet_of_driftsheets_prints_what_it_wrote_not_a_long_lines_run():
     10 cm at I12 covers 11 columns of 8.43 characters (7 px each: 59 px, 16 cm = 605 px) and
     19 rows of 20 px (10 cm = 378 px)."""
     from driftsheet.workbook.cells import Cell, Chart, Sheet
-    from driftsheet.workbook.package import Package
-    from driftsheet.workbook.sheetxml import print_extent
+    from driftsheet.xlsx.package import Package
+    from driftsheet.xlsx.sheetxml import print_extent
     from driftsheet.workbook.writer import StylesPart, print_names, write_sheet
     sheet = Sheet(L.LIMITS_SHEET, [Cell(2, 2, "x" * 400)], charts=[Chart(L.LIMITS_SHEET, "I12", "t", "x", "y", [],
                                                                          size_cm=(16.0, 10.0))],
@@ -580,7 +580,7 @@ def test_the_flights_sheet_prints_at_full_size_across_pages_with_its_names_and_h
     as many pages as its columns take, the flights' names (column A) and the two header rows
     repeated on each, as Excel writes such print titles."""
     from driftsheet.workbook.flights import flights_template_bytes
-    from driftsheet.workbook.package import Package
+    from driftsheet.xlsx.package import Package
     pkg = Package.from_bytes(flights_template_bytes())
     idx = [s.name for s in pkg.sheets()].index(L.FLIGHTS_SHEET)
     names = {(d.name, d.local_sheet_id): d.text for d in pkg.defined_names()}

@@ -11,9 +11,9 @@ import openpyxl
 
 from driftsheet.workbook import layout as L
 from driftsheet.xlsx import a1
-from driftsheet.workbook.package import CT, REL_DRAWING, Package
+from driftsheet.xlsx.package import CT, REL_DRAWING, Package
 from driftsheet.workbook.record import read_record
-from driftsheet.workbook.sheetxml import read_cells
+from driftsheet.xlsx.sheetxml import read_cells
 from driftsheet.workbook.template import package_bytes
 from driftsheet.workbook.writer import subparts
 

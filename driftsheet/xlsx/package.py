@@ -1,10 +1,10 @@
 """A workbook as an OPC package: its parts, content types, relationships, sheet list and
 defined names, edited in place.
 
-Every part is kept as it came (its bytes, time stamp and attributes) unless driftsheet
+Every part is kept as it came (its bytes, time stamp and attributes) unless the caller
 changes it, and the workbook-level parts (``[Content_Types].xml``, the relationships,
-``xl/workbook.xml``) are edited element by element, so the entries driftsheet does not own
-keep their exact text.
+``xl/workbook.xml``) are edited element by element, so the entries the caller does not
+change keep their exact text.
 """
 from __future__ import annotations
 
@@ -12,10 +12,10 @@ import posixpath
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable
+from typing import Any, Iterable
 
-from ..xlsx.ooxml import FIXED_DATE, Body, Part, read_parts, write_zip
-from ..xlsx.xmltext import NS, attrs, element_span, esc, parse, unesc
+from .ooxml import FIXED_DATE, Body, Part, read_parts, write_zip
+from .xmltext import NS, attrs, element_span, esc, found, parse, spanned, unesc
 
 CT_PART = "[Content_Types].xml"
 REL = "http://schemas.openxmlformats.org/officeDocument/2006/relationships"
@@ -94,11 +94,11 @@ class Package:
     def __init__(self, parts: Iterable[Part]):
         self.parts: dict[str, Part] = {p.name: p for p in parts}
         self.changed: set[str] = set()
-        self._trees: dict[object, tuple[bytes, object]] = {}   # a part name, or ("names", part)
+        self._trees: dict[object, tuple[bytes, Any]] = {}   # a part name, or ("names", part)
 
-    def tree(self, name: str):
+    def tree(self, name: str) -> Any:
         """The parsed XML of part ``name``, parsed once while its bytes stay the same."""
-        data = self.get(name)
+        data = self.xml(name)
         cached = self._trees.get(name)
         if cached is not None and cached[0] is data:
             return cached[1]
@@ -121,6 +121,13 @@ class Package:
         if not isinstance(p.body, (bytes, bytearray)):
             p.body = b"".join(p.body)
         return p.body
+
+    def xml(self, name: str) -> bytes:
+        """The bytes of the part ``name``, which must be there (KeyError where it is not)."""
+        data = self.get(name)
+        if data is None:
+            raise KeyError(f"the package has no part {name}")
+        return data
 
     def set(self, name: str, body: Body, content_type: str | None = None) -> None:
         """Add or replace the part ``name`` (a stream of chunks is fine for big sheets)."""
@@ -196,7 +203,7 @@ class Package:
         ct = self._ct()
         if re.search(rb'<Default\b[^>]*Extension="' + re.escape(ext.encode()) + rb'"', ct, re.I):
             return
-        start = re.search(rb"<Types\b[^>]*>", ct).end()
+        start = found(re.search(rb"<Types\b[^>]*>", ct), "<Types>").end()
         self.set(CT_PART, ct[:start] + f'<Default Extension="{ext}" ContentType="{content_type}"/>'.encode()
                  + ct[start:])
 
@@ -255,7 +262,7 @@ class Package:
 
     def _r_prefix(self, xml: bytes) -> str:
         """The prefix the root element binds to the relationships namespace ('' if none)."""
-        root = re.search(rb"<(?!\?)[^>]*>", xml).group(0)
+        root = found(re.search(rb"<(?!\?)[^>]*>", xml), "root element").group(0)
         m = re.search(rb'xmlns:([\w.-]+)="' + re.escape(NS["r"].encode()) + rb'"', root)
         return m.group(1).decode() if m else ""
 
@@ -278,13 +285,13 @@ class Package:
         """Append a sheet called ``name`` whose worksheet part is ``part`` (already set)."""
         wb = self.workbook_part
         rid = self.add_rel(wb, REL_WORKSHEET, part)
-        xml = self.get(wb)
+        xml = self.xml(wb)
         sid = max([s.sheet_id for s in self.sheets()] + [0]) + 1
         rp = self._r_prefix(xml)
         rattr = f'{rp}:id="{rid}"' if rp else f'xmlns:r="{NS["r"]}" r:id="{rid}"'
         prefix = _main_prefix(xml)
         el = f'<{prefix}sheet name="{esc(name)}" sheetId="{sid}"{attrs(state=state)} {rattr}/>'.encode()
-        span = element_span(xml, "sheets")
+        span = spanned(element_span(xml, "sheets"), "<sheets>")
         body = xml[span[0]:span[1]]
         if body.endswith(b"/>"):
             body = body[:-2] + b">" + el + f"</{prefix}sheets>".encode()
@@ -296,7 +303,7 @@ class Package:
 
     def set_sheet_state(self, name: str, state: str | None) -> None:
         wb = self.workbook_part
-        xml = self.get(wb)
+        xml = self.xml(wb)
         m = re.search(rb'<(?:[\w.-]+:)?sheet\b[^>]*\bname="' + re.escape(esc(name).encode()) + rb'"[^>]*/>', xml)
         if not m:
             return
@@ -320,7 +327,7 @@ class Package:
         """``<calcPr fullCalcOnLoad="1">``: the user's formulas that read driftsheet's results
         are recalculated when the book opens, instead of showing stale values."""
         wb = self.workbook_part
-        xml = self.get(wb)
+        xml = self.xml(wb)
         m = re.search(rb"<((?:[\w.-]+:)?)calcPr\b([^>]*?)(/?)>", xml)
         if m:
             if re.search(rb'\bfullCalcOnLoad="(1|true)"', m.group(2)):
@@ -344,7 +351,7 @@ class Package:
         """Every workbook view's ``activeTab`` and ``firstSheet`` on a visible sheet: Excel
         shows a hidden sheet that is the active tab."""
         wb = self.workbook_part
-        xml = self.get(wb)
+        xml = self.xml(wb)
         states = [s.state for s in self.sheets()]
         visible = [i for i, st in enumerate(states) if st == "visible"]
         if not visible:
@@ -363,7 +370,7 @@ class Package:
 
     def defined_names(self) -> list[DefinedName]:
         """The workbook's defined names, read once while its bytes stay the same."""
-        xml = self.get(self.workbook_part)
+        xml = self.xml(self.workbook_part)
         cached = self._trees.get(("names", self.workbook_part))
         if cached is None or cached[0] is not xml:
             cached = self._trees[("names", self.workbook_part)] = (xml, [d for d, _raw in _names(xml)])
@@ -374,7 +381,7 @@ class Package:
         names keyed by (name, localSheetId), comparing names without regard to case; every
         other name keeps its exact text."""
         wb = self.workbook_part
-        xml = self.get(wb)
+        xml = self.xml(wb)
         todo = {(k[0].lower(), k[1]): v for k, v in new.items()}
         span = element_span(xml, "definedNames")
         kept: list[bytes] = []
@@ -432,9 +439,10 @@ def _main_prefix(xml: bytes) -> str:
 THEME = Path(__file__).with_name("theme1.xml")
 
 
-def new_package(creator: str = "driftsheet") -> Package:
-    """An empty workbook package (no sheets yet), with fixed time stamps so that what is
-    built from it is byte-reproducible."""
+def new_package(creator: str, stylesheet: bytes) -> Package:
+    """An empty workbook package (no sheets yet) made by ``creator`` (its core and app
+    properties), its styles ``stylesheet``, with fixed time stamps so that what is built from
+    it is byte-reproducible."""
     theme = THEME.read_bytes()
 
     decl = '<?xml version="1.0" encoding="UTF-8" standalone="yes"?>\n'
@@ -464,9 +472,8 @@ def new_package(creator: str = "driftsheet") -> Package:
     wb_rels = (decl + '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
                f'<Relationship Id="rId1" Type="{REL}/styles" Target="styles.xml"/>'
                f'<Relationship Id="rId2" Type="{REL}/theme" Target="theme/theme1.xml"/></Relationships>')
-    from .styles import BASE_STYLESHEET
     parts = [Part(CT_PART, ct.encode()), Part("_rels/.rels", root_rels.encode()),
              Part("docProps/core.xml", core.encode()), Part("docProps/app.xml", app.encode()),
              Part("xl/workbook.xml", wb.encode()), Part("xl/_rels/workbook.xml.rels", wb_rels.encode()),
-             Part("xl/styles.xml", BASE_STYLESHEET), Part("xl/theme/theme1.xml", theme)]
+             Part("xl/styles.xml", stylesheet), Part("xl/theme/theme1.xml", theme)]
     return Package(parts)

@@ -1,10 +1,10 @@
-"""driftsheet's cell styles, and adding them to a workbook's ``styles.xml``.
+"""Cell styles added to a workbook's ``styles.xml``.
 
-A style is a tag (title, header, unit, label, value, input, warning, note) and a number
-format. Its font, fill, border and number format are added to the workbook's stylesheet
-only where an identical one is not there already, so the user's styles keep their indices
-and a second run adds nothing. A new workbook starts from :data:`BASE_STYLESHEET`, through
-the same code.
+A style is a tag (a name the caller gives a :class:`Look`: its font, fill and border) and a
+number format. Its font, fill, border and number format are added to the workbook's
+stylesheet only where an identical one is not there already, so the user's styles keep
+their indices and a second run adds nothing. A new workbook starts from
+:data:`BASE_STYLESHEET` (Excel's Normal style alone), through the same code.
 
 Fonts are written with their children in the order the Open XML SDK validates (b, i, ...,
 sz, color, name, family, scheme).
@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from typing import Mapping
 
-from ..outputs.style import VERDICT_COLOURS
-from ..xlsx.xmltext import XML_DECL, element_span, esc, parse, root_prefix, signature
+from .xmltext import XML_DECL, element_span, esc, found, parse, root_prefix, signature
 
-#: Excel's built-in number formats that driftsheet uses, by format code.
+#: Excel's built-in number formats a style may name, by format code (ECMA-376 Part 1, 18.8.30).
 BUILTIN_FORMATS = {"General": 0, "0": 1, "0.00": 2, "#,##0": 3, "#,##0.00": 4, "0%": 9, "0.00%": 10,
                    "0.00E+00": 11, "@": 49}
 FIRST_CUSTOM_FORMAT = 164
@@ -35,23 +35,6 @@ class Look:
     fill: str | None = None
     border: bool = False
 
-
-LOOKS = {
-    "title": Look(bold=True, size=14, colour="1F3864"),
-    "header": Look(bold=True, fill="D9E1F2"),
-    "unit": Look(italic=True, colour="595959"),
-    "label": Look(),
-    "value": Look(border=True),
-    "input": Look(bold=True, colour="1F3864", fill="FFF2CC", border=True),
-    "warning": Look(bold=True, colour="C00000"),
-    "note": Look(italic=True, colour="595959"),
-    "fact": Look(bold=True, colour="1F3864"),
-}
-# the verdict banner of the Report sheet: its background and text colours, the headline bold
-for _key, (_bg, _fg) in VERDICT_COLOURS.items():
-    _name = f"verdict_{_key or 'none'}"
-    LOOKS[_name] = Look(colour=_fg, fill=_bg)
-    LOOKS[_name + "_head"] = Look(bold=True, size=13, colour=_fg, fill=_bg)
 
 BASE_STYLESHEET = (
     XML_DECL.decode() +
@@ -86,14 +69,15 @@ def _border(p: str) -> str:
 
 
 class Styles:
-    """An editable ``styles.xml``: :meth:`xf` gives the cell-format index of a style,
-    adding what is missing; :attr:`xml` is the (possibly) updated part."""
+    """An editable ``styles.xml``: :meth:`xf` gives the cell-format index of a style (a tag
+    of ``looks``), adding what is missing; :attr:`xml` is the (possibly) updated part."""
 
-    def __init__(self, xml: bytes | None = None):
+    def __init__(self, xml: bytes | None, looks: Mapping[str, Look]):
+        self.looks = looks
         self.xml = xml or BASE_STYLESHEET
         self.p = root_prefix(self.xml)
         self.changed = False
-        self._cache: dict[tuple[str, str], int] = {}
+        self._cache: dict[tuple[str, str, str | None], int] = {}
         self._kids: dict[str, tuple[bytes, list, list]] = {}
         self._wanted: dict[str, tuple] = {}
 
@@ -118,7 +102,7 @@ class Styles:
         """A fragment of the stylesheet made parseable on its own (the root's namespaces)."""
         decls = b" ".join(re.findall(rb'xmlns(?::[\w.-]+)?="[^"]*"', self.xml[:self.xml.index(b">", self.xml.index(
             b"styleSheet")) + 1]))
-        m = re.match(rb"<([\w.:-]+)", fragment)
+        m = found(re.match(rb"<([\w.:-]+)", fragment), "element")
         return fragment[:m.end()] + b" " + decls + fragment[m.end():]
 
     def _index(self, collection: str, snippet: str, before: tuple[str, ...] = ()) -> int:
@@ -175,7 +159,7 @@ class Styles:
         key = (tag, fmt, align)
         if key in self._cache:
             return self._cache[key]
-        look, p = LOOKS[tag], self.p
+        look, p = self.looks[tag], self.p
         nf = self.num_fmt(fmt)
         font = self._index("fonts", _font(look, p), ("fills",))
         fill = self._index("fills", _fill(look, p), ("borders",)) if look.fill else 0

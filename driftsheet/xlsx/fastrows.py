@@ -7,7 +7,7 @@ fixed text (``<row r="``, ``"><c s="5"><v>``, ...) written down its columns, eac
 characters looked up four digits at a time, and the unused places of shorter numbers marked
 with a zero byte, which is dropped when the block is joined. Numbers are written as
 :mod:`sheetxml` promises: whole numbers exactly, others to
-:data:`~driftsheet.workbook.sheetxml.DATA_DIGITS` significant digits each, in fixed notation
+:data:`~driftsheet.xlsx.sheetxml.DATA_DIGITS` significant digits each, in fixed notation
 with trailing zeros dropped.
 """
 from __future__ import annotations
@@ -83,7 +83,7 @@ def number_field(x: np.ndarray, whole: bool, digits: int) -> np.ndarray:
     body = _digits(ip, wi)
     _drop_leading(body, ip)
     out[:, 1:1 + wi] = body
-    if K:
+    if K and fp is not None and k_row is not None:   # (K > 0 only where the numbers are not whole)
         frac = _digits(fp * _POW10[K - k_row], K)   # each number's decimals, left-aligned in K places
         tail = np.flip(frac != 48, 1)
         last = np.where(tail.any(1), K - 1 - tail.argmax(1), -1)   # the last digit kept
@@ -106,7 +106,7 @@ def numeric_rows(first_row: int, rows: int, cols, digits: int, workers: int = 2)
         return
     from collections import deque
     from concurrent.futures import ThreadPoolExecutor
-    with ThreadPoolExecutor(workers, thread_name_prefix="driftsheet-format") as pool:
+    with ThreadPoolExecutor(workers, thread_name_prefix="xlsx-format") as pool:
         pending: deque = deque()
         try:
             for a in starts:

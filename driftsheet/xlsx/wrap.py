@@ -29,6 +29,8 @@ _ADVANCE = dict(zip(CHARS, ADVANCES))
 DIGIT_PX = 7
 #: The room a cell leaves round its text (px): Excel's padding, and a pixel to spare.
 PADDING_PX = 7
+#: Excel's width of a column no one set (characters).
+DEFAULT_WIDTH = 8.43
 #: A line of Calibri 11 (pt): Excel's default row height.
 LINE_PT = 15.0
 SIZE_PT = 11.0

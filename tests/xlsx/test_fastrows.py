@@ -4,8 +4,8 @@ import re
 
 import numpy as np
 
-from driftsheet.workbook.fastrows import BLOCK_ROWS, fits, numeric_rows
-from driftsheet.workbook.sheetxml import DATA_DIGITS
+from driftsheet.xlsx.fastrows import BLOCK_ROWS, fits, numeric_rows
+from driftsheet.xlsx.sheetxml import DATA_DIGITS
 
 NUMBER = re.compile(rb"-?(0|[1-9][0-9]*)(\.[0-9]*[1-9])?")
 
@@ -73,7 +73,7 @@ def test_blocks_formatted_in_parallel_come_out_in_order_and_the_same():
     assert next(gen) == one[0]
     gen.close()                               # leaving early: no error, nothing left running
     import threading
-    assert not [t for t in threading.enumerate() if t.name.startswith("driftsheet-format")]
+    assert not [t for t in threading.enumerate() if t.name.startswith("xlsx-format")]
 
 
 def test_a_streamed_part_is_made_in_the_writing_thread_until_it_is_big():
@@ -91,7 +91,7 @@ def test_a_streamed_part_is_made_in_the_writing_thread_until_it_is_big():
 
     assert b"".join(ahead_when_big(chunks(10), after=10)) == b"".join(bytes([65 + i]) * 4 for i in range(10))
     assert made_in[:3] == [threading.current_thread().name] * 3          # 4, 8, 12 bytes: past 10 at the third
-    assert set(made_in[3:]) == {"driftsheet-rows"}
+    assert set(made_in[3:]) == {"xlsx-rows"}
     made_in.clear()
     assert len(list(ahead_when_big(chunks(10), after=1000))) == 10
     assert set(made_in) == {threading.current_thread().name}

@@ -1,10 +1,11 @@
-"""Worksheet XML: writing driftsheet's own sheets, and changing single cells of a sheet
-that belongs to the user.
+"""Worksheet XML: a sheet written whole, and single cells changed on a sheet that belongs
+to the user.
 
-A sheet driftsheet owns is written whole, its rows streamed: runs of rows of the same shape
-(the same tables present in full, no loose cells) are formatted a chunk at a time with one
-template, so a million landings take seconds. On a user's sheet only the cells driftsheet
-owns are replaced or removed; every other row and cell keeps its exact text.
+A sheet written whole (a :class:`~driftsheet.workbook.cells.Sheet`, say: loose cells, tables
+of columns, a print setup) has its rows streamed: runs of rows of the same shape (the same
+tables present in full, no loose cells) are formatted a chunk at a time with one template,
+so a million rows take seconds. On a user's sheet only the cells asked for are replaced or
+removed; every other row and cell keeps its exact text.
 """
 from __future__ import annotations
 
@@ -12,21 +13,21 @@ import math
 import re
 from dataclasses import dataclass, replace
 from itertools import chain
-from typing import Callable, Iterable, Iterator
+from typing import Any, Callable, Iterable, Iterator, Sequence
 
 import numpy as np
 
-from . import layout as L
-from ..xlsx import a1
+from . import a1
 from .fastrows import fits, numeric_rows, whole_numbers
-from .wrap import merges
-from ..xlsx.xmltext import XML_DECL, esc, num
+from .numfmt import is_date_format
+from .wrap import DEFAULT_WIDTH, merges
+from .xmltext import XML_DECL, esc, found, num
 
 StyleOf = Callable[..., int]     # (tag, number format[, alignment]) -> the cell format's index
 MAIN_NS = "http://schemas.openxmlformats.org/spreadsheetml/2006/main"
 R_NS = "http://schemas.openxmlformats.org/officeDocument/2006/relationships"
-#: Significant digits of the numbers on driftsheet's data sheets (relative error < 5e-10);
-#: the Results area is exact.
+#: Significant digits of the numbers in a table's columns (relative error < 5e-10); a date's
+#: serial is written to 15, a loose cell's number (:func:`cell_xml`) exact unless asked.
 DATA_DIGITS = 10
 
 
@@ -48,18 +49,13 @@ def cell_xml(ref: str, value, style: int, exact: bool = True, fmt: str = "Genera
 
 
 # ---------------------------------------------------------------------- streaming rows
-def _is_date(fmt: str) -> bool:
-    """A date or time format: its serials need every digit (10 would lose a second)."""
-    return any(k in fmt for k in ("yy", "hh", "dd"))
-
-
 def _number_spec(values, fmt: str) -> str:
     """How a column's numbers are written: whole numbers exactly, dates and times to every
     digit, other numbers to :data:`DATA_DIGITS` significant digits (never truncated to the
     digits the format shows)."""
     if isinstance(values, np.ndarray) and values.dtype.kind in "iub":
         return "%d"
-    return "%.15g" if _is_date(fmt) else f"%.{DATA_DIGITS}g"
+    return "%.15g" if is_date_format(fmt) else f"%.{DATA_DIGITS}g"   # a date's serial: 10 digits lose a second
 
 
 def as_written(value: float, fmt: str) -> float:
@@ -138,7 +134,7 @@ class _Col:
     text: bool
     spec: str
     full: bool
-    raw: object = None      # the numpy array the values came from, where numpy may format them
+    raw: np.ndarray | None = None   # the numpy array the values came from, where numpy may format them
 
 
 def rows_xml(sheet, style_of: StyleOf) -> Iterator[bytes]:
@@ -160,7 +156,7 @@ def rows_xml(sheet, style_of: StyleOf) -> Iterator[bytes]:
             loose.setdefault(t.row, []).append((t.col + j, h, style_of("header", "General", head)))
             loose.setdefault(t.row + 1, []).append((t.col + j, u or None, style_of("unit", "General", unit)))
         for j, (values, fmt) in enumerate(zip(t.columns, t.formats)):
-            fast = fits(values) and not _is_date(fmt)
+            fast = fits(values) and not is_date_format(fmt)
             vals, text, ok = (values, False, True) if fast else _column(values, fmt)
             columns.append(_Col(t.first_data_row, t.col + j, a1.column_letters(t.col + j), style_of("value", fmt), vals,
                                 text, _number_spec(values, fmt), ok, values if fast else None))
@@ -170,8 +166,8 @@ def rows_xml(sheet, style_of: StyleOf) -> Iterator[bytes]:
         cuts |= {c.first, c.first + len(c.values)}
     for r in loose:
         cuts |= {r, r + 1}
-    cuts = sorted(c for c in cuts if 1 <= c <= last + 1)
-    for lo, hi in zip(cuts, cuts[1:]):
+    edges = sorted(c for c in cuts if 1 <= c <= last + 1)
+    for lo, hi in zip(edges, edges[1:]):
         present = sorted((c for c in columns if c.first <= lo < c.first + len(c.values)), key=lambda c: c.col)
         if lo in loose or not all(c.full for c in present):
             for r in range(lo, hi):
@@ -181,7 +177,7 @@ def rows_xml(sheet, style_of: StyleOf) -> Iterator[bytes]:
         elif present and all(c.raw is not None for c in present):
             contiguous = [c.col for c in present] == list(range(1, len(present) + 1))
             yield from numeric_rows(lo, hi - lo, [(None if contiguous else c.letter, c.style, c.raw[lo - c.first:hi - c.first],
-                                              whole_numbers(c.raw)) for c in present], DATA_DIGITS)
+                                              whole_numbers(c.raw)) for c in present if c.raw is not None], DATA_DIGITS)
         elif present:
             for chunk in _row_chunks(lo, hi, present):
                 yield chunk.encode()
@@ -195,7 +191,7 @@ def _row_chunks(lo: int, hi: int, cols: list[_Col], chunk: int = 4096) -> Iterat
     for a in range(lo, hi, chunk):
         b = min(a + chunk, hi)
         rs = range(a, b)
-        seqs = [rs]
+        seqs: list[Sequence[Any]] = [rs]
         for c in cols:
             i0 = a - c.first
             if not contiguous:
@@ -241,7 +237,6 @@ def print_extent(sheet) -> tuple[int, int]:
     columns each chart and picture covers from its anchor (Excel's 7-pixel digit, 20-pixel
     rows). Not a long text's run into the empty columns beyond: LibreOffice widens the page
     for that, and shrinks every other line to fit."""
-    from .cells import DEFAULT_WIDTH
     from .drawing import png_size
     last_row, last_col = extent(sheet)
     widths = sheet.column_widths()
@@ -268,7 +263,7 @@ def page_setup_xml(setup) -> tuple[str, str]:
     margins = " ".join(f'{k}="{v:g}"' for k, v in zip(("left", "right", "top", "bottom", "header", "footer"),
                                                      setup.margins))
     tail = (f'<pageMargins {margins}/>'
-            f'<pageSetup paperSize="{L.PAPER_A4}" orientation="{orient}"{fit_attrs}/>'
+            f'<pageSetup paperSize="{setup.paper}" orientation="{orient}"{fit_attrs}/>'
             '<headerFooter><oddFooter>&amp;L&amp;A&amp;RPage &amp;P of &amp;N</oddFooter></headerFooter>')
     if setup.breaks_after:   # manual page breaks: a break's id is the last row of the page before it
         n = len(setup.breaks_after)
@@ -379,25 +374,25 @@ def patch_cells(xml: bytes, writes: dict[tuple[int, int], str], clears: Iterable
         by_row.setdefault(r, {})[c] = None
     if not by_row:
         return xml
-    start = re.search(rb"<(?:[\w.-]+:)?sheetData\b[^>]*?(/?)>", xml)
-    prefix = re.match(rb"<([\w.-]+:)?", xml[start.start():]).group(1) or b""
+    start = found(re.search(rb"<(?:[\w.-]+:)?sheetData\b[^>]*?(/?)>", xml), "<sheetData>")
+    prefix = found(re.match(rb"<([\w.-]+:)?", xml[start.start():]), "<sheetData>").group(1) or b""
     if start.group(1):  # <sheetData/>
         xml = xml[:start.start()] + b"<" + prefix + b"sheetData></" + prefix + b"sheetData>" + xml[start.end():]
-        start = re.search(rb"<(?:[\w.-]+:)?sheetData\b[^>]*?>", xml)
+        start = found(re.search(rb"<(?:[\w.-]+:)?sheetData\b[^>]*?>", xml), "<sheetData>")
     end = xml.index(b"</" + prefix + b"sheetData>", start.end())
     body = xml[start.end():end]
     out, pos = [], 0
     pending = sorted(by_row)
     for m in _ROW.finditer(body):
         rm = re.search(rb'\br="(\d+)"', m.group(2))
-        r = int(rm.group(1)) if rm else None
-        while pending and r is not None and pending[0] < r:
+        at = int(rm.group(1)) if rm else None
+        while pending and at is not None and pending[0] < at:
             out.append(body[pos:m.start()])
             pos = m.start()
             out.append(_new_row(pending.pop(0), by_row, prefix, heights))
-        if r is not None and pending and pending[0] == r:
+        if at is not None and pending and pending[0] == at:
             out.append(body[pos:m.start()])
-            out.append(_patched_row(m, by_row[pending.pop(0)], prefix, heights.get(r)))
+            out.append(_patched_row(m, by_row[pending.pop(0)], prefix, heights.get(at)))
             pos = m.end()
     out.append(body[pos:])
     for r in pending:
@@ -433,19 +428,19 @@ def _with_height(attrs: bytes, height: float | None) -> bytes:
 def _patched_row(m: re.Match, changes: dict[int, str | None], prefix: bytes, height: float | None = None) -> bytes:
     cells = []
     col = 0
-    for c in _CELL.finditer(m.group(4) or b""):
-        cm = _R.search(c.group(2))
+    for cell in _CELL.finditer(m.group(4) or b""):
+        cm = _R.search(cell.group(2))
         col = a1.column_number(cm.group(1).decode()) if cm else col + 1
-        cells.append((col, c.group(0)))
+        cells.append((col, cell.group(0)))
     existing = dict(cells)
     for c, x in changes.items():
         if x is None:
             existing.pop(c, None)
         else:
-            x = x.encode()
+            xb = x.encode()
             if prefix:
-                x = x.replace(b"<c ", b"<" + prefix + b"c ").replace(b"</c>", b"</" + prefix + b"c>")
-            existing[c] = x
+                xb = xb.replace(b"<c ", b"<" + prefix + b"c ").replace(b"</c>", b"</" + prefix + b"c>")
+            existing[c] = xb
     attrs = _with_height(re.sub(rb'\sspans="[^"]*"', b"", m.group(2)), height)  # the spans hint would be stale
     inner = b"".join(x for _, x in sorted(existing.items()))
     return b"<" + prefix + b"row" + attrs + b">" + inner + b"</" + prefix + b"row>"
@@ -523,7 +518,7 @@ def patch_merges(xml: bytes, ours: Iterable[tuple[int, int]], add: Iterable[tupl
             return xml
     elif not add:
         return xml
-    p = m.group(1) if m else (re.search(rb"<([\w.-]+:)?worksheet\b", xml).group(1) or b"")
+    p = m.group(1) if m else (found(re.search(rb"<([\w.-]+:)?worksheet\b", xml), "<worksheet>").group(1) or b"")
     kept += [b"<" + p + f'mergeCell ref="{a1.ref(r, c0)}:{a1.ref(r, c1)}"/>'.encode() for r, c0, c1 in add]
     block = (b"<" + p + f'mergeCells count="{len(kept)}">'.encode() + b"".join(kept) + b"</" + p + b"mergeCells>"
              if kept else b"")
@@ -548,7 +543,7 @@ def ensure_ref(xml: bytes, name: str, rid: str) -> bytes:
         return xml
     head = xml[:xml.index(b">", xml.index(b"worksheet")) + 1]
     rp = re.search(rb'xmlns:([\w.-]+)="' + re.escape(R_NS.encode()) + rb'"', head)
-    p = (re.search(rb"<([\w.-]+:)?worksheet\b", xml).group(1) or b"")
+    p = (found(re.search(rb"<([\w.-]+:)?worksheet\b", xml), "<worksheet>").group(1) or b"")
     if rp:
         el = b"<" + p + name.encode() + b" " + rp.group(1) + f':id="{rid}"/>'.encode()
     else:

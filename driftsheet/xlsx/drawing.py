@@ -1,23 +1,24 @@
 """Native Excel charts and pictures: DrawingML chart parts, the drawing that anchors them
-on a sheet, and driftsheet's anchors inside a drawing that belongs to the user.
+on a sheet, and anchors found and replaced inside a drawing that belongs to the user.
 
 Every chart is an XY scatter with ``<c:scatterStyle>`` (the schema requires it), its series
-referring to cells of driftsheet's own sheets. Every anchor driftsheet writes is named
-"driftsheet: ...", which is how a rerun finds and replaces exactly its own.
+referring to cells by sheet and column; the lines' width and the markers' sizes are the
+caller's. Each anchor carries the name the caller gives it, which is how a rerun finds its
+own (:func:`anchor_name`).
 """
 from __future__ import annotations
 
 import re
 import struct
 
-from ..outputs.style import LINE_WIDTH_PT, MARKER_SIZE
-from ..xlsx import a1
-from ..xlsx.xmltext import NS, XML_DECL, esc, num
+from typing import Mapping
+
+from . import a1
+from .xmltext import NS, XML_DECL, esc, found, num
 
 EMU_PER_CM = 360_000
 EMU_PER_PX = 9525            # at 96 dpi
 EMU_PER_PT = 12_700
-OUR_NAME = "driftsheet: "
 CHART_URI = "http://schemas.openxmlformats.org/drawingml/2006/chart"
 _DECLS = (f'xmlns:xdr="{NS["xdr"]}" xmlns:a="{NS["a"]}" xmlns:r="{NS["r"]}" xmlns:c="{NS["c"]}"')
 
@@ -37,11 +38,11 @@ def _colour(rgb: str) -> str:
     return f'<a:solidFill><a:srgbClr val="{rgb}"/></a:solidFill>'
 
 
-def _series(i: int, s) -> str:
+def _series(i: int, s, marker_size: Mapping[str, int], line_width_pt: float) -> str:
     ref = lambda col: a1.qualified(s.sheet, f"{a1.ref(s.first_row, col)}:{a1.ref(s.last_row, col)}")
     if s.style in ("line", "held"):   # held: the wind held beyond the data, dashed
         dash = '<a:prstDash val="dash"/>' if s.style == "held" else ""
-        sp = f'<c:spPr><a:ln w="{int(LINE_WIDTH_PT * EMU_PER_PT)}">{_colour(s.colour)}{dash}</a:ln></c:spPr>'
+        sp = f'<c:spPr><a:ln w="{int(line_width_pt * EMU_PER_PT)}">{_colour(s.colour)}{dash}</a:ln></c:spPr>'
         marker = '<c:marker><c:symbol val="none"/></c:marker>'
     else:
         sp = '<c:spPr><a:ln><a:noFill/></a:ln></c:spPr>'
@@ -49,7 +50,7 @@ def _series(i: int, s) -> str:
         # a landing is a small dot with no outline (an outline made it a square that buried the
         # ellipses); one marker is outlined in its colour
         line = "<a:ln><a:noFill/></a:ln>" if s.style == "markers" else f"<a:ln>{_colour(s.colour)}</a:ln>"
-        marker = (f'<c:marker><c:symbol val="{symbol}"/><c:size val="{MARKER_SIZE[s.style]}"/>'
+        marker = (f'<c:marker><c:symbol val="{symbol}"/><c:size val="{marker_size[s.style]}"/>'
                   f'<c:spPr>{_colour(s.colour)}{line}</c:spPr></c:marker>')
     return (f'<c:ser><c:idx val="{i}"/><c:order val="{i}"/><c:tx><c:v>{esc(s.title, quote=False)}</c:v></c:tx>{sp}'
             f'{marker}<c:xVal><c:numRef><c:f>{esc(ref(s.x_col), quote=False)}</c:f></c:numRef></c:xVal>'
@@ -98,9 +99,10 @@ def _plot_layout(chart) -> str:
             f'<c:h val="{side / h_cm:.4f}"/></c:manualLayout></c:layout>')
 
 
-def chart_xml(chart) -> bytes:
-    """The chart part of a plan :class:`~driftsheet.workbook.plan.Chart`."""
-    series = "".join(_series(i, s) for i, s in enumerate(chart.series))
+def chart_xml(chart, marker_size: Mapping[str, int], line_width_pt: float) -> bytes:
+    """The chart part of ``chart`` (a :class:`~driftsheet.workbook.cells.Chart`, say): its
+    series' lines ``line_width_pt`` wide, a marker of style s ``marker_size[s]`` points."""
+    series = "".join(_series(i, s, marker_size, line_width_pt) for i, s in enumerate(chart.series))
     return (XML_DECL.decode() +
             f'<c:chartSpace xmlns:c="{NS["c"]}" xmlns:a="{NS["a"]}" xmlns:r="{NS["r"]}">'
             '<c:roundedCorners val="0"/><c:chart>' + _title(chart.title, round((chart.text_pt + 2) * 100))
@@ -129,7 +131,7 @@ def chart_anchor(anchor: str, size_cm, rid: str, shape_id: int, name: str, decla
     decl = f" {_DECLS}" if declare else ""
     return (f"<xdr:oneCellAnchor{decl}>{_from(anchor)}<xdr:ext cx=\"{cx}\" cy=\"{cy}\"/>"
             f'<xdr:graphicFrame macro=""><xdr:nvGraphicFramePr><xdr:cNvPr id="{shape_id}" '
-            f'name="{esc(OUR_NAME + name)}"/><xdr:cNvGraphicFramePr/></xdr:nvGraphicFramePr>'
+            f'name="{esc(name)}"/><xdr:cNvGraphicFramePr/></xdr:nvGraphicFramePr>'
             '<xdr:xfrm><a:off x="0" y="0"/><a:ext cx="0" cy="0"/></xdr:xfrm><a:graphic>'
             f'<a:graphicData uri="{CHART_URI}"><c:chart r:id="{rid}"/></a:graphicData></a:graphic>'
             "</xdr:graphicFrame><xdr:clientData/></xdr:oneCellAnchor>")
@@ -146,7 +148,7 @@ def picture_anchor(anchor: str, png: bytes, rid: str, shape_id: int, name: str) 
     w, h = png_size(png)
     cx, cy = w * EMU_PER_PX, h * EMU_PER_PX
     return (f"<xdr:oneCellAnchor>{_from(anchor)}<xdr:ext cx=\"{cx}\" cy=\"{cy}\"/><xdr:pic><xdr:nvPicPr>"
-            f'<xdr:cNvPr id="{shape_id}" name="{esc(OUR_NAME + name)}"/><xdr:cNvPicPr><a:picLocks noChangeAspect="1"/>'
+            f'<xdr:cNvPr id="{shape_id}" name="{esc(name)}"/><xdr:cNvPicPr><a:picLocks noChangeAspect="1"/>'
             f'</xdr:cNvPicPr></xdr:nvPicPr><xdr:blipFill><a:blip r:embed="{rid}"/><a:stretch><a:fillRect/></a:stretch>'
             f'</xdr:blipFill><xdr:spPr><a:xfrm><a:off x="0" y="0"/><a:ext cx="{cx}" cy="{cy}"/></a:xfrm>'
             '<a:prstGeom prst="rect"><a:avLst/></a:prstGeom></xdr:spPr></xdr:pic><xdr:clientData/></xdr:oneCellAnchor>')
@@ -182,5 +184,5 @@ def replace_anchors(xml: bytes, remove: list[re.Match], add: list[str]) -> bytes
         pos = m.end()
     out.append(xml[pos:])
     xml = b"".join(out)
-    close = re.search(rb"</(?:[\w.-]+:)?wsDr>\s*$", xml)
+    close = found(re.search(rb"</(?:[\w.-]+:)?wsDr>\s*$", xml), "</wsDr>")
     return xml[:close.start()] + "".join(add).encode() + xml[close.start():]

@@ -1,0 +1,23 @@
+"""Number formats: which show a date or a time, which a percentage (ECMA-376 Part 1, 18.8.30
+and 18.8.31). The one test of a date format, for the cells a reader turns into dates and the
+columns a writer writes to every digit."""
+from __future__ import annotations
+
+import re
+
+#: Excel's built-in number formats that are dates or times (ECMA-376 Part 1, 18.8.30).
+DATE_FORMAT_IDS = frozenset(range(14, 23)) | {45, 46, 47}
+#: Excel's built-in percent formats, 0% and 0.00% (ECMA-376 Part 1, 18.8.30).
+PERCENT_FORMAT_IDS = frozenset({9, 10})
+
+
+def is_date_format(code: str) -> bool:
+    """Is a number format a date or time? Its quoted text, escapes and [colour] or
+    [condition] brackets set aside, it shows a day, month, year, hour or second."""
+    bare = re.sub(r'"[^"]*"|\\.|\[(?![hms]+\])[^\]]*\]', "", code)
+    return bool(re.search(r"[dmyhsDMYHS]", bare)) and code.lower() != "general"
+
+
+def is_percent_format(code: str) -> bool:
+    """Does a number format show a percentage (a % outside quoted text and escapes)?"""
+    return "%" in re.sub(r'"[^"]*"|\\.', "", code)
