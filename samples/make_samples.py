@@ -143,7 +143,7 @@ def book_inputs(path: Path) -> Inputs:
     drawn from the book the README tells the reader to run, never from a second copy of its
     inputs (a book holds its own values of every default, so a copy made from today's
     defaults drew 11.96 % where the committed book gave 10.71 %)."""
-    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    from driftsheet.workbook.reader import read_book_inputs
     book = read_book_inputs(path, path.read_bytes())
     return Inputs.from_dict(book.values)
 

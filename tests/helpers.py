@@ -1,6 +1,7 @@
 """Helpers shared by the workbook tests."""
 from __future__ import annotations
 
+import datetime as dt
 import functools
 import hashlib
 import math
@@ -134,6 +135,41 @@ def rewrite(data: bytes, changes: dict) -> bytes:
     for name, f in changes.items():
         pkg.set(name, f(pkg.get(name)))
     return package_bytes(pkg)
+
+
+#: Every kind of value a cell holds, as openpyxl writes it.
+VALUES = [5, -12, 2.5, 1e-9, 123456789012, "text", " 7 ", "VRB", True, False, "#N/A", "#REF!",
+          dt.datetime(2026, 1, 2, 3, 4, 5), dt.datetime(1900, 1, 15), None]
+
+
+def every_kind_of_cell_book(date1904=False):
+    """A book of every kind of cell (:data:`VALUES` down column A; rich text, a formula with no
+    saved result, dates and formats that are not dates in column B), as openpyxl writes it."""
+    import io
+
+    from openpyxl.cell.rich_text import CellRichText, TextBlock
+    from openpyxl.cell.text import InlineFont
+    wb = openpyxl.Workbook()
+    ws = wb.active
+    ws.title = "S"
+    for i, v in enumerate(VALUES, start=1):
+        ws.cell(i, 1, v)
+    ws.cell(1, 2, CellRichText(["bold ", TextBlock(InlineFont(b=True), "part")]))
+    ws.cell(2, 2, "=1+1")                     # openpyxl saves no result: none was ever computed
+    ws.cell(3, 2, 44000).number_format = "dd/mm/yyyy"
+    ws.cell(4, 2, 0.5).number_format = "[Red]0.00"   # a colour, not a date
+    ws.cell(5, 2, 45000).number_format = '"day "0'   # quoted text, not a date
+    ws.cell(20, 3, "far")
+    if date1904:
+        wb.epoch = openpyxl.utils.datetime.CALENDAR_MAC_1904
+    buf = io.BytesIO()
+    wb.save(buf)
+    return buf.getvalue()
+
+
+#: A sheet's XML that declares an entity (an "XML bomb"'s way), and one cut short.
+ENTITIES = b'<?xml version="1.0"?><!DOCTYPE x [<!ENTITY a "aaaa">]><worksheet>&a;</worksheet>'
+BROKEN = b"<worksheet><sheetData><row>"
 
 
 #: The export filter `soffice --convert-to EXT` picks for a spreadsheet, by extension.

@@ -50,7 +50,7 @@ def test_the_console_leads_with_the_deciding_figure_and_reads_every_distance_fro
     rc, out, err = cli(src, "-o", tmp_path / "day.xlsx", capsys=capsys)
     assert rc == 0, err
     lines = out.splitlines()
-    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    from driftsheet.workbook.reader import read_book_inputs
     inp = Inputs.from_dict(read_book_inputs(src, src.read_bytes()).values)
     r = simulate(inp)
     d = r.decision
@@ -483,7 +483,7 @@ def test_a_json_run_whose_only_output_is_json_builds_no_sheet(tmp_path, capsys, 
 def test_new_takes_the_launch_site_and_writes_any_bundled_example(tmp_path, capsys):
     import filecmp
 
-    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    from driftsheet.workbook.reader import read_book_inputs
     book = tmp_path / "site.xlsx"
     assert cli("new", book, "--lat", "53.1", "--lon", "-1.2", "--alt-ft", "420", capsys=capsys)[0] == 0
     inp = Inputs.from_dict(read_book_inputs(book, book.read_bytes()).values)

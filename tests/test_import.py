@@ -13,7 +13,7 @@ from driftsheet.errors import DriftsheetError
 from driftsheet.model.inputs import SPEC_BY_KEY
 from driftsheet.units import FT, INCH
 from driftsheet.workbook import layout as L
-from driftsheet.workbook.xlsx_reader import read_book_inputs
+from driftsheet.workbook.reader import read_book_inputs
 from helpers import ROOT, cli, digest, new_book
 
 

@@ -344,7 +344,7 @@ def test_a_mains_deploy_delay_is_applied_as_the_height_it_opens_at(tmp_path, cap
     (main_ft 500 ft). The speed is computed here from Appendix 1's areas and the book's air."""
     from driftsheet.model.descent import air_density
     from helpers import cli, new_book
-    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    from driftsheet.workbook.reader import read_book_inputs
 
     def delay_main(root):
         main = next(p for p in root.iter("parachute") if p.findtext("deployevent") == "altitude")
@@ -372,7 +372,7 @@ def test_an_apogee_chutes_deploy_delay_is_said_with_the_fall_in_it(tmp_path, cap
     dv/dt = g (1 - (v / v_t)²) here."""
     from driftsheet.model.descent import air_density
     from helpers import cli, new_book
-    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    from driftsheet.workbook.reader import read_book_inputs
 
     def delay_drogue(root):
         next(p for p in root.iter("parachute") if p.findtext("deployevent") == "apogee").find("deploydelay").text = "2.0"

@@ -32,7 +32,7 @@ from ..workbook.safe_io import (
 )
 from ..workbook.targets import output_target
 from ..workbook.writer import stamp_copy
-from ..workbook.xlsx_reader import BookInputs, read_book_inputs
+from ..workbook.reader import BookInputs, read_book_inputs
 from .outcome import option_problem, with_overrides
 
 #: How long (s) a run waits for another run of the same book to finish before it stops.

@@ -207,7 +207,7 @@ def import_into(design: Path, data: bytes, book: Path, simulation: str | None = 
     from ..workbook.safe_io import digest as sha
     from ..workbook.template import write_inputs
     from ..workbook.writer import write_owned_sheets
-    from ..workbook.xlsx_reader import read_book_inputs
+    from ..workbook.reader import read_book_inputs
     design, book = Path(design), Path(book)
     raw = design_bytes(design)
     root = design_root(design, raw)
@@ -298,7 +298,7 @@ def import_motor(motor: Path, book: Path, out: Path | None = None):
     from ..workbook.stale import mark_stale
     from ..workbook.targets import output_target
     from ..workbook.writer import stamp_copy, write_owned_sheets
-    from ..workbook.xlsx_reader import read_book_inputs
+    from ..workbook.reader import read_book_inputs
     motor, book = Path(motor), Path(book)
     from ..input_files import read_input
     raw = read_input(motor, "a RASP .eng motor file of a few kB", MAX_ENG_BYTES)

@@ -57,7 +57,7 @@ from ..workbook.stale import mark_stale
 from ..workbook.targets import output_target
 from ..workbook.template import write_inputs
 from ..workbook.writer import stamp_copy, write_owned_sheets
-from ..workbook.xlsx_reader import read_book_inputs
+from ..workbook.reader import read_book_inputs
 from .arguments import book_parser
 
 MAX_HOURS = 72

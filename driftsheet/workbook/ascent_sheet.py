@@ -14,7 +14,7 @@ from ..model.databranch import AscentTable, FlownConditions
 from ..model.motor import Motor
 from . import layout as L
 from .cells import Cell, Sheet, Table
-from .xlsx_reader import open_book
+from .reader import open_book
 
 TITLE = "The ascent's tables (driftsheet import): flown where ascent is yes"
 #: The rows above the tables: (key, label). Numbers are kept as numbers.

@@ -8,7 +8,7 @@ from pathlib import Path
 from ..model.inputs import SPEC_BY_KEY
 from . import layout as L
 from .cells import Cell, Sheet
-from .xlsx_reader import open_book
+from .reader import open_book
 
 TITLE = "The rocket from its design (driftsheet import)"
 HEADER = ("Input", "Label", "Value", "Unit", "Source")

@@ -27,7 +27,7 @@ from .safe_io import read_workbook_bytes, save_atomic
 from .stale import mark_changed_flights
 from .template import book_with_sheets, package_bytes
 from .writer import stamp_copy, write_owned_sheets
-from .xlsx_reader import open_book
+from .reader import open_book
 
 READ_ME = ("One row per recorded flight on 'Flights', from row 3: its inputs and where it landed (east/north "
            "metres of the pad, or latitude/longitude with the launch site's).",

@@ -27,7 +27,7 @@ from .ownership import owned_sheet_names
 from ..xlsx.package import Package
 from .cells import Cell, Sheet, Table
 from .reader import Locator
-from .xlsx_reader import open_book
+from .reader import open_book
 
 SURFACE = "10 m"
 #: The Level column of a level given by its height alone (a CSV table's rows).

@@ -1,18 +1,26 @@
-"""Reading inputs by defined name, for any backend (openpyxl or xlwings).
+"""Reading inputs by defined name, for any backend (a book's file, or xlwings).
 
 A backend supplies a :class:`CellSource`: where a defined name points and what a cell
 holds. This module walks the input declaration, skips a header row inside the F214 name,
-and records where each input lives so an error can name its sheet, cell and label.
+and records where each input lives so an error can name its sheet, cell and label. A book's
+file is read through :mod:`driftsheet.xlsx.cell_reader` (:func:`read_book_inputs`), a part it
+cannot read worded as a :class:`~driftsheet.errors.FileProblem`.
 """
 from __future__ import annotations
 
+import datetime as _dt
+import zipfile
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Callable, Protocol
 
-from ..errors import DriftsheetError, InputError, cell_place
-from ..model.inputs import SPEC_BY_KEY, SPECS, Inputs
+from ..errors import DriftsheetError, FileProblem, InputError, cell_place
+from ..model.inputs import LEGACY_KEYS, SPEC_BY_KEY, SPECS, Inputs
 from . import layout as L
 from ..xlsx import a1
+from ..xlsx.a1 import BadReference, reference
+from ..xlsx.cell_reader import BadPart, Book
+from ..xlsx.package import Package
 
 
 class FormulaWithoutValue(Exception):
@@ -199,3 +207,124 @@ def check_inputs(values: dict, loc: Locator, book: str, **overrides) -> Inputs:
         return inp.replace(**overrides) if overrides else inp
     except InputError as e:
         raise DriftsheetError(f"{book}: {loc.describe(e)}") from None
+
+
+# ---------------------------------------------------------------------- a book's file
+class BookSource:
+    """A :class:`CellSource` over a :class:`~driftsheet.xlsx.cell_reader.Book`: each cell by
+    sheet and reference; a formula cell gives its saved value, or raises
+    :class:`FormulaWithoutValue` where none was saved; a date as its words."""
+
+    def __init__(self, book: Book):
+        self.book = book
+        self._names: dict[str, tuple[str, str]] = {}
+        self._problems: dict[str, str] = {}
+        for name, text in book.defined_names.items():
+            try:
+                sheet, rng = reference(text or "")
+                if sheet not in book.sheetnames:
+                    raise BadReference(f"points to the sheet '{sheet}', which the book does not have")
+            except BadReference as e:
+                self._problems[name] = str(e)
+                continue
+            self._names[name] = (sheet, rng)
+
+    def destination(self, name: str) -> tuple[str, str] | None:
+        return self._names.get(name)
+
+    def problem(self, name: str) -> str | None:
+        """Why the defined name ``name`` points at no usable cells, in words, or None."""
+        return self._problems.get(name)
+
+    def value(self, sheet: str, cell: str) -> Any:
+        c = self.book[sheet].cells.get(a1.rc(cell))
+        if c is None:
+            return None
+        v = c.value
+        if c.formula is not None and v is None:
+            raise FormulaWithoutValue
+        if isinstance(v, (_dt.datetime, _dt.date, _dt.time)):
+            return f"the date/time {v}"
+        return v
+
+    def shows_percent(self, sheet: str, cell: str) -> bool:
+        c = self.book[sheet].cells.get(a1.rc(cell))
+        return c is not None and c.percent
+
+
+def file_problem(e: BadPart) -> FileProblem:
+    """A part of a book that cannot be read, in the words a user acts on."""
+    if e.kind == BadPart.ENTITIES:
+        return FileProblem(f"{e.path}: contains XML that declares entities or a DTD ({e.detail}), the way an 'XML "
+                           f"bomb' does; Excel never writes that, so driftsheet refuses to read it")
+    what = f"part {e.part} is missing" if e.kind == BadPart.MISSING else f"{e.part} is not well-formed XML ({e.detail})"
+    return FileProblem(f"{e.path}: is damaged: its {what}. Open it in Excel or LibreOffice and save it again, or use "
+                       f"a backup copy")
+
+
+def open_book(path: Path | str, data: bytes | Package) -> Book:
+    """The workbook of ``data`` (the checked bytes of ``path``), read-only; a part it cannot
+    read is a :class:`~driftsheet.errors.FileProblem` (:func:`file_problem`)."""
+    try:
+        return Book(data, path, problem=file_problem)
+    except DriftsheetError:
+        raise
+    except (zipfile.BadZipFile, KeyError, ValueError, AttributeError) as e:   # not a workbook's parts
+        raise FileProblem(f"{path}: could not be read as a workbook ({type(e).__name__}: {e}). Open it in Excel "
+                          f"or LibreOffice and save it again as .xlsx") from None
+
+
+class _Aliased:
+    """A source that answers for each input key under its 0.1 name where the book has only that."""
+
+    def __init__(self, src: BookSource, aliases: dict[str, str]):
+        self.src, self.aliases = src, aliases
+
+    def destination(self, name: str):
+        return self.src.destination(self.aliases.get(name, name))
+
+    def problem(self, name: str):
+        return self.src.problem(self.aliases.get(name, name))
+
+    def value(self, sheet: str, cell: str):
+        return self.src.value(sheet, cell)
+
+    def shows_percent(self, sheet: str, cell: str) -> bool:
+        return self.src.shows_percent(sheet, cell)
+
+
+@dataclass
+class BookInputs:
+    """What a book holds for a run: raw input values by key, where each came from, where
+    its Results area starts, and notes for the user (a driftsheet 0.1 book read through its
+    old names)."""
+
+    values: dict[str, Any]
+    locator: Locator
+    results_anchor: tuple[int, int]
+    notes: list[str]
+
+
+def read_book_inputs(path: Path, data: bytes | Package) -> BookInputs:
+    """The inputs of the book ``path`` (whose checked bytes, or their package, are ``data``).
+    Formula cells are read through their saved values."""
+    wb = open_book(path, data)
+    try:
+        if L.MAIN_SHEET not in wb.sheetnames:
+            raise DriftsheetError(f"{path.name}: has no sheet '{L.MAIN_SHEET}'; this does not look like a driftsheet "
+                                  f"workbook. Run `driftsheet new book.xlsx` for a template")
+        src = BookSource(wb)
+        aliases = {new: old for old, new in LEGACY_KEYS.items()
+                   if src.destination(new) is None and src.destination(old) is not None}
+        notes = [f"{path.name} was written by driftsheet 0.1: its defined name '{old}' (which Excel takes for the "
+                 f"cell {old.upper()} and removes) was read as '{new}'; a run that writes into this book renames it"
+                 for new, old in aliases.items()]
+        values, loc, formulas = read_inputs(_Aliased(src, aliases), path.name)
+        anchor = results_anchor(src, path.name)
+    finally:
+        wb.close()
+    if formulas:
+        raise DriftsheetError(f"{path.name}: {cell_place(*formulas[0])} holds a formula whose result was never "
+                              f"saved. Open and save the workbook in Excel or LibreOffice first, so its value is "
+                              f"stored")
+    return BookInputs(values, loc, anchor, notes)

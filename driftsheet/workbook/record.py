@@ -26,7 +26,8 @@ from ..xlsx import a1
 from ..xlsx.a1 import BadReference, cell_block
 from ..xlsx.package import Package
 from .plan import Cell, Sheet, blank_results
-from .xlsx_reader import first_row_values, part_values
+from ..xlsx.cell_reader import first_row_values, part_values
+from .reader import file_problem
 
 TITLE = "driftsheet owns these sheets and cells of this book; a run replaces exactly them. Do not edit."
 VERSION = 2
@@ -244,8 +245,8 @@ def _chunks(text: str, prints: dict, size: int = 30_000) -> list[tuple[str, str]
 # ---------------------------------------------------------------------- reading a sheet
 def sheet_values(pkg: Package, part: str, rows: set[int] | None = None) -> dict[tuple[int, int], object]:
     """The values of a sheet's cells (text, numbers, booleans), read straight from its XML
-    by the book reader (:func:`driftsheet.workbook.xlsx_reader.part_values`)."""
-    return part_values(pkg, part, rows)
+    by the book reader (:func:`driftsheet.xlsx.cell_reader.part_values`)."""
+    return part_values(pkg, part, rows, problem=file_problem)
 
 
 # ---------------------------------------------------------------------- the record in a book
@@ -432,7 +433,7 @@ def first_row(pkg: Package, name: str) -> tuple:
     p = pkg.sheet_part(name)
     if not p or p not in pkg:
         return ()
-    row = first_row_values(pkg, p)
+    row = first_row_values(pkg, p, problem=file_problem)
     last = max(row, default=0)
     return tuple(row.get(c) for c in range(1, last + 1))
 

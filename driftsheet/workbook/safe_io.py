@@ -5,7 +5,7 @@
   (not a renamed .xls/.ods/.csv, not a password-protected OLE container), and its zip is not
   a bomb (declared and actual uncompressed sizes are bounded). A book open in another
   program may be read (copied with -o); only a save into it is refused.
-* Every part is parsed through defusedxml (:mod:`driftsheet.workbook.xlsx_reader`), which
+* Every part is parsed through defusedxml (:mod:`driftsheet.xlsx.cell_reader`), which
   refuses entity expansion bombs; formulas are never evaluated and macros never run.
 * A run holds a lock beside the book (:class:`BookLock`), so a second run on the same book
   stops with a clear message instead of racing it. The lock is made with O_EXCL and never
@@ -273,29 +273,31 @@ def cut_short(head: bytes, tail: bytes) -> bool:
 
 
 def _check_well_formed(path: Path, name: str, data: bytes) -> None:
+    from ..xlsx.cell_reader import BadPart
     from ..xlsx.xmltext import parse
+    from .reader import file_problem
     if len(data) > MAX_STRUCTURAL:
         raise FileProblem(f"{path}: its part {name} is {len(data) / 1e6:,.0f} MB, far larger than Excel writes "
                           f"one; refusing to open it")
     try:
         parse(data)
     except Exception as e:  # noqa: BLE001  XML that is not well-formed (or defusedxml refusing a trick)
-        raise FileProblem(f"{path}: is damaged: its {name} is not well-formed XML ({e}). Open it in Excel or "
-                          f"LibreOffice and save it again, or use a backup copy") from None
+        raise file_problem(BadPart(path, name, BadPart.NOT_WELL_FORMED, str(e))) from None
 
 
 def _owned_parts(zf: zipfile.ZipFile, path: Path) -> set[str]:
     """Zip parts of driftsheet's own output sheets (replaced on a run, so never parsed)."""
     from . import layout as L
+    from ..xlsx.cell_reader import BadPart
     from ..xlsx.ooxml import sheet_parts
+    from .reader import file_problem
     try:
         parts = sheet_parts(zf)
     except Exception as e:  # noqa: BLE001  a damaged part, or defusedxml refusing entity tricks
         if type(e).__module__.startswith("defusedxml"):
             raise FileProblem(f"{path}: its workbook.xml declares entities or a DTD ({type(e).__name__}), the way an "
                               f"'XML bomb' does; Excel never writes that, so driftsheet refuses to read it") from None
-        raise FileProblem(f"{path}: is damaged: its xl/workbook.xml is not well-formed XML ({e}). Open it in Excel "
-                          f"or LibreOffice and save it again, or use a backup copy") from None
+        raise file_problem(BadPart(path, "xl/workbook.xml", BadPart.NOT_WELL_FORMED, str(e))) from None
     return {parts[n] for n in L.OUTPUT_SHEETS if n in parts}
 
 

@@ -207,8 +207,9 @@ def found_on(pkg, name: str, written: Written | None) -> Found:
 
 
 def _parsed(pkg, part: str) -> tuple[dict, dict]:
-    from .xlsx_reader import Book, Sheet as ReadSheet
-    cells = ReadSheet(Book(pkg), "", part, dates=False).cells
+    from ..xlsx.cell_reader import Book, Sheet as ReadSheet
+    from .reader import file_problem
+    cells = ReadSheet(Book(pkg, problem=file_problem), "", part, dates=False).cells
     return ({p: c.value for p, c in cells.items() if c.value is not None or c.formula is not None},
             {p: c.formula for p, c in cells.items() if c.formula is not None})
 
@@ -286,8 +287,9 @@ def _decoded(pkg, xml: bytes, starts: set[int]) -> tuple[dict, dict]:
 
 
 def _book(pkg):
-    from .xlsx_reader import Book
-    return Book(pkg)
+    from ..xlsx.cell_reader import Book
+    from .reader import file_problem
+    return Book(pkg, problem=file_problem)
 
 
 def _decode(book, cell_xml: bytes):

@@ -29,7 +29,8 @@ from .record import fingerprint, first_row, read_record
 from .sheet_notes import digest
 from ..xlsx.sheetxml import cell_xml
 from .writer import StylesPart, patch_sheet, write_record
-from .xlsx_reader import part_values
+from ..xlsx.cell_reader import part_values
+from .reader import file_problem
 
 #: What every stale mark starts with, so that a second mark replaces the first.
 STALE = "STALE"
@@ -97,7 +98,7 @@ def _mark_results(pkg: Package, why: str, styles: StylesPart, unless_stale: bool
         return None
     record = read_record(pkg, where["results"][1:])
     claimed = record.claimed(L.MAIN_SHEET)
-    values = part_values(pkg, part, rows={w[1] for w in where.values()})
+    values = part_values(pkg, part, rows={w[1] for w in where.values()}, problem=file_problem)
     run_at = values.get(where["result_run_at"][1:])
     if not run_at:
         return None

@@ -198,7 +198,7 @@ def test_a_book_run_by_driftsheet_0_1_runs_to_the_same_landings_with_no_failures
     from scipy import stats as sps
 
     from driftsheet.workbook.reader import check_inputs
-    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    from driftsheet.workbook.reader import read_book_inputs
     path = Path(__file__).resolve().parent.parent / "data" / "v0_1-results.xlsx"
     book = read_book_inputs(path, path.read_bytes())
     inp = check_inputs(book.values, book.locator, path.name)

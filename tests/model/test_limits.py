@@ -583,7 +583,7 @@ from driftsheet.model.wording import pct_band  # noqa: E402
 def window_day():
     """The launch-window sample's first hour at its 10,000 ft apogee, without failure modes (one
     descent, so the brute force counts it alone), at 2,000 passes, its passes kept."""
-    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    from driftsheet.workbook.reader import read_book_inputs
     from helpers import ROOT
     path = ROOT / "samples" / "launch-window.xlsx"
     # under the calibrated defaults (their tails): a coarse grid refined round its best cell missed a pad of

@@ -13,7 +13,7 @@ from functools import lru_cache
 from driftsheet import simulate
 from driftsheet.model.inputs import Inputs
 from driftsheet.outputs.figures import plt
-from driftsheet.workbook.xlsx_reader import read_book_inputs
+from driftsheet.workbook.reader import read_book_inputs
 from helpers import ROOT
 
 SAMPLES = ("paper-example.xlsx", "launch-window.xlsx", "cpr-18000ft-drogue.xlsx", "motor-ejection-3000ft.xlsx")

@@ -306,7 +306,7 @@ def test_the_reports_legend_covers_no_landing(sample):
 
     from driftsheet.outputs.figures import plt
     from driftsheet.outputs.rso_page import _points_in, report_figure
-    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    from driftsheet.workbook.reader import read_book_inputs
     from helpers import ROOT
     path = ROOT / "samples" / sample
     r = simulate(Inputs.from_dict(read_book_inputs(path, path.read_bytes()).values), points=4000, seed=1)

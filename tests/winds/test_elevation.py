@@ -9,7 +9,7 @@ from driftsheet.model.inputs import Inputs
 from driftsheet.units import FT
 from driftsheet.workbook import layout as L
 from driftsheet.workbook.forecast_sheets import read_stored
-from driftsheet.workbook.xlsx_reader import read_book_inputs
+from driftsheet.workbook.reader import read_book_inputs
 
 from helpers import cli
 from test_forecast import TIME, book

@@ -13,7 +13,7 @@ from driftsheet.winds.files import parse_wyoming
 from driftsheet.workbook import layout as L
 from driftsheet.xlsx import a1
 from driftsheet.workbook.forecast_sheets import read_stored
-from driftsheet.workbook.xlsx_reader import read_book_inputs
+from driftsheet.workbook.reader import read_book_inputs
 
 from helpers import ROOT, cli, digest, named_value, new_book, set_cell
 from helpers import read_book
@@ -333,7 +333,7 @@ def boi_book(tmp_path, capsys):
     assert cli("new", book, "--lat", "43.56", "--lon", "-116.21", "--alt-ft", "2867", capsys=capsys)[0] == 0
     rc, out, err = cli("wind", book, "--sounding", BOI, capsys=capsys)
     assert rc == 0, err
-    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    from driftsheet.workbook.reader import read_book_inputs
     values = read_book_inputs(book, book.read_bytes()).values
     return Inputs.from_dict(values), err
 

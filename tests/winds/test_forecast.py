@@ -18,7 +18,7 @@ from driftsheet.winds import openmeteo as om
 from driftsheet.workbook import layout as L
 from driftsheet.xlsx import a1
 from driftsheet.workbook.forecast_sheets import read_stored
-from driftsheet.workbook.xlsx_reader import read_book_inputs
+from driftsheet.workbook.reader import read_book_inputs
 
 from helpers import book_bytes, cli, digest, named_value, set_cell
 from helpers import read_book

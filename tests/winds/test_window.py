@@ -16,7 +16,7 @@ from driftsheet.workbook import layout as L
 from driftsheet.xlsx import a1
 from driftsheet.workbook.forecast_sheets import read_stored
 from driftsheet.workbook.window_sheet import HEADER, excel_time
-from driftsheet.workbook.xlsx_reader import read_book_inputs
+from driftsheet.workbook.reader import read_book_inputs
 
 from helpers import book_bytes, cli, digest, template
 from helpers import read_book

@@ -10,7 +10,7 @@ from driftsheet.model.window import Hour, window
 from driftsheet.commands.window import plan_hours, run_window
 from driftsheet.workbook import layout as L
 from driftsheet.workbook.forecast_sheets import read_stored
-from driftsheet.workbook.xlsx_reader import read_book_inputs
+from driftsheet.workbook.reader import read_book_inputs
 from driftsheet.model.inputs import Inputs
 
 from helpers import ROOT, cli

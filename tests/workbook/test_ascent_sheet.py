@@ -13,7 +13,7 @@ from driftsheet.workbook import layout as L
 from driftsheet.workbook.ascent_sheet import SIM_COLUMNS, read_ascent
 from driftsheet.workbook.ownership import owned_sheet_names
 from driftsheet.xlsx.package import Package
-from driftsheet.workbook.xlsx_reader import read_book_inputs
+from driftsheet.workbook.reader import read_book_inputs
 from helpers import ROOT, cli, new_book
 
 DESIGNS = ROOT.parent / "shared" / "designs"

@@ -24,7 +24,7 @@ def run(book, capsys, *args):
 def notes_of(book, sheet: str) -> list:
     """The Notes column of ``sheet``: what is under its heading (read as the file holds it)."""
     from driftsheet.xlsx.package import Package
-    from driftsheet.workbook.xlsx_reader import part_values
+    from driftsheet.xlsx.cell_reader import part_values
     pkg = Package.from_bytes(book.read_bytes())
     values = part_values(pkg, pkg.sheet_part(sheet))
     col = next(c for (r, c), v in values.items() if r == 2 and v == NOTES_TITLE)
@@ -178,7 +178,7 @@ def test_every_shipped_book_marks_its_driftsheet_sheets_with_todays_marker_and_n
     from driftsheet.workbook.ownership import legacy_marker, marker
     from driftsheet.xlsx.package import Package
     from driftsheet.workbook.record import first_row, read_record
-    from driftsheet.workbook.xlsx_reader import part_values
+    from driftsheet.xlsx.cell_reader import part_values
     checked = 0
     for path in shipped_books():
         pkg = Package.from_bytes(path.read_bytes())

@@ -173,7 +173,7 @@ def test_a_window_or_limits_on_inputs_edited_by_hand_mark_the_results_of_the_old
     from driftsheet.workbook.record import read_record
     from driftsheet.workbook.flown import flown_inputs
     from driftsheet import Inputs
-    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    from driftsheet.workbook.reader import read_book_inputs
     book = tmp_path / "day.xlsx"
     shutil.copy(ROOT / "samples" / "launch-window.xlsx", book)
     assert cli(book, "--points", 500, "--seed", 1, "-q", capsys=capsys)[0] == 0

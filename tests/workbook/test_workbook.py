@@ -16,7 +16,7 @@ from driftsheet.xlsx import a1
 from driftsheet.model.inputs import BOOK_SPECS as SPECS, paper_example
 from driftsheet.xlsx.ooxml import sheet_parts
 from driftsheet.workbook.template import template_bytes
-from driftsheet.workbook.xlsx_reader import read_book_inputs
+from driftsheet.workbook.reader import read_book_inputs
 
 from helpers import cli, committed_template_path, digest, named_value, new_book, read_book, rewrite, set_cell
 
@@ -521,7 +521,7 @@ def test_every_fact_of_the_report_sheet_shows_whole_in_its_columns(sample):
     from driftsheet.outputs.report import report
     from driftsheet.workbook.report_sheet import LAYOUT, WIDTHS, report_sheet
     from driftsheet.xlsx.wrap import merges
-    from driftsheet.workbook.xlsx_reader import read_book_inputs
+    from driftsheet.workbook.reader import read_book_inputs
     from helpers import ROOT
     path = ROOT / "samples" / sample
     result = simulate(read_book_inputs(path, path.read_bytes()).values, points=2000, seed=1)

@@ -1,40 +1,55 @@
-"""Reading a workbook's inputs, read-only, straight from its XML (no openpyxl on the way).
+"""Reading a workbook's cells, read-only, straight from its XML (no openpyxl on the way).
 
-:class:`Book` gives what openpyxl's read-only mode gave, for the sheets driftsheet reads:
-sheet names, the workbook's defined names, and a sheet's rows of values. Each part is parsed
+:class:`Book` gives what openpyxl's read-only mode gave: sheet names, the workbook's defined
+names, and a sheet's rows of values. Each part is parsed
 with defusedxml, so a DTD or an entity (an "XML bomb") is refused, and a part that is not
 well-formed is an error, never half read. Cell values follow the file format: shared and
 inline strings, numbers (an integer where the text has no point or exponent, as openpyxl
 gave), booleans, error values as their text, and a number in a date format as a date. A
 formula cell is read through the value its program last saved.
 
-Only the sheets that hold inputs are parsed, each in one pass. Reading never changes the
-file: writing is :mod:`driftsheet.workbook.writer`'s, on the package's parts.
+Only the sheets asked for are parsed, each in one pass. Reading never changes the file. A
+part that cannot be read is a :class:`BadPart`, saying which and why, which the caller may
+turn into its own error (``problem``).
 """
 from __future__ import annotations
 
 import datetime as _dt
 import functools
 import re
-import zipfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Callable, Iterator
 
-from ..errors import DriftsheetError, FileProblem, cell_place
-from ..model.inputs import LEGACY_KEYS
-from . import layout as L
-from ..xlsx import a1
-from . import reader
-from ..xlsx.a1 import BadReference, column_number, reference
-from ..xlsx.numfmt import DATE_FORMAT_IDS, PERCENT_FORMAT_IDS, is_date_format, is_percent_format
-from ..xlsx.ooxml import NS
-from ..xlsx.package import Package
-from .reader import FormulaWithoutValue, Locator
-from ..xlsx.xmltext import first_inside, local
+from .a1 import column_number
+from .numfmt import DATE_FORMAT_IDS, PERCENT_FORMAT_IDS, is_date_format, is_percent_format
+from .ooxml import NS
+from .package import Package
+from .xmltext import first_inside, local
 
 M = "{" + NS["m"] + "}"
 _CELL_REF = re.compile(r"([A-Z]+)(\d+)$")
+
+
+class BadPart(ValueError):
+    """A part of a book that cannot be read: ``kind`` is :data:`MISSING`, :data:`ENTITIES` (it
+    declares entities or a DTD, as an "XML bomb" does: ``detail`` names defusedxml's refusal)
+    or :data:`NOT_WELL_FORMED` (``detail`` the parser's words)."""
+
+    MISSING, ENTITIES, NOT_WELL_FORMED = "missing", "declares entities or a DTD", "not well-formed XML"
+
+    def __init__(self, path: Path | str, part: str, kind: str, detail: str = ""):
+        self.path, self.part, self.kind, self.detail = path, part, kind, detail
+        super().__init__(f"{path}: its part {part} is {kind}" + (f" ({detail})" if detail else ""))
+
+
+#: What a reader raises for a part it cannot read: the :class:`BadPart` itself, or the caller's
+#: own error made from it.
+Problem = Callable[[BadPart], Exception]
+
+
+def _as_is(e: BadPart) -> Exception:
+    return e
 
 
 def excel_date(serial: float, date1904: bool = False) -> _dt.datetime:
@@ -102,27 +117,26 @@ def row_cells(book: "Book", row, dates: bool = True) -> Iterator[tuple[int, Cell
             yield col, cell
 
 
-def first_row_values(pkg: Package, part: str) -> dict[int, Any]:
+def first_row_values(pkg: Package, part: str, problem: Problem = _as_is) -> dict[int, Any]:
     """The values of row 1 of a worksheet part by column, reading its XML only as far as
-    the end of its first row (a Landing Points sheet of a million rows is never parsed for
-    its first row's sake)."""
+    the end of its first row (a sheet of a million rows is never parsed for its first row's
+    sake)."""
     row = first_inside(pkg.get(part) or b"", "row", "sheetData")
     if row is None or (row.get("r") or "1") != "1":
         return {}
-    return {col: c.value for col, c in row_cells(Book(pkg), row, dates=False) if c.value is not None}
+    return {col: c.value for col, c in row_cells(Book(pkg, problem=problem), row, dates=False) if c.value is not None}
 
 
 class Book:
     """A workbook read from its bytes: sheet names, workbook-scope defined names, sheets.
-    A part that declares entities or a DTD, or is not well-formed XML, is a
-    :class:`~driftsheet.errors.FileProblem` naming the file and the part."""
+    A part that is missing, declares entities or a DTD, or is not well-formed XML raises
+    ``problem`` of its :class:`BadPart` (naming the file, ``path``, and the part)."""
 
-    def __init__(self, data: bytes | Package, path: Path | str = "the workbook"):
-        self.path = path
+    def __init__(self, data: bytes | Package, path: Path | str = "the workbook", problem: Problem = _as_is):
+        self.path, self.problem = path, problem
         self.pkg = data if isinstance(data, Package) else Package.from_bytes(data)
-        entries = [s for s in self.pkg.sheets() if s.part]
-        self._parts = {s.name: s.part for s in entries}
-        self.sheetnames = [s.name for s in entries]
+        self._parts = {s.name: s.part for s in self.pkg.sheets() if s.part}
+        self.sheetnames = list(self._parts)
         wb = self.parsed(self.pkg.workbook_part)
         pr = wb.find(f"{M}workbookPr")
         self.date1904 = pr is not None and pr.get("date1904") in ("1", "true")
@@ -138,17 +152,13 @@ class Book:
     def parsed(self, part: str):
         data = self.pkg.get(part)
         if data is None:
-            raise FileProblem(f"{self.path}: is damaged: its part {part} is missing. Open it in Excel or LibreOffice "
-                              f"and save it again, or use a backup copy")
+            raise self.problem(BadPart(self.path, part, BadPart.MISSING))
         try:
             return self.pkg.tree(part)   # parsed once while the part's bytes stay the same
         except Exception as e:  # noqa: BLE001  defusedxml refusing entity tricks, or XML that is not well-formed
             if type(e).__module__.startswith("defusedxml"):
-                raise FileProblem(f"{self.path}: contains XML that declares entities or a DTD ({type(e).__name__}), "
-                                  f"the way an 'XML bomb' does; Excel never writes that, so driftsheet refuses to "
-                                  f"read it") from None
-            raise FileProblem(f"{self.path}: is damaged: its {part} is not well-formed XML ({e}). Open it in Excel "
-                              f"or LibreOffice and save it again, or use a backup copy") from None
+                raise self.problem(BadPart(self.path, part, BadPart.ENTITIES, type(e).__name__)) from None
+            raise self.problem(BadPart(self.path, part, BadPart.NOT_WELL_FORMED, str(e))) from None
 
     def __getitem__(self, name: str) -> Sheet:
         if name not in self._sheets:
@@ -241,117 +251,11 @@ def _text(el) -> str:
     return "".join(out)
 
 
-def part_values(pkg: Package, part: str, rows: set[int] | None = None) -> dict[tuple[int, int], Any]:
+def part_values(pkg: Package, part: str, rows: set[int] | None = None,
+                problem: Problem = _as_is) -> dict[tuple[int, int], Any]:
     """The values of a worksheet part's cells (of ``rows`` only, if given) as the file holds
-    them, a date as its serial number: what driftsheet's record compares with what it wrote."""
-    cells = Sheet(Book(pkg), "", part, dates=False, rows=rows).cells
+    them, a date as its serial number (what a writer compares with what it wrote)."""
+    cells = Sheet(Book(pkg, problem=problem), "", part, dates=False, rows=rows).cells
     return {k: c.value for k, c in cells.items() if c.value is not None}
 
 
-class BookSource:
-    """A :class:`~driftsheet.workbook.reader.CellSource` over a :class:`Book`: each cell by
-    sheet and reference; a formula cell gives its saved value, or raises
-    :class:`~driftsheet.workbook.reader.FormulaWithoutValue` where none was saved."""
-
-    def __init__(self, book: Book):
-        self.book = book
-        self._names: dict[str, tuple[str, str]] = {}
-        self._problems: dict[str, str] = {}
-        for name, text in book.defined_names.items():
-            try:
-                sheet, rng = reference(text or "")
-                if sheet not in book.sheetnames:
-                    raise BadReference(f"points to the sheet '{sheet}', which the book does not have")
-            except BadReference as e:
-                self._problems[name] = str(e)
-                continue
-            self._names[name] = (sheet, rng)
-
-    def destination(self, name: str) -> tuple[str, str] | None:
-        return self._names.get(name)
-
-    def problem(self, name: str) -> str | None:
-        """Why the defined name ``name`` points at no usable cells, in words, or None."""
-        return self._problems.get(name)
-
-    def value(self, sheet: str, cell: str) -> Any:
-        c = self.book[sheet].cells.get(a1.rc(cell))
-        if c is None:
-            return None
-        v = c.value
-        if c.formula is not None and v is None:
-            raise FormulaWithoutValue
-        if isinstance(v, (_dt.datetime, _dt.date, _dt.time)):
-            return f"the date/time {v}"
-        return v
-
-    def shows_percent(self, sheet: str, cell: str) -> bool:
-        c = self.book[sheet].cells.get(a1.rc(cell))
-        return c is not None and c.percent
-
-
-def open_book(path: Path, data: bytes | Package) -> Book:
-    """The workbook of ``data`` (the checked bytes of ``path``), read-only."""
-    try:
-        return Book(data, path)
-    except DriftsheetError:
-        raise
-    except (zipfile.BadZipFile, KeyError, ValueError, AttributeError) as e:   # not a workbook's parts
-        raise FileProblem(f"{path}: could not be read as a workbook ({type(e).__name__}: {e}). Open it in Excel "
-                          f"or LibreOffice and save it again as .xlsx") from None
-
-
-class _Aliased:
-    """A source that answers for each input key under its 0.1 name where the book has only that."""
-
-    def __init__(self, src: BookSource, aliases: dict[str, str]):
-        self.src, self.aliases = src, aliases
-
-    def destination(self, name: str):
-        return self.src.destination(self.aliases.get(name, name))
-
-    def problem(self, name: str):
-        return self.src.problem(self.aliases.get(name, name))
-
-    def value(self, sheet: str, cell: str):
-        return self.src.value(sheet, cell)
-
-    def shows_percent(self, sheet: str, cell: str) -> bool:
-        return self.src.shows_percent(sheet, cell)
-
-
-@dataclass
-class BookInputs:
-    """What a book holds for a run: raw input values by key, where each came from, where
-    its Results area starts, and notes for the user (a driftsheet 0.1 book read through its
-    old names)."""
-
-    values: dict[str, Any]
-    locator: Locator
-    results_anchor: tuple[int, int]
-    notes: list[str]
-
-
-def read_book_inputs(path: Path, data: bytes | Package) -> BookInputs:
-    """The inputs of the book ``path`` (whose checked bytes, or their package, are ``data``).
-    Formula cells are read through their saved values."""
-    wb = open_book(path, data)
-    try:
-        if L.MAIN_SHEET not in wb.sheetnames:
-            raise DriftsheetError(f"{path.name}: has no sheet '{L.MAIN_SHEET}'; this does not look like a driftsheet "
-                                  f"workbook. Run `driftsheet new book.xlsx` for a template")
-        src = BookSource(wb)
-        aliases = {new: old for old, new in LEGACY_KEYS.items()
-                   if src.destination(new) is None and src.destination(old) is not None}
-        notes = [f"{path.name} was written by driftsheet 0.1: its defined name '{old}' (which Excel takes for the "
-                 f"cell {old.upper()} and removes) was read as '{new}'; a run that writes into this book renames it"
-                 for new, old in aliases.items()]
-        values, loc, formulas = reader.read_inputs(_Aliased(src, aliases), path.name)
-        anchor = reader.results_anchor(src, path.name)
-    finally:
-        wb.close()
-    if formulas:
-        raise DriftsheetError(f"{path.name}: {cell_place(*formulas[0])} holds a formula whose result was never "
-                              f"saved. Open and save the workbook in Excel or LibreOffice first, so its value is "
-                              f"stored")
-    return BookInputs(values, loc, anchor, notes)
