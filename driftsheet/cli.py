@@ -13,16 +13,13 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from .commands import SUBCOMMANDS
 from .errors import DriftsheetError
 from .workbook.safe_io import Signals, Terminated
 
 ERROR_EXIT = 1
 BROKEN_PIPE_EXIT = 141   # 128 + SIGPIPE, as a shell reports a command whose reader closed the pipe
-#: The subcommands, by the module of :mod:`driftsheet.commands` that holds each (``driftsheet
-#: BOOK`` itself is :mod:`driftsheet.commands.run`).
-COMMANDS = {"new": "new", "calibrate": "calibrate", "macros": "macros", "wind": "wind", "window": "window",
-            "flight": "flight", "verify": "verify", "limits": "limits", "import": "import_design", "ascent": "ascent",
-            "tilt": "tilt"}
+COMMANDS = SUBCOMMANDS   # the subcommands and the module of driftsheet.commands that holds each
 
 
 class Saved:

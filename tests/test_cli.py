@@ -517,12 +517,12 @@ def test_no_save_prints_the_results_and_writes_nothing(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("command", ["new", "import", "calibrate", "verify", "macros", "wind", "window", "flight",
-                                     "limits"])
+                                     "limits", "ascent", "tilt"])
 def test_every_command_takes_q_and_help_lists_them(command, capsys):
     rc, out, err = cli(command, "--help", capsys=capsys)
     assert rc == 0 and "-q, --quiet" in out
     rc, out, err = cli("help", capsys=capsys)
-    assert rc == 0 and "{new,import,wind,window,limits,flight,verify,calibrate,macros}" in out and "driftsheet new help" not in err
+    assert rc == 0 and "{new,import,wind,window,limits,flight,verify,calibrate,macros,ascent,tilt}" in out and "driftsheet new help" not in err
 
 
 def test_q_silences_a_subcommand_but_not_its_errors(tmp_path, capsys):

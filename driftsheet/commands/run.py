@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Callable
 
 from .. import __version__
+from . import SUBCOMMANDS
 from ..errors import DriftsheetError, FileProblem, InputError
 from ..model.inputs import Inputs, legacy_error_model, upgrade_keys
 from ..model.simulate import simulate
@@ -137,8 +138,7 @@ def _run(path: Path, d, notes: list[str], target: Path | None, points, seed, pro
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="driftsheet",
-        usage="driftsheet BOOK [options]\n       driftsheet {new,import,wind,window,limits,flight,verify,calibrate,macros} ... "
-              "(each with --help)",
+        usage="driftsheet BOOK [options]\n       driftsheet {" + ",".join(SUBCOMMANDS) + "} ... (each with --help)",
         description="Predict where a high-power rocket lands after apogee (Monte-Carlo descent through 100 ft "
                     "slices, driven by the Met Office F214). Results are written back into the workbook.",
         epilog="Other commands: `driftsheet new PATH` writes a template (`--flights` for recorded flights); "
@@ -148,7 +148,8 @@ def parser() -> argparse.ArgumentParser:
                "BOOK.xlsm` puts back the VBA project and the Press to Run button; `driftsheet wind BOOK` fetches the "
                "forecast winds; `driftsheet window BOOK` finds the safest hour of a launch window; `driftsheet limits BOOK` "
                "the highest apogee and the best pad; `driftsheet import DESIGN BOOK` the rocket from an OpenRocket "
-               "or RockSim design. Exit codes: 0 ok, 1 input or file "
+               "or RockSim design (or a RASP .eng motor for the ascent); `driftsheet ascent BOOK` flies the ascent in the "
+               "book's winds; `driftsheet tilt BOOK` finds the rod tilt that keeps the landings in the range. Exit codes: 0 ok, 1 input or file "
                "error, 2 usage.")
     p.add_argument("book", type=Path, help="the workbook (.xlsx/.xlsm) or a JSON file of inputs")
     p.add_argument("-o", "--output", type=Path, help="write the results here and leave BOOK untouched")
