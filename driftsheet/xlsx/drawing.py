@@ -14,6 +14,7 @@ import struct
 from typing import Mapping
 
 from . import a1
+from .described import ChartLike, SeriesLike
 from .xmltext import NS, XML_DECL, esc, found, num
 
 EMU_PER_CM = 360_000
@@ -38,7 +39,7 @@ def _colour(rgb: str) -> str:
     return f'<a:solidFill><a:srgbClr val="{rgb}"/></a:solidFill>'
 
 
-def _series(i: int, s, marker_size: Mapping[str, int], line_width_pt: float) -> str:
+def _series(i: int, s: SeriesLike, marker_size: Mapping[str, int], line_width_pt: float) -> str:
     ref = lambda col: a1.qualified(s.sheet, f"{a1.ref(s.first_row, col)}:{a1.ref(s.last_row, col)}")
     if s.style in ("line", "held"):   # held: the wind held beyond the data, dashed
         dash = '<a:prstDash val="dash"/>' if s.style == "held" else ""
@@ -84,7 +85,7 @@ def _axis(ax_id: int, cross: int, pos: str, title: str, lim, fmt: str = "#,##0",
 PLOT_MARGINS = dict(left=0.12, top=0.1, legend_r=0.36, legend_b=0.3, bottom=0.12)
 
 
-def _plot_layout(chart) -> str:
+def _plot_layout(chart: ChartLike) -> str:
     """The plot area's layout: automatic, or for a ``square`` chart placed by hand, as tall as
     it is wide (an equal scale on both axes, when their spans are equal)."""
     if not chart.square:
@@ -99,7 +100,7 @@ def _plot_layout(chart) -> str:
             f'<c:h val="{side / h_cm:.4f}"/></c:manualLayout></c:layout>')
 
 
-def chart_xml(chart, marker_size: Mapping[str, int], line_width_pt: float) -> bytes:
+def chart_xml(chart: ChartLike, marker_size: Mapping[str, int], line_width_pt: float) -> bytes:
     """The chart part of ``chart`` (a :class:`~driftsheet.workbook.cells.Chart`, say): its
     series' lines ``line_width_pt`` wide, a marker of style s ``marker_size[s]`` points."""
     series = "".join(_series(i, s, marker_size, line_width_pt) for i, s in enumerate(chart.series))

@@ -324,7 +324,7 @@ class Package:
                 self.delete(r.target)
 
     def recalculate_on_load(self) -> None:
-        """``<calcPr fullCalcOnLoad="1">``: the user's formulas that read driftsheet's results
+        """``<calcPr fullCalcOnLoad="1">``: the user's formulas that read the cells written
         are recalculated when the book opens, instead of showing stale values."""
         wb = self.workbook_part
         xml = self.xml(wb)

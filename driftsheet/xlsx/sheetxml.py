@@ -18,6 +18,7 @@ from typing import Any, Callable, Iterable, Iterator, Sequence
 import numpy as np
 
 from . import a1
+from .described import CellLike, PrintSetupLike, SheetLike, ValidationLike
 from .fastrows import fits, numeric_rows, whole_numbers
 from .numfmt import is_date_format
 from .wrap import DEFAULT_WIDTH, merges
@@ -92,7 +93,7 @@ def _column(values, fmt: str) -> tuple[list, bool, bool]:
     return clean, False, all(v is not None for v in clean)
 
 
-def check_cells(sheet) -> None:
+def check_cells(sheet: SheetLike) -> None:
     """Refuse a sheet that would write one cell twice: two tables over each other, or a loose
     cell on a table or on another loose cell. Excel repairs such a file, deleting what it
     cannot place; a bug in a layout must stop the run instead."""
@@ -137,8 +138,8 @@ class _Col:
     raw: np.ndarray | None = None   # the numpy array the values came from, where numpy may format them
 
 
-def rows_xml(sheet, style_of: StyleOf) -> Iterator[bytes]:
-    """The ``<row>`` elements of a driftsheet sheet: its loose cells and its tables' header,
+def rows_xml(sheet: SheetLike, style_of: StyleOf) -> Iterator[bytes]:
+    """The ``<row>`` elements of a sheet written whole: its loose cells and its tables' header,
     units and data rows, in order (:func:`check_cells` first). The rows are cut where a
     column starts or ends or a loose cell sits; between the cuts, where every column that
     is there is full, rows are formatted a chunk at a time with one template (a million
@@ -146,9 +147,9 @@ def rows_xml(sheet, style_of: StyleOf) -> Iterator[bytes]:
     check_cells(sheet)
     heights = sheet.row_heights()
     loose: dict[int, list] = {}
-    for c in sheet.cells:
-        align = "wrap" if c.wrap else "top" if c.row in heights else None
-        loose.setdefault(c.row, []).append((c.col, c.value, style_of(c.style, c.fmt, align)))
+    for cell in sheet.cells:
+        align = "wrap" if cell.wrap else "top" if cell.row in heights else None
+        loose.setdefault(cell.row, []).append((cell.col, cell.value, style_of(cell.style, cell.fmt, align)))
     columns: list[_Col] = []
     for t in sheet.tables:   # a heading on a row made taller wraps in its column
         head, unit = ("wrap" if t.row in heights else None), ("wrap" if t.row + 1 in heights else None)
@@ -220,7 +221,7 @@ def _one_row(r: int, cols: list[_Col], loose, height: float | None = None) -> st
 
 
 # ---------------------------------------------------------------------- a whole sheet
-def extent(sheet) -> tuple[int, int]:
+def extent(sheet: SheetLike) -> tuple[int, int]:
     """The last row and column a plan Sheet's cells and tables reach."""
     rows = [t.first_data_row + t.nrows - 1 for t in sheet.tables] + [t.row + 1 for t in sheet.tables]
     rows += [c.row for c in sheet.cells]
@@ -232,7 +233,7 @@ def extent(sheet) -> tuple[int, int]:
 ROW_PX = 20
 
 
-def print_extent(sheet) -> tuple[int, int]:
+def print_extent(sheet: SheetLike) -> tuple[int, int]:
     """The last row and column a plan Sheet prints: its cells and tables, and the rows and
     columns each chart and picture covers from its anchor (Excel's 7-pixel digit, 20-pixel
     rows). Not a long text's run into the empty columns beyond: LibreOffice widens the page
@@ -253,7 +254,7 @@ def print_extent(sheet) -> tuple[int, int]:
     return last_row, last_col
 
 
-def page_setup_xml(setup) -> tuple[str, str]:
+def page_setup_xml(setup: PrintSetupLike | None) -> tuple[str, str]:
     """(the sheetPr's pageSetUpPr, the pageMargins/pageSetup/headerFooter elements)."""
     if setup is None:
         return "", ""
@@ -272,13 +273,13 @@ def page_setup_xml(setup) -> tuple[str, str]:
     return fit, tail
 
 
-def merges_xml(cells) -> str:
+def merges_xml(cells: Sequence[CellLike]) -> str:
     """The ``<mergeCells>`` of the wrapped cells that span columns (none: nothing)."""
     spans = [f'<mergeCell ref="{a1.ref(r, c0)}:{a1.ref(r, c1)}"/>' for r, c0, c1 in merges(cells)]
     return f'<mergeCells count="{len(spans)}">' + "".join(spans) + "</mergeCells>" if spans else ""
 
 
-def validations_xml(validations) -> str:
+def validations_xml(validations: Sequence[ValidationLike]) -> str:
     if not validations:
         return ""
     out = []
@@ -298,7 +299,7 @@ def validations_xml(validations) -> str:
     return f'<dataValidations count="{len(out)}">' + "".join(out) + "</dataValidations>"
 
 
-def worksheet_xml(sheet, style_of: StyleOf, drawing_rid: str | None = None,
+def worksheet_xml(sheet: SheetLike, style_of: StyleOf, drawing_rid: str | None = None,
                   legacy_rid: str | None = None) -> Iterator[bytes]:
     """A whole worksheet part for ``sheet`` (a plan Sheet), as chunks of bytes."""
     code_name = sheet.code_name
@@ -505,7 +506,7 @@ _AFTER_MERGES = ("phoneticPr", "conditionalFormatting", "dataValidations", "hype
 
 
 def patch_merges(xml: bytes, ours: Iterable[tuple[int, int]], add: Iterable[tuple[int, int, int]]) -> bytes:
-    """``xml`` with every merged range whose top-left cell is one of ``ours`` (cells driftsheet
+    """``xml`` with every merged range whose top-left cell is one of ``ours`` (cells the caller
     writes or clears) taken out, and a merged range (row, first column, last column) for each
     of ``add``; the user's other merges stay as they are."""
     ours, add = set(ours), list(add)

@@ -11,6 +11,9 @@ row is never too short; at worst a line too tall.
 from __future__ import annotations
 
 import math
+from typing import Iterable
+
+from .described import CellLike
 
 #: Characters whose advance widths are known (Carlito Bold 1.103, units of 1/2048 em), and
 #: the width taken for any other.
@@ -79,7 +82,7 @@ def span_px(widths: dict[int, float], col: int, span: int, default: float) -> in
     return sum(column_px(widths.get(c, default)) for c in range(col, col + span))
 
 
-def row_heights(cells, widths: dict[int, float], default_width: float) -> dict[int, float]:
+def row_heights(cells: Iterable[CellLike], widths: dict[int, float], default_width: float) -> dict[int, float]:
     """The height (pt) of each row that holds a wrapped cell (``Cell.wrap`` columns wide), made
     to show its longest; rows of one line keep the default height (absent)."""
     out: dict[int, float] = {}
@@ -92,7 +95,7 @@ def row_heights(cells, widths: dict[int, float], default_width: float) -> dict[i
     return out
 
 
-def merges(cells) -> list[tuple[int, int, int]]:
+def merges(cells: Iterable[CellLike]) -> list[tuple[int, int, int]]:
     """(row, first column, last column) of each wrapped cell that spans more than its own column."""
     return [(c.row, c.col, c.col + c.wrap - 1) for c in cells if c.wrap and c.wrap > 1]
 

@@ -1,8 +1,8 @@
 """Small pieces of XML text, written and read without a DOM.
 
-driftsheet edits the parts of a user's workbook at the level of their text, so that every
-byte it does not own stays as it was: these helpers escape what it writes, find elements
-in what it reads, and compare elements whatever their prefixes or attribute order.
+The parts of a user's workbook are edited at the level of their text, so that every byte
+the writer does not change stays as it was: these helpers escape what it writes, find
+elements in what it reads, and compare elements whatever their prefixes or attribute order.
 """
 from __future__ import annotations
 
@@ -108,7 +108,7 @@ def first_inside(data: bytes, name: str, inside: str) -> ET.Element | None:
                     return None
             elif within and tag == name and event == "end":
                 return el
-    except ET.ParseError:   # cut short: a row that is not well-formed is no row driftsheet wrote
+    except ET.ParseError:   # cut short: a row that is not well-formed is no row a writer wrote
         return None
     return None
 

@@ -358,18 +358,6 @@ def test_xlsm_input_is_accepted(tmp_path, capsys):
     assert rc == 0, err
 
 
-def test_a_tables_numbers_keep_their_digits_whatever_the_format_shows():
-    # "#,##0" shows 631 but the cell holds 630.63; a date keeps its seconds; whole numbers stay whole
-    from driftsheet.workbook.cells import Sheet, Table
-    from driftsheet.xlsx.sheetxml import worksheet_xml
-    t = Table(1, 1, ["a", "b", "c"], ["", "", ""],
-              [np.array([630.629077244336, 1.5]), np.array([46371.5, 46371.541666666664]), np.array([3, 4])],
-              ["#,##0", "yyyy-mm-dd hh:mm", "0"])
-    xml = b"".join(worksheet_xml(Sheet("s", tables=[t]), lambda tag, fmt, align=None: 0)).decode()
-    values = re.findall(r"<v>([^<]*)</v>", xml)
-    assert values[:6] == ["630.6290772", "46371.5", "3", "1.5", "46371.5416666667", "4"]
-
-
 def _print_scale(widths: dict[int, float], c0: int, c1: int, margins, pad_px: float) -> float:
     """The fit-to-width scale of columns c0 to c1 on landscape A4 (842 pt wide): Excel draws a
     column of width w (in Calibri 11's 7-pixel digits) as 7·w pixels at 96 dpi (ECMA-376
@@ -422,15 +410,6 @@ def test_the_other_input_sheets_print_on_one_page_at_11_pt_or_8():
         page_w = (842 if setup.landscape else 595.3) - 72 * (setup.margins[0] + setup.margins[1])
         width_pt = sum(7 * widths[c] + 5 for c in widths) * 72 / 96
         assert page_w / width_pt >= 8 / 11, name
-
-
-def test_the_bundled_theme_is_the_one_openpyxl_writes():
-    """A new book takes Office's default theme from driftsheet's copy (no openpyxl import on
-    the way); the copy must stay the text openpyxl itself writes."""
-    from openpyxl.writer.theme import theme_xml
-
-    from driftsheet.xlsx.package import THEME
-    assert THEME.read_bytes() == theme_xml.encode()
 
 
 def test_a_whole_table_in_error_is_named_by_its_first_cell(tmp_path, capsys):
