@@ -13,6 +13,7 @@ from pathlib import Path
 
 import openpyxl
 import pytest
+from openpyxl.utils import column_index_from_string   # openpyxl's converter: a check independent of ours
 
 from driftsheet.workbook import layout as L
 from driftsheet.xlsx import a1
@@ -319,13 +320,6 @@ _ROW = re.compile(rb"<(?:\w+:)?row\b[^>]*?\br=\"(\d+)\"[^>]*?(?:/>|>(.*?)</(?:\w
 _CELL_REF = re.compile(rb"<(?:\w+:)?c\b[^>]*?\br=\"([A-Z]+)(\d+)\"")
 
 
-def _col(letters: bytes) -> int:
-    n = 0
-    for ch in letters:
-        n = n * 26 + ch - 64
-    return n
-
-
 def test_no_row_repeats_a_cell_or_puts_its_cells_out_of_order(written):
     """Excel offers to repair a sheet whose row holds one cell twice or out of order (and
     deletes what it cannot place): none of ours, with failure modes (the launch-window
@@ -338,7 +332,7 @@ def test_no_row_repeats_a_cell_or_puts_its_cells_out_of_order(written):
                 r = int(m.group(1))
                 assert r > last_row, (what, s.name, r)
                 last_row = r
-                cells = [(_col(c), int(row)) for c, row in _CELL_REF.findall(m.group(2) or b"")]
+                cells = [(column_index_from_string(c.decode()), int(row)) for c, row in _CELL_REF.findall(m.group(2) or b"")]
                 assert all(row == r for _, row in cells), (what, s.name, r)
                 cols = [c for c, _ in cells]
                 assert cols == sorted(set(cols)), (what, s.name, r, cols)
