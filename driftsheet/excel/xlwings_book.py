@@ -32,7 +32,7 @@ from ..workbook.plan import WritePlan, build_plan
 from ..workbook.forecast_sheets import winds_of_book
 from ..xlsx.a1 import BadReference, reference
 from ..workbook.writer import print_setup_of
-from ..xlsx.cell_reader import is_percent_format
+from ..xlsx.numfmt import is_percent_format
 from ..workbook.ownership import (check_sheets, claim_problem, is_ours, main_sheet_names, marked, record_written,
                                   results_claim, rows_to_read, shifts_of)
 from ..workbook.record import Record, legacy_record, record_from_values
