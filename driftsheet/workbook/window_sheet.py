@@ -2,17 +2,17 @@
 and why, and native charts of P(outside) and of the touchdown range against time."""
 from __future__ import annotations
 
-import datetime as _dt
 import math
 
 import numpy as np
 
 from ..model.window import NOMINAL_DESCENT, Window, p_descent
 from ..outputs.style import COLOURS, P_LOG_FLOOR_SHARE
-from ..utc import UTC, parse_utc
+from ..utc import parse_utc
 from . import layout as L
 from ..xlsx import a1
 from .cells import Cell, Chart, Series, Sheet, Table, series_of
+from ..xlsx.numfmt import excel_serial
 from ..xlsx.sheetxml import as_written
 
 #: The charts' type (pt): the sheet prints at about 0.7 of full size, the table's width on a
@@ -20,7 +20,6 @@ from ..xlsx.sheetxml import as_written
 CHART_PT = 11.0
 #: The time axis's tick labels: the day and the hour.
 TIME_AXIS_FORMAT = "dd hh:mm"
-EXCEL_EPOCH = _dt.datetime(1899, 12, 30, tzinfo=UTC)
 HEADER = ["Valid time", "Surface wind", "Within the limit", "Mean-pass touchdown", "  bearing",
           "99.7 % radius (model)", "P(outside) (model)", "95 % low", "95 % high", "Model", "Landing energy", "Advice",
           "Best hour"]
@@ -35,7 +34,7 @@ FORMATS = ["yyyy-mm-dd hh:mm", "0.0", "@", "#,##0", "0", "#,##0", L.P_OUTSIDE, L
 
 def excel_time(text: str) -> float:
     """The valid time as an Excel date serial (days since 1899-12-30, UTC)."""
-    return (parse_utc(text) - EXCEL_EPOCH).total_seconds() / 86400.0
+    return excel_serial(parse_utc(text))
 
 
 def hourly_axis(valid_times: list[str]) -> tuple[tuple[float, float] | None, float, str]:

@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any, Callable, Iterator
 
 from .a1 import column_number
-from .numfmt import DATE_FORMAT_IDS, PERCENT_FORMAT_IDS, is_date_format, is_percent_format
+from .numfmt import DATE_FORMAT_IDS, PERCENT_FORMAT_IDS, excel_date, is_date_format, is_percent_format
 from .ooxml import NS
 from .package import Package
 from .xmltext import first_inside, local
@@ -50,16 +50,6 @@ Problem = Callable[[BadPart], Exception]
 
 def _as_is(e: BadPart) -> Exception:
     return e
-
-
-def excel_date(serial: float, date1904: bool = False) -> _dt.datetime:
-    """The date of an Excel serial number (1900 system, with its phantom 29 February 1900,
-    or the 1904 system)."""
-    if date1904:
-        base = _dt.datetime(1904, 1, 1)
-    else:
-        base = _dt.datetime(1899, 12, 31) if serial < 60 else _dt.datetime(1899, 12, 30)
-    return base + _dt.timedelta(days=serial)
 
 
 @dataclass(frozen=True)

@@ -1,14 +1,13 @@
 """The cell reader (no openpyxl on a run's way) gives every kind of cell the value openpyxl's
 own read-only reader gives: the independent check of :class:`driftsheet.xlsx.cell_reader.Book`;
 and a part it cannot read is a :class:`~driftsheet.xlsx.cell_reader.BadPart` saying which and why."""
-import datetime as dt
 import io
 
 import openpyxl
 import pytest
 from helpers import BROKEN, ENTITIES, every_kind_of_cell_book, rewrite
 
-from driftsheet.xlsx.cell_reader import BadPart, Book, excel_date
+from driftsheet.xlsx.cell_reader import BadPart, Book
 
 SHEET1 = "xl/worksheets/sheet1.xml"
 
@@ -40,8 +39,3 @@ def test_the_callers_own_error_is_raised_for_a_bad_part():
 
     with pytest.raises(Mine, match="not well-formed"):
         Book(rewrite(every_kind_of_cell_book(), {SHEET1: lambda _: BROKEN}), "b.xlsx", problem=lambda e: Mine(str(e)))["S"]
-
-
-def test_date_serials():
-    assert excel_date(1) == dt.datetime(1900, 1, 1) and excel_date(61) == dt.datetime(1900, 3, 1)
-    assert excel_date(45658) == dt.datetime(2025, 1, 1) and excel_date(0, True) == dt.datetime(1904, 1, 1)
