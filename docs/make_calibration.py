@@ -217,7 +217,7 @@ def main() -> None:
     from driftsheet.model.forecast_fit import (DEFAULT_DEEP_SHARE, LocalSums, Setting, default_setting, fit_at_share,
                                                flight_data, scale_range)
     from driftsheet.model.inputs import SPEC_BY_KEY
-    from driftsheet.workbook.flights import summary
+    from driftsheet.commands.calibrate import summary
     with tempfile.TemporaryDirectory() as tmp:
         flights, flight_text = read_eoss(Path(tmp))
     tracks = len([p for p in EOSS.glob("eoss-*.csv") if not p.name.endswith("_metadata.csv")])

@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..model.verify import LEVELS, Verification
-from ..model.wording import level_pct, pct_interval, sentence, counted
+from ..model.wording import level_pct, pct_interval, sentence
 from ..outputs.style import IDEAL_COLOUR, MODEL_COLOURS
 from . import layout as L
 from ..xlsx import a1
@@ -97,20 +97,3 @@ VERDICT_COLUMNS = ("miss: from the mean pass's touchdown; along: the miss along 
                    "(Gaussian) or z² ≤ (ν − 2)((1 − p)^(−2/ν) − 1) (Student-t tails of ν)")
 
 
-def verification_summary(res: Verification) -> str:
-    lines = [f"Verification on {counted(res.coverage[0].flights, 'recorded flight')}; each model's landing distribution "
-             f"from its exact mean and covariance (Gaussian, or Student-t where it has tails):",
-             "  flight        model               predicted drift m   miss m  miss % of it   along m   cross m      z"]
-    for v in res.verdicts:
-        lines.append(f"  {v.flight:<12} {v.model:<19} {v.drift_m:17,.0f} {v.miss_m:8,.0f} {v.miss_pct:11.1f} % "
-                     f"{v.along_m:9,.0f} {v.cross_m:9,.0f} {v.z:6.2f}")
-    lines.append(f"  ({VERDICT_COLUMNS})")
-    lines.append("  model               inside 50 %          inside 95 %          inside 99.7 %        median 95 % ellipse")
-    for c in res.coverage:
-        n = c.flights
-        counts = "".join(f"{f'{c.inside[p]} of {n} (p {c.binomial_p(p):.2f})':<21}" for p in LEVELS)
-        lines.append(f"  {c.model:<19} {counts}{area_text(c.median_ellipse95_km2)} km²")
-    lines.append("  (p: the exact two-sided binomial test of the count against the region's share; under 0.05 the "
-                 "model's spread is not right at that level)")
-    lines += [f"  {c.model}: {c.name}" for c in res.coverage]
-    return "\n".join(lines)

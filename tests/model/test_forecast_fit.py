@@ -91,7 +91,7 @@ def test_descents_of_one_length_are_a_ridge_reported_as_such_with_no_plus_minus(
     for c in res.ridge["combinations"]:
         assert gaussian_nll(flights, c["sigma_deep_ms"], c["sigma_local_ms"]) - f0 == pytest.approx(c["delta_nll"],
                                                                                                     abs=1e-3)
-    from driftsheet.workbook.flights import summary
+    from driftsheet.commands.calibrate import summary
     text = summary(res)
     import re
     assert not re.search(r"±\s*[\d.]", text) and "a ridge" in text and "deep share" in text
@@ -121,7 +121,7 @@ def test_a_setting_is_recommended_only_when_it_predicts_better_out_of_sample(cap
     """The same flights judged against two current settings: one far too narrow (σ 0.3) is
     beaten out of sample, and the fit is offered as a complete setting; against the truth
     itself it is not, and nothing is to be typed. Both scores are printed."""
-    from driftsheet.workbook.flights import summary
+    from driftsheet.commands.calibrate import summary
     truth = forecast_flights(30, 1.5, 2.0, seed=12)
     narrow = [Flight(f.name, f.inputs.replace(sigma_deep_ms=0.3, sigma_local_ms=0.3), f.observed_east_m,
                      f.observed_north_m) for f in truth]
