@@ -65,6 +65,32 @@ def test_the_xlsx_layer_imports_nothing_else_of_driftsheet():
     assert inside and not [(f, n) for f, n in inside if not n.startswith("driftsheet.xlsx")], inside
 
 
+def _imports_of(path: Path) -> list[str]:
+    """Every driftsheet module ``path`` imports, at its top or inside a function; a
+    ``from package import name`` counted as package.name too (the name may be a module)."""
+    out = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            src = _resolve(path, node)
+            out += [src] + [f"{src}.{a.name}" for a in node.names]
+        elif isinstance(node, ast.Import):
+            out += [a.name for a in node.names]
+    return [n for n in out if n == "driftsheet" or n.startswith("driftsheet.")]
+
+
+def test_nothing_below_the_commands_imports_them():
+    """The commands sit above the shells and the model: no module outside driftsheet/commands/
+    and cli.py imports either (``python -m driftsheet`` starts the CLI), the small modules at the
+    top level too, whatever they are called (import-linter's layers name the packages)."""
+    above = ("driftsheet.commands", "driftsheet.cli")
+    offences = [(str(path.relative_to(ROOT)), n) for path in MODULES
+                if module_name(path).split(".")[:2] not in (["driftsheet", "commands"], ["driftsheet", "cli"])
+                and path != PACKAGE / "__main__.py"
+                for n in _imports_of(path) if n in above or n.startswith(tuple(a + "." for a in above))]
+    assert not offences
+    assert "driftsheet.cli.main" in _imports_of(PACKAGE / "__main__.py")   # the one way in from below
+
+
 def test_no_module_imports_another_modules_private_name():
     offences = []
     for path in MODULES:
