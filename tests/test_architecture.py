@@ -215,7 +215,7 @@ def test_the_lint_rules_catch_the_defects_they_are_chosen_for(tmp_path):
 
 def _mypy(*args: str) -> subprocess.CompletedProcess:
     """mypy with pyproject.toml's settings, its cache in the repository's .mypy_cache (git ignores
-    it): the model costs about 6 s of CPU from cold, as in CI, under a second warm."""
+    it): the model and the xlsx layer cost about 7 s of CPU from cold, as in CI, under a second warm."""
     return subprocess.run([sys.executable, "-m", "mypy", "--config-file", str(ROOT / "pyproject.toml"),
                            "--cache-dir", str(ROOT / ".mypy_cache"), *args], capture_output=True, text=True, cwd=ROOT,
                           timeout=300)
