@@ -110,6 +110,7 @@ def payload(path: Path, changes: dict | None = None) -> dict:
 
 
 _pressed: dict = {}
+PRESSED = {"points": 1500, "seed": 4}   # the template pressed with these: one press for the tests that read it
 
 
 def press(tmp_path, changes=None):
@@ -126,7 +127,7 @@ def press(tmp_path, changes=None):
 
 def test_every_action_is_one_the_vba_client_applies(tmp_path):
     assert {"setValues", "namesAdd", "addSheet", "alert"} <= CLIENT_SUBS
-    actions = press(tmp_path, {"points": 1500, "seed": 4})
+    actions = press(tmp_path, PRESSED)
     assert actions
     assert {a["func"] for a in actions} <= CLIENT_SUBS
 
@@ -144,8 +145,8 @@ def grid_value(actions, sheet_pos, row, col):
 
 
 def test_results_go_to_the_named_cells(tmp_path):
-    actions = press(tmp_path, {"points": 1500, "seed": 4})
-    r = simulate(paper_example(), points=1500, seed=4)
+    actions = press(tmp_path, PRESSED)
+    r = simulate(paper_example(), **PRESSED)
     names = {a["args"][0]: a["args"][1] for a in actions if a["func"] == "namesAdd"}
     assert set(L.RESULTS.names()) <= set(names)
     checks = {f"result_{stem}_{col}": getattr(summary_of(r), col)
@@ -160,15 +161,15 @@ def test_results_go_to_the_named_cells(tmp_path):
 
 
 def test_sheets_and_landing_points_are_written(tmp_path):
-    actions = press(tmp_path, {"points": 800, "seed": 2})
+    actions = press(tmp_path, PRESSED)     # the press the tests above read
     added = [a["args"][1] for a in actions if a["func"] == "addSheet"]
     assert added == list(L.OUTPUT_SHEETS)
-    r = simulate(paper_example(), points=800, seed=2)
+    r = simulate(paper_example(), **PRESSED)
     # after the template's sheets: the input sheets, xlwings.conf and the record
     pos = len(L.INPUT_SHEETS) + 2 + list(L.OUTPUT_SHEETS).index(L.POINTS_SHEET)
-    east = np.array([grid_value(actions, pos, 3 + i, 2) for i in range(800)])
+    east = np.array([grid_value(actions, pos, 3 + i, 2) for i in range(PRESSED["points"])])
     np.testing.assert_allclose(east, r.east_m, rtol=1e-12)
-    # the columns of each table fitted to its headings and its first rows (not all 800)
+    # the columns of each table fitted to its headings and its first rows (not all 1,500)
     from driftsheet.excel.xlwings_book import AUTOFIT_ROWS
     fits = [a for a in actions if a["func"] == "setAutofit" and a["sheet_position"] == pos]
     assert fits and all(a["args"] == ["columns"] for a in fits)
