@@ -2,6 +2,7 @@
 chart comes back with data points, so LibreOffice really parsed its series; and every sheet of
 every book driftsheet writes prints whole at its print scale, no type under 7 pt (issue 39)."""
 import re
+import shutil
 import zipfile
 
 import pytest
@@ -26,8 +27,8 @@ ROUND_TRIP = 'xlsx:Calc MS Excel 2007 XML'
 @pytest.fixture(scope="module")
 def produced(tmp_path_factory):
     """Every sample's results book, the window book and the window-and-limits book, each
-    loaded once by the session's LibreOffice and saved from it as PDF (pdf/) and as .xlsx
-    (roundtrip/). The charts' checks hold at any number of points from ten up; 500 keeps
+    loaded once by the session's LibreOffice and saved from it as PDF (pdf/) and (but the
+    window-and-limits book) as .xlsx (roundtrip/). The charts' checks hold at any number of points from ten up; 500 keeps
     LibreOffice's drawing of the scatter short."""
     d = tmp_path_factory.mktemp("lo")
     books = []
@@ -37,12 +38,13 @@ def produced(tmp_path_factory):
         books.append(out)
     window, both = d / WINDOW, d / BOTH
     assert cli("window", ROOT / "samples" / "launch-window.xlsx", "-o", window, "--points", 500, "-q")[0] == 0
-    assert cli("window", ROOT / "samples" / "launch-window.xlsx", "-o", both, "--points", 500, "-q")[0] == 0
+    shutil.copy(window, both)    # the same command's output, byte for byte: flown once
     assert cli("limits", both, "--area-radius", 500, "--points", 500, "-q")[0] == 0
     flights = d / FLIGHTS
     assert cli("verify", ROOT / "samples" / "flights-synthetic.xlsx", "-o", flights, "-q")[0] == 0
     cut = _cut_book(d / CUT)
-    p = convert(d, books + [window, both], ["pdf", ROUND_TRIP], ["pdf", "roundtrip"], pdf_only=[flights, cut])
+    # the window-and-limits book is only printed: no test reads its round trip
+    p = convert(d, books + [window], ["pdf", ROUND_TRIP], ["pdf", "roundtrip"], pdf_only=[both, flights, cut])
     return d, books, p
 
 
