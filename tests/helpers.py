@@ -100,12 +100,13 @@ def cli_process(*args, cwd=None, timeout=120) -> subprocess.CompletedProcess:
 
 
 def set_cell(path: Path, name: str, value) -> str:
-    """Write ``value`` into the cell of defined name ``name``; returns the cell address."""
-    wb = openpyxl.load_workbook(path)
-    sheet, cell = list(wb.defined_names[name].destinations)[0]
-    cell = cell.replace("$", "").split(":")[0]
-    wb[sheet][cell].value = value
-    wb.save(path)
+    """Type ``value`` into the (first) cell of the defined name ``name``, as Excel saves it:
+    that cell's value replaced, every other part and cell byte for byte (tests/cell_edit.py;
+    an openpyxl load and save rewrote the whole book, and its floats to 16 digits); returns
+    the cell's address."""
+    from cell_edit import set_cell_value
+    data, cell = set_cell_value(Path(path).read_bytes(), name, value)
+    Path(path).write_bytes(data)
     return cell
 
 
