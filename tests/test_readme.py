@@ -44,7 +44,9 @@ def test_every_result_stem_is_in_the_inputs_page():
 
 def test_setup_commands_point_at_real_files():
     assert "samples/paper-example.xlsx" in README and (ROOT / "samples/paper-example.xlsx").exists()
-    assert "bash .ci/run" in README and "python3 -m pytest -q -n auto" in (ROOT / ".ci/run").read_text()
+    command = "python3 -m pytest -q -n auto --dist worksteal"   # the README's test command is the one CI runs
+    assert "bash .ci/run" in README and f"`{command}`" in README
+    assert command in (ROOT / ".ci/run").read_text().splitlines()
     assert (ROOT / "samples/paper-example.png").exists()
 
 
