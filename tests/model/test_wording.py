@@ -51,9 +51,7 @@ def test_a_run_whose_bound_sits_by_the_threshold_says_it_true_everywhere(tmp_pat
     tell the bound from the threshold."""
     import json
 
-    import openpyxl
-
-    from helpers import ROOT, cli, named_value, set_cell
+    from helpers import ROOT, cli, named_value, read_book, set_cell
     book = tmp_path / "b.xlsx"
     book.write_bytes((ROOT / "samples" / "motor-ejection-3000ft.xlsx").read_bytes())
     set_cell(book, "error_model", "paper")
@@ -67,7 +65,7 @@ def test_a_run_whose_bound_sits_by_the_threshold_says_it_true_everywhere(tmp_pat
     advice = next(line for line in out.splitlines() if line.startswith("Advice"))
     shown = f"{100 * hi:.3f} %"
     assert float(shown[:-2]) != typed and shown in advice and f"threshold {typed:g} %" in advice
-    wb = openpyxl.load_workbook(book)
+    wb = read_book(book)    # read-only: the 20,000 rows of Landing Points are not built
     assert shown in named_value(wb, "result_advice")
     ws_cell = wb.defined_names["result_p_outside_ci_high"].destinations
     sheet, ref = next(iter(ws_cell))

@@ -98,15 +98,23 @@ def test_missing_name_says_run_driftsheet_new(tmp_path, capsys):
     assert digest(path) == before
 
 
-def run_and_load(tmp_path, capsys, *extra, points=3000, seed=7):
+def run_template(tmp_path, capsys, *extra, points=3000, seed=7) -> Path:
     path = new_book(tmp_path)
     rc, out, err = cli(path, "--points", points, "--seed", seed, *extra, capsys=capsys)
     assert rc == 0, err
+    return path
+
+
+@pytest.fixture(scope="module")
+def ran(tmp_path_factory):
+    """The template run at 3,000 points, seed 7, once for the tests that only read it, and its
+    full openpyxl load (their cell-by-cell reads of Landing Points need one)."""
+    path = run_template(tmp_path_factory.mktemp("ran"), None)
     return path, openpyxl.load_workbook(path)
 
 
-def test_result_cells_equal_simulate(tmp_path, capsys):
-    path, wb = run_and_load(tmp_path, capsys)
+def test_result_cells_equal_simulate(ran):
+    path, wb = ran
     r = simulate(paper_example(), points=3000, seed=7)
     names = L.RESULTS.names()
     for stem, _, _, summary_of in L.STATS_ROWS:
@@ -127,22 +135,24 @@ def test_result_cells_equal_simulate(tmp_path, capsys):
     assert set(names) <= set(wb.defined_names)
 
 
-def test_output_sheets_hold_the_model_numbers(tmp_path, capsys):
-    path, wb = run_and_load(tmp_path, capsys, points=2500)
-    r = simulate(paper_example(), points=2500, seed=7)
+def test_output_sheets_hold_the_model_numbers(ran):
+    path, wb = ran
+    n = 3000
+    r = simulate(paper_example(), points=n, seed=7)
     pts = wb[L.POINTS_SHEET]
     col = lambda ws, c, n, first=3: np.array([ws.cell(first + i, c).value for i in range(n)], dtype=float)
-    np.testing.assert_allclose(col(pts, 2, 2500), r.east_m, atol=1e-3)
-    np.testing.assert_allclose(col(pts, 3, 2500), r.north_m, atol=1e-3)
+    np.testing.assert_allclose(col(pts, 2, n), r.east_m, atol=1e-3)
+    np.testing.assert_allclose(col(pts, 3, n), r.north_m, atol=1e-3)
     rng, brg = r.range_bearing()
-    np.testing.assert_allclose(col(pts, 4, 2500), rng, atol=1e-3)
-    assert pts.cell(2502, 1).value == 2500 and pts.cell(2503, 1).value is None
+    np.testing.assert_allclose(col(pts, 4, n), rng, atol=1e-3)
+    assert pts.cell(n + 2, 1).value == n and pts.cell(n + 3, 1).value is None
     # the chart sample holds at most CHART_MAX_POINTS, and says so
+    assert L.CHART_MAX_POINTS < n
     assert pts.cell(3 + L.CHART_MAX_POINTS - 1, 9).value is not None
     assert pts.cell(3 + L.CHART_MAX_POINTS, 9).value is None
-    assert "2,000 of 2,500" in pts.cell(*L.PointsLayout(8).note).value   # no boundary: 2 + 6 chart columns
+    assert "2,000 of 3,000" in pts.cell(*L.PointsLayout(8).note).value   # no boundary: 2 + 6 chart columns
     # the pad frame: east/north of the pad (no apogee offset in the paper's example)
-    np.testing.assert_allclose(col(pts, 6, 2500), r.east_m, atol=1e-3)
+    np.testing.assert_allclose(col(pts, 6, n), r.east_m, atol=1e-3)
     d2 = wb[L.DESCENT_SHEET]
     mp = r.mean_pass
     np.testing.assert_allclose(col(d2, 12, mp.n), mp.cum_time_s, rtol=1e-9)
@@ -176,8 +186,8 @@ def chart_xml(path: Path) -> dict[str, list[str]]:
     return out
 
 
-def test_native_charts_have_the_right_series(tmp_path, capsys):
-    path, _ = run_and_load(tmp_path, capsys)
+def test_native_charts_have_the_right_series(ran):
+    path, _ = ran
     charts = chart_xml(path)
     assert L.MAIN_SHEET not in charts     # the landing scatter is on Landing Points, beside its data
     assert len(charts[L.POINTS_SHEET]) == 1 and len(charts[L.WIND_SHEET]) == 2 and len(charts[L.DESCENT_SHEET]) == 2
@@ -241,7 +251,7 @@ def workbook_state(path: Path):
 
 
 def test_rerun_is_idempotent(tmp_path, capsys):
-    path, _ = run_and_load(tmp_path, capsys, seed=3)
+    path = run_template(tmp_path, capsys, seed=3)
     first = workbook_state(path)
     assert cli(path, "--points", 3000, "--seed", 3, capsys=capsys)[0] == 0
     second = workbook_state(path)
