@@ -82,6 +82,31 @@ def new_book(folder: Path, name: str = "book.xlsx") -> Path:
     return p
 
 
+_RAN: dict[tuple[str, ...], bytes] = {}
+
+
+def ran_template(folder: Path, *args, name: str = "book.xlsx", source: Path | None = None) -> Path:
+    """The template (or the book ``source``) after the run ``driftsheet BOOK *args``, which must
+    succeed, in ``folder``: the run made once a process for the same book and arguments and its
+    book copied, for the tests that start from it (a run of the same bytes with the same
+    arguments writes the same bytes, its name and folder aside: the tests' clock is fixed,
+    conftest.py). Its output is not printed."""
+    import contextlib
+    import io
+    import tempfile
+    key = (str(source), *map(str, args))
+    if key not in _RAN:
+        with tempfile.TemporaryDirectory() as d, contextlib.redirect_stdout(io.StringIO()) as out, \
+                contextlib.redirect_stderr(io.StringIO()) as err:
+            book = Path(d) / (source.name if source else "book.xlsx")
+            book.write_bytes(source.read_bytes() if source else template())
+            assert main([str(book), *key[1:]]) == 0, out.getvalue() + err.getvalue()
+            _RAN[key] = book.read_bytes()
+    path = folder / name
+    path.write_bytes(_RAN[key])
+    return path
+
+
 def digest(p: Path) -> str:
     return hashlib.sha256(Path(p).read_bytes()).hexdigest()
 

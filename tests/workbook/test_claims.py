@@ -16,17 +16,21 @@ from driftsheet.xlsx import a1
 from driftsheet.workbook.ownership import marker
 from driftsheet.workbook.record import results_cells
 
-from helpers import ROOT, cli, digest, named_value, new_book, read_book, rewrite
+from helpers import ROOT, cli, digest, named_value, new_book, ran_template, read_book, rewrite
 
 HERE = ROOT / "tests" / "workbook"
 CSV = ROOT / "samples" / "launch-window-winds.csv"
 
 
+QUIET_SEED = ("--seed", 3, "-q")
+RUN = ("--points", 1000, *QUIET_SEED)    # run()'s own, for a template's first run
+
+
 def run(path, capsys, *args, points=1000):
     """A run of ``path`` (1,000 points: the fewest without the 'Only N points' warning, so the
     Results area has the rows of a decision's run; each openpyxl edit of the book loads and
-    saves every landing's row)."""
-    rc, out, err = cli(path, "--points", points, "--seed", 3, "-q", *args, capsys=capsys)
+    saves every landing's row). A template's first run is made once (helpers.ran_template)."""
+    rc, out, err = cli(path, "--points", points, *QUIET_SEED, *args, capsys=capsys)
     return rc, err
 
 
@@ -44,8 +48,7 @@ def results_only_in_the_area(path, anchor):
 
 # ---------------------------------------------------------------------- 3: a sheet with driftsheet's name
 def test_a_users_own_report_sheet_is_never_replaced(tmp_path, capsys):
-    path = new_book(tmp_path)
-    assert run(path, capsys)[0] == 0
+    path = ran_template(tmp_path, *RUN)
     wb = openpyxl.load_workbook(path)
     assert marker(L.REPORT_SHEET) in [c.value for c in wb[L.REPORT_SHEET][1]]
     del wb[L.REPORT_SHEET]
@@ -109,8 +112,7 @@ def add_claims(path, *rows):
 
 
 def test_a_record_claiming_the_inputs_never_clears_them(tmp_path, capsys):
-    path = new_book(tmp_path)
-    assert run(path, capsys)[0] == 0
+    path = ran_template(tmp_path, *RUN)
     f214 = L.F214_AREA.data_range()
     inputs = " ".join([f214] + [L.input_cell(k) for a in L.INPUT_AREAS for k in a.keys])
     add_claims(path, ("cells", L.MAIN_SHEET, inputs), ("cells", L.MAIN_SHEET, "B1:E2 Z500"))
@@ -134,8 +136,7 @@ def test_a_record_claiming_the_inputs_never_clears_them(tmp_path, capsys):
     ("=SUM(A1)", "claims '=SUM(A1)'"),
 ])
 def test_garbage_and_huge_claims_are_ignored_with_a_warning(tmp_path, capsys, claim, words):
-    path = new_book(tmp_path)
-    assert run(path, capsys)[0] == 0
+    path = ran_template(tmp_path, *RUN)
     add_claims(path, ("cells", L.MAIN_SHEET, claim), ("sheet", "My data"), ("stuff", "x"))
     rc, err = run(path, capsys)
     assert rc == 0 and words in err, err
@@ -214,8 +215,7 @@ def edited(tmp_path_factory):
     row inserted inside the F214 table; two rows deleted through the Results area's
     warnings."""
     d = tmp_path_factory.mktemp("edited")
-    base = new_book(d, "base.xlsx")
-    assert cli(base, "--points", 1000, "--seed", 3, "-q")[0] == 0
+    base = ran_template(d, *RUN, name="base.xlsx")
     r0, c0 = L.RESULTS.title()
     last = r0 + L.ResultsLayout.HEIGHT
     area = f"H{r0}:P{last}"

@@ -24,7 +24,7 @@ from driftsheet.workbook import safe_io
 from driftsheet.xlsx.package import Package
 from driftsheet.workbook.record import results_cells
 
-from helpers import FakeMsvcrt, cli, digest, named_value, new_book, read_book, set_cell
+from helpers import FakeMsvcrt, cli, digest, named_value, new_book, ran_template, read_book, set_cell
 from userbooks import (drawing_without_ours, main_sheet_without, openpyxl_book, owned_cells, owned_parts, parts, row_heights,
                        with_xml_content)
 
@@ -55,8 +55,11 @@ def assert_only_ours_changed(before_path_copy: Path, path: Path):
         assert drawing_without_ours(path) == mine
 
 
+RUN = ("--points", 400, "--seed", 3, "-q")   # run_ok's; a template's first run is made once (helpers.ran_template)
+
+
 def run_ok(path, capsys, *args):
-    rc, out, err = cli(path, "--points", 400, "--seed", 3, "-q", *args, capsys=capsys)
+    rc, out, err = cli(path, *RUN, *args, capsys=capsys)
     assert rc == 0, err
     return err
 
@@ -183,8 +186,7 @@ def test_a_users_sheet_named_like_ours_is_never_replaced(tmp_path, capsys, name)
 
 
 def test_our_own_sheets_are_replaced_on_a_rerun(tmp_path, capsys):
-    path = new_book(tmp_path)
-    run_ok(path, capsys)
+    path = ran_template(tmp_path, *RUN)
     run_ok(path, capsys)
     wb = read_book(path)
     assert [s for s in wb.sheetnames if s in L.OUTPUT_SHEETS] == list(L.OUTPUT_SHEETS)
@@ -385,8 +387,7 @@ def test_notes_in_blank_cells_of_the_results_block_survive(tmp_path, capsys):
 
 
 def test_results_cells_written_last_time_and_not_now_are_cleared(tmp_path, capsys):
-    path = new_book(tmp_path)
-    run_ok(path, capsys)   # 400 points: the "Only 400 points" warning, the F214 top one, the example's three
+    path = ran_template(tmp_path, *RUN)   # 400 points: the "Only 400 points" warning, the F214 top one, the example's three
     wb = read_book(path)
     r, c = L.RESULTS.warning_cell(3)     # the fourth: a run of the example's winds at 12,000 ft gives two
     assert wb[L.MAIN_SHEET].cell(r, c).value

@@ -6,13 +6,13 @@ import openpyxl
 
 from driftsheet.workbook import layout as L
 from driftsheet.xlsx import a1
-from helpers import ROOT, cli, named_value, read_book, set_cell
+from helpers import ROOT, cli, named_value, ran_template, read_book, set_cell
 
 
 def _run_book(tmp_path, capsys):
-    book = tmp_path / "day.xlsx"
-    shutil.copy(ROOT / "samples" / "paper-example.xlsx", book)
-    assert cli(book, "--points", 500, "--seed", 1, "-q", capsys=capsys)[0] == 0
+    """The paper sample after a run (made once: helpers.ran_template), its run's time and advice."""
+    book = ran_template(tmp_path, "--points", 500, "--seed", 1, "-q", name="day.xlsx",
+                        source=ROOT / "samples" / "paper-example.xlsx")
     wb = read_book(book)
     return book, named_value(wb, "result_run_at"), named_value(wb, "result_advice")
 
