@@ -5,8 +5,8 @@
   (not a renamed .xls/.ods/.csv, not a password-protected OLE container), and its zip is not
   a bomb (declared and actual uncompressed sizes are bounded). A book open in another
   program may be read (copied with -o); only a save into it is refused.
-* Every part is parsed through defusedxml (:mod:`driftsheet.xlsx.cell_reader`), which
-  refuses entity expansion bombs; formulas are never evaluated and macros never run.
+* Every part that holds a DTD is parsed through defusedxml (:func:`driftsheet.xlsx.xmltext.parse`),
+  which refuses entity expansion bombs; formulas are never evaluated and macros never run.
 * A run holds a lock beside the book (:class:`BookLock`), so a second run on the same book
   stops with a clear message instead of racing it. The lock is made with O_EXCL and never
   opened through a link; anything else at its path is refused, naming what to remove. Its

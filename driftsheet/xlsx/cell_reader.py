@@ -1,8 +1,8 @@
 """Reading a workbook's cells, read-only, straight from its XML (no openpyxl on the way).
 
 :class:`Book` gives what openpyxl's read-only mode gave: sheet names, the workbook's defined
-names, and a sheet's rows of values. Each part is parsed
-with defusedxml, so a DTD or an entity (an "XML bomb") is refused, and a part that is not
+names, and a sheet's rows of values. Each part that holds a DTD is parsed
+with defusedxml (:func:`.xmltext.parse`), so an entity (an "XML bomb") is refused, and a part that is not
 well-formed is an error, never half read. Cell values follow the file format: shared and
 inline strings, numbers (an integer where the text has no point or exponent, as openpyxl
 gave), booleans, error values as their text, and a number in a date format as a date. A

@@ -88,9 +88,32 @@ def attrs(**kw) -> str:
     return "".join(f' {k.rstrip("_").replace("__", ":")}="{esc(v)}"' for k, v in kw.items() if v is not None)
 
 
+_UTF8_DECL = re.compile(rb"""<\?xml[^>]*?encoding\s*=\s*["'](?:utf-8|us-ascii|ascii)["']""", re.I)
+
+
+def _no_doctype(data: bytes | str) -> bool:
+    """Does ``data`` certainly hold no document type declaration? Without one an XML document
+    can declare no entity and refer to nothing outside itself, which is all that defusedxml
+    refuses, so expat's C parser (about twice as fast as defusedxml's Python one, the largest
+    cost of reading a book) reads it to the same tree. Certain only for text, or bytes in
+    UTF-8 or ASCII (declared so, or with no encoding declared and no BOM but UTF-8's),
+    where "<!DOCTYPE" would be those very bytes."""
+    if isinstance(data, str):
+        return "<!DOCTYPE" not in data
+    if not data.startswith((b"<", b"\xef\xbb\xbf<")):
+        return False
+    body = data[3:] if data[:1] == b"\xef" else data
+    if b"\x00" in body[:4]:         # "<\0?\0": UTF-16 without a BOM, as expat detects it
+        return False
+    if body.startswith(b"<?xml") and b"encoding" in body[:body.find(b"?>")] and not _UTF8_DECL.match(body):
+        return False
+    return b"<!DOCTYPE" not in data
+
+
 def parse(data: bytes | str) -> ET.Element:
-    """A part parsed safely (no entities, no DTDs)."""
-    return DET.fromstring(data)
+    """A part parsed safely (no entities, no DTDs): by expat's C parser where it can hold no
+    DTD (:func:`_no_doctype`), else by defusedxml, which refuses one that declares entities."""
+    return ET.fromstring(data) if _no_doctype(data) else DET.fromstring(data)
 
 
 def first_inside(data: bytes, name: str, inside: str) -> ET.Element | None:
@@ -99,8 +122,9 @@ def first_inside(data: bytes, name: str, inside: str) -> ET.Element | None:
     the million (None where there is none)."""
     import io
     within = 0
+    iterparse = ET.iterparse if _no_doctype(data) else DET.iterparse   # as parse()
     try:
-        for event, el in DET.iterparse(io.BytesIO(data), events=("start", "end")):
+        for event, el in iterparse(io.BytesIO(data), events=("start", "end")):
             tag = local(el.tag)
             if tag == inside:
                 within += 1 if event == "start" else -1

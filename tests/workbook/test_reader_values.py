@@ -1,6 +1,7 @@
 """Reading a book's inputs through the cell reader: a formula without a saved result said so,
 a date as its words, a part that cannot be read worded for the user, a percent read as shown."""
 import io
+import zipfile
 
 import openpyxl
 import pytest
@@ -37,6 +38,31 @@ def test_a_sheet_with_entities_or_broken_xml_is_refused_naming_the_file():
         with pytest.raises(FileProblem, match=words) as e:
             open_book("b.xlsx", rewrite(every_kind_of_cell_book(), {"xl/worksheets/sheet1.xml": lambda _, body=body: body}))["S"]
         assert str(e.value).startswith("b.xlsx: ")
+
+
+def test_a_part_is_read_by_the_fast_parser_only_where_it_can_hold_no_dtd():
+    """Parts are parsed by expat's C parser where they can hold no DTD, else by defusedxml:
+    an entity is refused in every encoding the parser reads (a UTF-16 part's "<!DOCTYPE" is
+    not the UTF-8 bytes the check looks for), and a part without one gives defusedxml's tree."""
+    from xml.etree import ElementTree as ET
+
+    from defusedxml import DefusedXmlException
+    from defusedxml import ElementTree as DET
+
+    from driftsheet.xlsx.xmltext import first_inside, parse
+    doc = '<!DOCTYPE x [<!ENTITY a "aaaa">]><x><r>&a;</r></x>'
+    for data in (doc.encode(), b"\xef\xbb\xbf" + doc.encode(), doc.encode("utf-16"), doc.encode("utf-16-le"),
+                 doc.encode("utf-16-be"), b'<?xml version="1.0" encoding="ISO-8859-1"?>' + doc.encode("latin-1"), doc):
+        with pytest.raises(DefusedXmlException):
+            parse(data)
+        with pytest.raises(DefusedXmlException):
+            first_inside(data if isinstance(data, bytes) else data.encode(), "r", "x")
+    book = every_kind_of_cell_book()
+    with zipfile.ZipFile(io.BytesIO(book)) as z:
+        for name in z.namelist():
+            if name.endswith((".xml", ".rels")):
+                data = z.read(name)
+                assert ET.tostring(parse(data)) == ET.tostring(DET.fromstring(data)), name
 
 
 def test_a_percent_typed_as_excel_stores_it_is_read_as_the_cell_shows_it(tmp_path, capsys):
