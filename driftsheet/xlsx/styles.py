@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass
 from typing import Mapping
 
-from .xmltext import XML_DECL, element_span, esc, found, parse, root_prefix, signature
+from .xmltext import XML_DECL, element_span, esc, found, parse, root_prefix, signature, spanned
 
 #: Excel's built-in number formats a style may name, by format code (ECMA-376 Part 1, 18.8.30).
 BUILTIN_FORMATS = {"General": 0, "0": 1, "0.00": 2, "#,##0": 3, "#,##0.00": 4, "0%": 9, "0.00%": 10,
@@ -115,6 +115,11 @@ class Styles:
             if sig == want:
                 return i
         self._append(collection, snippet, len(kids) + 1, before)
+        # the collection as _parsed would find it again, without parsing it again (a run adds
+        # dozens of formats to a user's hundreds: each reparse of cellXfs was most of a run's styling)
+        span = spanned(element_span(self.xml, collection), collection)
+        self._kids[collection] = (self.xml[span[0]:span[1]], kids + [parse(self._with_ns(snippet.encode()))],
+                                  sigs + [want])
         return len(kids)
 
     def _append(self, collection: str, snippet: str, count: int, before: tuple[str, ...]) -> None:
