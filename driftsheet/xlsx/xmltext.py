@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Iterator
+from typing import Any
 from xml.etree import ElementTree as ET
 
 from defusedxml import ElementTree as DET
@@ -119,12 +121,18 @@ def parse(data: bytes | str) -> ET.Element:
 def first_inside(data: bytes, name: str, inside: str) -> ET.Element | None:
     """The first element of local name ``name`` inside one of local name ``inside``, parsed
     safely and only as far as its end: the first row of a million-row sheet without parsing
-    the million (None where there is none)."""
+    the million (None where there is none). Read 4 KB at a time at first, doubling, where
+    expat's C parser may read it (:func:`_no_doctype`): a sheet's first row ends within its
+    first two kilobytes, and parsing 16 KB to find it was most of the cost of asking which
+    sheets are driftsheet's."""
     import io
+    if not _no_doctype(data):
+        events = DET.iterparse(io.BytesIO(data), events=("start", "end"))
+    else:
+        events = _pulled(data)
     within = 0
-    iterparse = ET.iterparse if _no_doctype(data) else DET.iterparse   # as parse()
     try:
-        for event, el in iterparse(io.BytesIO(data), events=("start", "end")):
+        for event, el in events:
             tag = local(el.tag)
             if tag == inside:
                 within += 1 if event == "start" else -1
@@ -135,6 +143,20 @@ def first_inside(data: bytes, name: str, inside: str) -> ET.Element | None:
     except ET.ParseError:   # cut short: a row that is not well-formed is no row a writer wrote
         return None
     return None
+
+
+def _pulled(data: bytes, first: int = 4096, most: int = 1 << 16) -> Iterator[Any]:
+    """(event, element) of ``data`` for "start" and "end", fed to expat's C parser in chunks
+    of ``first`` bytes, doubling up to ``most``."""
+    parser: ET.XMLPullParser[ET.Element] = ET.XMLPullParser(events=("start", "end"))
+    pos, size = 0, first
+    while pos < len(data):
+        parser.feed(data[pos:pos + size])
+        pos += size
+        size = min(2 * size, most)
+        yield from parser.read_events()
+    parser.close()
+    yield from parser.read_events()
 
 
 def local(tag: str) -> str:

@@ -89,3 +89,14 @@ def test_a_percent_typed_as_excel_stores_it_is_read_as_the_cell_shows_it(tmp_pat
     assert inp["p_main_fails_pct"] == pytest.approx(2.5, rel=1e-12)
     assert inp["p_drogue_fails_pct"] == 0.5 and inp["mass_kg"] == 8.0
     assert json.loads(out)["probability_outside"]["threshold"] == pytest.approx(0.05, rel=1e-12)
+
+
+def test_a_first_row_longer_than_the_first_chunks_is_read_whole():
+    """first_inside reads a sheet 4 KB at a time at first, doubling: a first row of 20,000
+    cells (half a megabyte) comes back whole, and no row where the sheet's data ends first."""
+    from driftsheet.xlsx.xmltext import first_inside
+    cells = b"".join(b'<c r="A1"><v>%d</v></c>' % i for i in range(20_000))
+    row = first_inside(b'<worksheet><sheetData><row r="1">' + cells + b'</row><row r="2"/></sheetData></worksheet>',
+                       "row", "sheetData")
+    assert row.get("r") == "1" and len(row) == 20_000 and row[-1][0].text == "19999"
+    assert first_inside(b"<worksheet><sheetData></sheetData><row/></worksheet>", "row", "sheetData") is None
